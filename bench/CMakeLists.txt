@@ -1,0 +1,4 @@
+# Benchmarks: speed and memory, side by side with the reference implementations.
+add_executable(gmm_select gmm_select.cpp)
+target_link_libraries(gmm_select PRIVATE metaacl)
+target_compile_definitions(gmm_select PRIVATE METAACL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,72 @@
+// bench/gmm_select: one ALP-GMM model-selection step (fit k = 2..10 on a 250 × 3 window, keep
+// the lowest AIC), timed side by side with scikit-learn on exactly the same window.
+//   build/bench/gmm_select [--reps N] [--sklearn-script PATH] [--no-sklearn]
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "metaacl/gmm/model_selection.hpp"
+#include "reference_window.hpp"
+#include "timing.hpp"
+
+namespace {
+
+std::string default_script() { return std::string(METAACL_SOURCE_DIR) + "/../shared/bench/sklearn_gmm_bench.py"; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int reps = 200;
+  std::string script = default_script();
+  bool run_sklearn = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--reps" && i + 1 < argc) {
+      reps = std::stoi(argv[++i]);
+    } else if (arg == "--sklearn-script" && i + 1 < argc) {
+      script = argv[++i];
+    } else if (arg == "--no-sklearn") {
+      run_sklearn = false;
+    } else {
+      std::fprintf(stderr, "usage: gmm_select [--reps N] [--sklearn-script PATH] [--no-sklearn]\n");
+      return 2;
+    }
+  }
+
+  const Eigen::MatrixXd window = metaacl::bench::make_reference_window();
+  const metaacl::gmm::SelectionOptions options;  // k = 2..10, AIC, sklearn's EM settings
+  metaacl::gmm::SelectionResult selection;
+  for (int i = 0; i < 5; ++i) selection = metaacl::gmm::select_gaussian_mixture(window, options, 42);
+  std::vector<double> times_ms;
+  for (int i = 0; i < reps; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    selection = metaacl::gmm::select_gaussian_mixture(window, options, 42);
+    times_ms.push_back(1e3 * metaacl::bench::seconds_since(start));
+  }
+  const double ours = metaacl::bench::median(times_ms);
+  std::printf("metaacl_gmm_select_ms=%.4f\n", ours);
+  std::fprintf(stderr, "chosen k = %d;", selection.k);
+  for (std::size_t i = 0; i < selection.candidate_ks.size(); ++i) {
+    std::fprintf(stderr, " k=%d aic=%.2f it=%d;", selection.candidate_ks[i], selection.scores[i],
+                 selection.iterations[i]);
+  }
+  std::fprintf(stderr, "\n");
+
+  if (!run_sklearn) return 0;
+  if (!std::filesystem::exists(script)) {
+    std::fprintf(stderr, "no sklearn comparison: %s not found\n", script.c_str());
+    return 0;
+  }
+  const auto output = metaacl::bench::run_command("/usr/bin/python3 '" + script + "' 2>/dev/null");
+  const auto theirs = output ? metaacl::bench::parse_value(*output, "sklearn_gmm_select_ms") : std::nullopt;
+  if (!theirs) {
+    std::fprintf(stderr, "no sklearn comparison: the script failed (is python3-sklearn installed? "
+                         "scripts/install-deps --bench)\n");
+    return 0;
+  }
+  std::printf("sklearn_gmm_select_ms=%.4f\n", *theirs);
+  std::printf("speedup_vs_sklearn=%.1f\n", *theirs / ours);
+  return 0;
+}
