@@ -52,7 +52,8 @@ class EmState {
       exp_in_place(responsibilities_.col(c));
       sums += responsibilities_.col(c);
     }
-    for (int c = 0; c < k_; ++c) responsibilities_.col(c) /= sums;
+    scratch_ = sums.inverse();
+    for (int c = 0; c < k_; ++c) responsibilities_.col(c) *= scratch_;
     return (row_max + sums.log()).mean();
   }
 

@@ -12,7 +12,7 @@ namespace metaacl::gmm {
 Eigen::ArrayXd log_sum_exp_rows(const Eigen::ArrayXXd& values) {
   const Eigen::ArrayXd row_max = values.rowwise().maxCoeff();
   Eigen::ArrayXXd shifted = values.colwise() - row_max;
-  exp_array(shifted.data(), shifted.data(), shifted.size());
+  exp_in_place(shifted.data(), shifted.size());
   return row_max + shifted.rowwise().sum().log();
 }
 

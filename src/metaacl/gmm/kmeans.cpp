@@ -27,16 +27,14 @@ int search_cumulative(const std::vector<double>& cumulative, double value) {
 Eigen::ArrayXd assign_labels(const PointBlock& points, const Eigen::MatrixXd& centers, std::vector<int>& labels) {
   const int n = static_cast<int>(points.cols());
   Eigen::ArrayXd best = Eigen::ArrayXd::Constant(n, std::numeric_limits<double>::infinity());
+  Eigen::ArrayXd best_label = Eigen::ArrayXd::Zero(n);  // as doubles, so that the select vectorises
   Eigen::ArrayXd dist(n);
   for (int c = 0; c < centers.cols(); ++c) {
     squared_distances(points, centers.col(c), dist);
-    for (int i = 0; i < n; ++i) {
-      if (dist[i] < best[i]) {  // strict: the first centre wins ties
-        best[i] = dist[i];
-        labels[i] = c;
-      }
-    }
+    best_label = (dist < best).select(static_cast<double>(c), best_label);  // strict: the first centre wins ties
+    best = best.min(dist);
   }
+  for (int i = 0; i < n; ++i) labels[i] = static_cast<int>(best_label[i]);
   return best;
 }
 

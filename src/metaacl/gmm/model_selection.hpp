@@ -18,6 +18,7 @@ struct SelectionOptions {
   int k_max = 10;  // inclusive
   Criterion criterion = Criterion::kAic;
   EmOptions em;
+  int threads = 1;  // candidates fitted in parallel; the result does not depend on it
 };
 
 struct SelectionResult {

@@ -57,8 +57,10 @@ double weighted_moments_fixed(const PointBlock& points, const double* __restrict
   for (Eigen::Index i = 0; i < n; ++i) {
     double centred[Dim];
     for (int d = 0; d < Dim; ++d) centred[d] = rows[d][i] - mu[d];
+    // All Dim² products, although Σ is symmetric: the full loop vectorises, the triangle does not.
     for (int a = 0; a < Dim; ++a) {
-      for (int b = 0; b < Dim; ++b) products[a][b] += weights[i] * centred[a] * centred[b];
+      const double weighted = weights[i] * centred[a];
+      for (int b = 0; b < Dim; ++b) products[a][b] += weighted * centred[b];
     }
   }
   for (int a = 0; a < Dim; ++a) {

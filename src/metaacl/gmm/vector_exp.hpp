@@ -7,10 +7,12 @@
 
 namespace metaacl::gmm {
 
-// out[i] = exp(in[i]), with a relative error below 1e-15 for in[i] in [-708, 709];
+// values[i] = exp(values[i]), with a relative error below 1e-15 on [-708, 709];
 // 0 below -708 (where exp is subnormal or underflows), +inf above 709, NaN stays NaN.
-void exp_array(const double* in, double* out, Eigen::Index n);
+// In place on purpose: with separate input and output pointers GCC adds an overlap check
+// and runs the scalar loop whenever they are the same array.
+void exp_in_place(double* values, Eigen::Index n);
 
-inline void exp_in_place(Eigen::Ref<Eigen::ArrayXd> values) { exp_array(values.data(), values.data(), values.size()); }
+inline void exp_in_place(Eigen::Ref<Eigen::ArrayXd> values) { exp_in_place(values.data(), values.size()); }
 
 }  // namespace metaacl::gmm

@@ -1,0 +1,63 @@
+// bench/toy_run: wall time and peak memory of full ALP-GMM toy runs (v1, 200,000 episodes),
+// one run after another on one thread, over several seeds.
+//   build/bench/toy_run [--seeds N] [--episodes N] [--threads T] [--teacher alp-gmm|random]
+// --threads: GMM candidates fitted in parallel within the run (the result does not change).
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "metaacl/core/rng.hpp"
+#include "metaacl/experiments/training_loop.hpp"
+#include "metaacl/students/toy_student.hpp"
+#include "metaacl/teachers/alp_gmm.hpp"
+#include "metaacl/teachers/random_teacher.hpp"
+#include "timing.hpp"
+
+int main(int argc, char** argv) {
+  int seeds = 5;
+  long long episodes = 200000;
+  std::string teacher_name = "alp-gmm";
+  int threads = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--seeds" && i + 1 < argc) {
+      seeds = std::stoi(argv[++i]);
+    } else if (arg == "--episodes" && i + 1 < argc) {
+      episodes = std::stoll(argv[++i]);
+    } else if (arg == "--threads" && i + 1 < argc) {
+      threads = std::stoi(argv[++i]);
+    } else if (arg == "--teacher" && i + 1 < argc) {
+      teacher_name = argv[++i];
+    } else {
+      std::fprintf(stderr, "usage: toy_run [--seeds N] [--episodes N] [--threads T] [--teacher alp-gmm|random]\n");
+      return 2;
+    }
+  }
+  std::vector<double> times, scores;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const auto start = std::chrono::steady_clock::now();
+    const int type = static_cast<int>(metaacl::Rng(seed).split("student-type").below(4));
+    metaacl::ToyStudent student(metaacl::ToyVariant::kV1, type);
+    std::unique_ptr<metaacl::Teacher> teacher;
+    const auto teacher_seed = metaacl::Rng(seed).split("teacher").seed();
+    if (teacher_name == "random") {
+      teacher = std::make_unique<metaacl::RandomTeacher>(student.task_space(), teacher_seed);
+    } else {
+      metaacl::AlpGmmOptions options;
+      options.selection.threads = threads;
+      teacher = std::make_unique<metaacl::AlpGmmTeacher>(student.task_space(), options, teacher_seed);
+    }
+    const auto result = metaacl::train_student(student, *teacher, {episodes, episodes});
+    times.push_back(metaacl::bench::seconds_since(start));
+    scores.push_back(result.final_score);
+    std::fprintf(stderr, "seed %d type %d: %.3f s, score %.2f\n", seed, type, times.back(), result.final_score);
+  }
+  double mean_score = 0;
+  for (double s : scores) mean_score += s / scores.size();
+  std::printf("toy_run_s=%.4f\n", metaacl::bench::median(times));
+  std::printf("toy_run_peak_rss_mib=%.1f\n", metaacl::bench::peak_rss_mib());
+  std::printf("toy_run_mean_score=%.2f\n", mean_score);
+  return 0;
+}

@@ -1,0 +1,53 @@
+#include "metaacl/experiments/training_loop.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "metaacl/core/error.hpp"
+
+namespace metaacl {
+
+TrainingResult train_student(Student& student, Teacher& teacher, const TrainingSchedule& schedule,
+                             const TrainingHooks& hooks) {
+  if (schedule.budget <= 0) throw InvalidArgument(fmt::format("training budget {} must be > 0", schedule.budget));
+  if (schedule.eval_every <= 0) {
+    throw InvalidArgument(fmt::format("evaluation period {} must be > 0", schedule.eval_every));
+  }
+  const RewardRange range = student.reward_range();
+  TrainingResult result;
+  auto evaluate = [&] {
+    const EvaluationPoint point{student.steps(), student.score()};
+    result.curve.push_back(point);
+    if (hooks.on_evaluation) hooks.on_evaluation(point);
+  };
+
+  evaluate();
+  long long next_evaluation = schedule.eval_every;
+  while (student.steps() < schedule.budget) {
+    const Task task = teacher.sample();
+    if (!student.task_space().contains(task)) {
+      throw InvalidArgument(fmt::format("teacher '{}' proposed task ({}) outside the task space at episode {}",
+                                        teacher.name(), fmt::join(task.data(), task.data() + task.size(), ", "),
+                                        result.episodes));
+    }
+    const double reward = student.train_episode(task);
+    if (!std::isfinite(reward)) {
+      throw InvalidArgument(fmt::format("student ({}) returned reward {} at episode {} on task ({})",
+                                        student.describe(), reward, result.episodes,
+                                        fmt::join(task.data(), task.data() + task.size(), ", ")));
+    }
+    teacher.update(task, range.normalise(reward));
+    ++result.episodes;
+    if (hooks.on_episode) hooks.on_episode(student.steps());
+    if (student.steps() >= next_evaluation) {
+      evaluate();
+      while (next_evaluation <= student.steps()) next_evaluation += schedule.eval_every;
+    }
+  }
+  if (result.curve.back().steps != student.steps()) evaluate();
+  result.final_score = result.curve.back().score;
+  return result;
+}
+
+}  // namespace metaacl

@@ -1,0 +1,41 @@
+// The training loop every run goes through: sample a task, train one episode, give the
+// normalised reward to the teacher, evaluate every `eval_every` budget units.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "metaacl/students/student.hpp"
+#include "metaacl/teachers/teacher.hpp"
+
+namespace metaacl {
+
+struct TrainingSchedule {
+  long long budget = 200000;     // in the student's units (toy: episodes; DRL: env steps)
+  long long eval_every = 10000;  // evaluation period in the same units
+};
+
+struct EvaluationPoint {
+  long long steps = 0;
+  double score = 0.0;
+};
+
+struct TrainingHooks {
+  // After each evaluation (including the one at step 0 and the final one).
+  std::function<void(const EvaluationPoint&)> on_evaluation;
+  // After each episode, with the budget consumed; cheap to call, the hook decides what to print.
+  std::function<void(long long steps)> on_episode;
+};
+
+struct TrainingResult {
+  std::vector<EvaluationPoint> curve;
+  long long episodes = 0;
+  double final_score = 0.0;
+};
+
+// Throws InvalidArgument when the student returns a non-finite reward (naming the episode and
+// task) or the teacher proposes a task outside the task space.
+TrainingResult train_student(Student& student, Teacher& teacher, const TrainingSchedule& schedule,
+                             const TrainingHooks& hooks = {});
+
+}  // namespace metaacl

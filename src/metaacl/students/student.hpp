@@ -1,0 +1,27 @@
+// Student: a black-box, non-resettable learner trained one episode at a time.
+#pragma once
+
+#include <string>
+
+#include "metaacl/core/reward_range.hpp"
+#include "metaacl/core/task.hpp"
+#include "metaacl/core/task_space.hpp"
+
+namespace metaacl {
+
+class Student {
+ public:
+  virtual ~Student() = default;
+
+  virtual double train_episode(const Task& task) = 0;  // learns; returns the episodic return
+  virtual double test_episode(const Task& task) = 0;   // no learning
+  virtual long long steps() const = 0;                 // budget consumed (episodes or env steps)
+  // The environment's performance metric, in % (toy: cells mastered; DRL: test tasks mastered).
+  virtual double score() = 0;
+
+  virtual const TaskSpace& task_space() const = 0;
+  virtual RewardRange reward_range() const = 0;
+  virtual std::string describe() const = 0;  // e.g. "toy v1, type 2"
+};
+
+}  // namespace metaacl

@@ -1,0 +1,75 @@
+#include "metaacl/teachers/alp_gmm.hpp"
+
+#include <fmt/format.h>
+
+#include "metaacl/core/error.hpp"
+#include "metaacl/teachers/proportional_choice.hpp"
+
+namespace metaacl {
+
+AlpGmmTeacher::AlpGmmTeacher(TaskSpace space, AlpGmmOptions options, std::uint64_t seed)
+    : space_(std::move(space)),
+      options_(options),
+      fit_seed_(Rng(seed).split("gmm-fit").seed()),
+      uniform_rng_(Rng(seed).split("uniform")),
+      sampling_rng_(Rng(seed).split("sampling")),
+      alp_(space_.size(), options.alp_min_history) {
+  if (options_.fit_rate < options_.selection.k_min) {
+    throw InvalidArgument(fmt::format("alp-gmm: fit_rate = {} must be at least k_min = {}", options_.fit_rate,
+                                      options_.selection.k_min));
+  }
+  if (options_.bootstrap < 0) throw InvalidArgument(fmt::format("alp-gmm: bootstrap = {} < 0", options_.bootstrap));
+  if (!(options_.random_ratio >= 0.0 && options_.random_ratio <= 1.0)) {
+    throw InvalidArgument(fmt::format("alp-gmm: random_ratio = {} is not in [0, 1]", options_.random_ratio));
+  }
+}
+
+Task AlpGmmTeacher::sample_uniform() { return space_.sample_uniform(uniform_rng_); }
+
+Task AlpGmmTeacher::sample_gaussian(int component) {
+  return space_.clip(current_gmm().sample_component(component, sampling_rng_, space_.size()));
+}
+
+std::vector<double> AlpGmmTeacher::current_mean_alps() const {
+  std::vector<double> alps;
+  const auto& fit = fits_.back();
+  for (int c = 0; c < fit.gmm.size(); ++c) alps.push_back(fit.mean_alp(c));
+  return alps;
+}
+
+Task AlpGmmTeacher::sample() {
+  // As the reference: no ρ_rnd draw during the bootstrap (short-circuit).
+  const bool bootstrap = updates() < options_.bootstrap || !has_gmm();
+  if (bootstrap || sampling_rng_.uniform() < options_.random_ratio) {
+    origins_.push_back(kRandomOrigin);
+    return sample_uniform();
+  }
+  const int component = proportional_choice(current_mean_alps(), sampling_rng_);
+  origins_.push_back(component);
+  return sample_gaussian(component);
+}
+
+void AlpGmmTeacher::update(const Task& task, double reward) {
+  check_teacher_update(space_, task, reward);
+  const double alp = alp_.add(task, reward);
+  alps_.push_back(alp);
+  window_.insert(window_.end(), task.data(), task.data() + task.size());
+  window_.push_back(alp);
+  const long long n = updates();
+  if (n >= options_.fit_rate && n % options_.fit_rate == 0) fit();
+}
+
+void AlpGmmTeacher::fit() {
+  const int dim = space_.size() + 1;
+  const int n = options_.fit_rate;
+  // The last N points, as a D × N block (one row per dimension).
+  const double* last = window_.data() + window_.size() - static_cast<std::size_t>(n) * dim;
+  gmm::PointBlock points(dim, n);
+  for (int i = 0; i < n; ++i) {
+    for (int d = 0; d < dim; ++d) points(d, i) = last[static_cast<std::size_t>(i) * dim + d];
+  }
+  auto selection = gmm::select_gaussian_mixture(points, options_.selection, fit_seed_);
+  fits_.push_back(AlpGmmFit{updates(), std::move(selection.model)});
+}
+
+}  // namespace metaacl

@@ -1,0 +1,130 @@
+#include "metaacl/teachers/growing_kd_tree.hpp"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "metaacl/core/error.hpp"
+
+namespace metaacl {
+
+GrowingKdTree::GrowingKdTree(int dim, int bucket_size) : dim_(dim), bucket_size_(static_cast<std::size_t>(bucket_size)) {
+  if (dim < 1 || bucket_size < 2) {
+    throw InvalidArgument(fmt::format("kd-tree: dim = {} and bucket size = {} must be >= 1 and >= 2", dim, bucket_size));
+  }
+  nodes_.emplace_back();  // the root starts as an empty leaf
+}
+
+std::uint32_t GrowingKdTree::insert(const double* point) {
+  const auto id = static_cast<std::uint32_t>(size());
+  coordinates_.insert(coordinates_.end(), point, point + dim_);
+  int node = 0;
+  while (nodes_[node].split_dim >= 0) {
+    const Node& n = nodes_[node];
+    node = point[n.split_dim] < n.split_value ? n.below : n.above;
+  }
+  nodes_[node].points.push_back(id);
+  if (nodes_[node].points.size() > bucket_size_) split(node);
+  return id;
+}
+
+void GrowingKdTree::split(int leaf) {
+  std::vector<std::uint32_t> points = std::move(nodes_[leaf].points);
+  // The widest dimension of the leaf's points.
+  int widest = 0;
+  double widest_spread = -1.0;
+  for (int d = 0; d < dim_; ++d) {
+    double low = point(points[0])[d], high = low;
+    for (auto id : points) {
+      low = std::min(low, point(id)[d]);
+      high = std::max(high, point(id)[d]);
+    }
+    if (high - low > widest_spread) {
+      widest_spread = high - low;
+      widest = d;
+    }
+  }
+  if (widest_spread <= 0.0) {  // all points identical: nothing to split on
+    nodes_[leaf].points = std::move(points);
+    return;
+  }
+  std::vector<double> values;
+  values.reserve(points.size());
+  for (auto id : points) values.push_back(point(id)[widest]);
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  double split_value = values[values.size() / 2];
+  const double low = *std::min_element(values.begin(), values.end());
+  if (split_value == low) {  // the median is the minimum: split just above it instead
+    double next = std::numeric_limits<double>::infinity();
+    for (double v : values) {
+      if (v > low) next = std::min(next, v);
+    }
+    split_value = next;
+  }
+  Node below, above;
+  for (auto id : points) (point(id)[widest] < split_value ? below : above).points.push_back(id);
+  const int below_index = static_cast<int>(nodes_.size());
+  nodes_.push_back(std::move(below));
+  nodes_.push_back(std::move(above));
+  Node& parent = nodes_[leaf];
+  parent.split_dim = widest;
+  parent.split_value = split_value;
+  parent.below = below_index;
+  parent.above = below_index + 1;
+}
+
+double GrowingKdTree::squared_distance(const double* query, std::uint32_t id) const {
+  const double* p = point(id);
+  double sum = 0.0;
+  for (int d = 0; d < dim_; ++d) {
+    const double diff = query[d] - p[d];
+    sum += diff * diff;
+  }
+  return sum;
+}
+
+void GrowingKdTree::search(int node, const double* query, const std::vector<std::size_t>& priority, Neighbour& best,
+                           bool& found) const {
+  const Node& n = nodes_[node];
+  if (n.split_dim < 0) {
+    for (auto id : n.points) {
+      const double dist = squared_distance(query, id);
+      if (!found || dist < best.squared_distance || (dist == best.squared_distance && priority[id] > priority[best.id])) {
+        best = {id, dist};
+        found = true;
+      }
+    }
+    return;
+  }
+  const double offset = query[n.split_dim] - n.split_value;
+  const int near = offset < 0.0 ? n.below : n.above;
+  const int far = offset < 0.0 ? n.above : n.below;
+  search(near, query, priority, best, found);
+  // <=: a point at exactly the best distance may lie across the plane (a tie to break).
+  if (!found || offset * offset <= best.squared_distance) search(far, query, priority, best, found);
+}
+
+GrowingKdTree::Neighbour GrowingKdTree::nearest(const double* query, const std::vector<std::size_t>& priority) const {
+  if (size() == 0) throw InvalidArgument("kd-tree: nearest() on an empty tree");
+  Neighbour best;
+  bool found = false;
+  search(0, query, priority, best, found);
+  return best;
+}
+
+int GrowingKdTree::depth() const {
+  std::vector<std::pair<int, int>> stack = {{0, 1}};
+  int deepest = 0;
+  while (!stack.empty()) {
+    const auto [node, level] = stack.back();
+    stack.pop_back();
+    deepest = std::max(deepest, level);
+    if (nodes_[node].split_dim >= 0) {
+      stack.push_back({nodes_[node].below, level + 1});
+      stack.push_back({nodes_[node].above, level + 1});
+    }
+  }
+  return deepest;
+}
+
+}  // namespace metaacl

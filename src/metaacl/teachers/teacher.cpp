@@ -1,0 +1,16 @@
+#include "metaacl/teachers/teacher.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "metaacl/core/error.hpp"
+
+namespace metaacl {
+
+void check_teacher_update(const TaskSpace& space, const Task& task, double reward) {
+  space.check_contains(task);
+  if (!std::isfinite(reward)) throw InvalidArgument(fmt::format("teacher update: reward {} is not finite", reward));
+}
+
+}  // namespace metaacl
