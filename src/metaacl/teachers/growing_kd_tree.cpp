@@ -1,6 +1,7 @@
 #include "metaacl/teachers/growing_kd_tree.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -18,59 +19,103 @@ GrowingKdTree::GrowingKdTree(int dim, int bucket_size) : dim_(dim), bucket_size_
 std::uint32_t GrowingKdTree::insert(const double* point) {
   const auto id = static_cast<std::uint32_t>(size());
   coordinates_.insert(coordinates_.end(), point, point + dim_);
+  // Descend to the leaf, counting the new point in every subtree on the way; remember the
+  // highest node that the insertion leaves out of balance.
   int node = 0;
-  while (nodes_[node].split_dim >= 0) {
-    const Node& n = nodes_[node];
-    node = point[n.split_dim] < n.split_value ? n.below : n.above;
+  int scapegoat = -1;
+  while (true) {
+    Node& n = nodes_[node];
+    ++n.size;
+    if (n.split_dim < 0) break;
+    const int next = point[n.split_dim] < n.split_value ? n.below : n.above;
+    if (scapegoat < 0 && n.size > 2 * bucket_size_ && 10 * (nodes_[next].size + 1) > 9 * n.size) scapegoat = node;
+    node = next;
   }
   nodes_[node].points.push_back(id);
-  if (nodes_[node].points.size() > bucket_size_) split(node);
+  if (scapegoat >= 0) {
+    std::vector<std::uint32_t> ids;
+    ids.reserve(nodes_[scapegoat].size);
+    collect(scapegoat, ids);
+    build(scapegoat, std::move(ids));
+  } else if (nodes_[node].points.size() > bucket_size_) {
+    build(node, std::move(nodes_[node].points));
+  }
   return id;
 }
 
-void GrowingKdTree::split(int leaf) {
-  std::vector<std::uint32_t> points = std::move(nodes_[leaf].points);
-  // The widest dimension of the leaf's points.
-  int widest = 0;
-  double widest_spread = -1.0;
-  for (int d = 0; d < dim_; ++d) {
-    double low = point(points[0])[d], high = low;
-    for (auto id : points) {
-      low = std::min(low, point(id)[d]);
-      high = std::max(high, point(id)[d]);
-    }
-    if (high - low > widest_spread) {
-      widest_spread = high - low;
-      widest = d;
-    }
+int GrowingKdTree::new_node() {
+  if (!free_nodes_.empty()) {
+    const int node = free_nodes_.back();
+    free_nodes_.pop_back();
+    return node;
   }
-  if (widest_spread <= 0.0) {  // all points identical: nothing to split on
-    nodes_[leaf].points = std::move(points);
+  nodes_.emplace_back();
+  return static_cast<int>(nodes_.size()) - 1;
+}
+
+void GrowingKdTree::collect(int node, std::vector<std::uint32_t>& ids) {
+  Node& n = nodes_[node];
+  if (n.split_dim < 0) {
+    ids.insert(ids.end(), n.points.begin(), n.points.end());
+    n.points.clear();
     return;
   }
+  for (int child : {n.below, n.above}) {
+    collect(child, ids);
+    free_nodes_.push_back(child);
+  }
+}
+
+void GrowingKdTree::build(int node, std::vector<std::uint32_t> ids) {
+  nodes_[node] = Node{};
+  nodes_[node].size = ids.size();
+  // The widest dimension of the points.
+  int widest = 0;
+  double widest_spread = 0.0;
+  if (ids.size() > bucket_size_) {
+    for (int d = 0; d < dim_; ++d) {
+      double low = point(ids[0])[d], high = low;
+      for (auto id : ids) {
+        low = std::min(low, point(id)[d]);
+        high = std::max(high, point(id)[d]);
+      }
+      if (high - low > widest_spread) {
+        widest_spread = high - low;
+        widest = d;
+      }
+    }
+  }
+  if (widest_spread <= 0.0) {  // few enough, or all identical: a leaf
+    nodes_[node].points = std::move(ids);
+    return;
+  }
+  // Split at the median; when the median is the minimum, just above it (both sides non-empty).
   std::vector<double> values;
-  values.reserve(points.size());
-  for (auto id : points) values.push_back(point(id)[widest]);
+  values.reserve(ids.size());
+  for (auto id : ids) values.push_back(point(id)[widest]);
   std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
   double split_value = values[values.size() / 2];
   const double low = *std::min_element(values.begin(), values.end());
-  if (split_value == low) {  // the median is the minimum: split just above it instead
+  if (split_value == low) {
     double next = std::numeric_limits<double>::infinity();
     for (double v : values) {
       if (v > low) next = std::min(next, v);
     }
     split_value = next;
   }
-  Node below, above;
-  for (auto id : points) (point(id)[widest] < split_value ? below : above).points.push_back(id);
-  const int below_index = static_cast<int>(nodes_.size());
-  nodes_.push_back(std::move(below));
-  nodes_.push_back(std::move(above));
-  Node& parent = nodes_[leaf];
+  std::vector<std::uint32_t> below, above;
+  for (auto id : ids) (point(id)[widest] < split_value ? below : above).push_back(id);
+  ids.clear();
+  ids.shrink_to_fit();
+  const int below_node = new_node();
+  const int above_node = new_node();
+  Node& parent = nodes_[node];
   parent.split_dim = widest;
   parent.split_value = split_value;
-  parent.below = below_index;
-  parent.above = below_index + 1;
+  parent.below = below_node;
+  parent.above = above_node;
+  build(below_node, std::move(below));
+  build(above_node, std::move(above));
 }
 
 double GrowingKdTree::squared_distance(const double* query, std::uint32_t id) const {

@@ -1,7 +1,9 @@
 // GrowingKdTree: an exact nearest-neighbour index that grows one point at a time.
 // Leaves hold up to `bucket_size` points; a full leaf splits at the median of its widest
-// dimension, so the tree adapts to where points arrive (a curriculum moves across the task
-// space) without ever being rebuilt. Insertion and query are O(depth).
+// dimension, so the tree follows where points arrive. A curriculum drifts across the task
+// space, which would grow a lopsided spine of splits; so the tree is kept weight-balanced
+// (scapegoat style): when a child holds more than 9/10 of its parent's points, the parent's
+// subtree is rebuilt with median splits. Insertion is amortised O(log² n), a query O(log n).
 #pragma once
 
 #include <cstdint>
@@ -35,10 +37,14 @@ class GrowingKdTree {
     double split_value = 0.0;
     int below = -1;      // child with coordinate < split_value
     int above = -1;      // child with coordinate >= split_value
+    std::size_t size = 0;               // points in the subtree
     std::vector<std::uint32_t> points;  // a leaf's points
   };
 
-  void split(int leaf);
+  // Turns `node` into the root of a subtree over `ids`: a leaf, or a median split.
+  void build(int node, std::vector<std::uint32_t> ids);
+  void collect(int node, std::vector<std::uint32_t>& ids);
+  int new_node();
   void search(int node, const double* query, const std::vector<std::size_t>& priority, Neighbour& best,
               bool& found) const;
   double squared_distance(const double* query, std::uint32_t id) const;
@@ -47,6 +53,7 @@ class GrowingKdTree {
   std::size_t bucket_size_;
   std::vector<double> coordinates_;
   std::vector<Node> nodes_;
+  std::vector<int> free_nodes_;  // released by rebuilds, reused by new_node()
 };
 
 }  // namespace metaacl
