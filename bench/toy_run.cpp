@@ -1,8 +1,11 @@
-// bench/toy_run: wall time and peak memory of full ALP-GMM toy runs (v1, 200,000 episodes),
-// one run after another on one thread, over several seeds.
+// bench/toy_run: wall time, peak memory and final scores of full toy runs (v1, 200,000
+// episodes, ALP-GMM by default), one run after another, over seeds 1..N with the student type
+// drawn from each seed (as `metaacl train` draws it).
 //   build/bench/toy_run [--seeds N] [--episodes N] [--threads T] [--teacher alp-gmm|random]
 // --threads: GMM candidates fitted in parallel within the run (the result does not change).
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -54,10 +57,12 @@ int main(int argc, char** argv) {
     scores.push_back(result.final_score);
     std::fprintf(stderr, "seed %d type %d: %.3f s, score %.2f\n", seed, type, times.back(), result.final_score);
   }
-  double mean_score = 0;
+  double mean_score = 0, variance = 0;
   for (double s : scores) mean_score += s / scores.size();
+  for (double s : scores) variance += (s - mean_score) * (s - mean_score) / std::max<std::size_t>(1, scores.size() - 1);
   std::printf("toy_run_s=%.4f\n", metaacl::bench::median(times));
   std::printf("toy_run_peak_rss_mib=%.1f\n", metaacl::bench::peak_rss_mib());
   std::printf("toy_run_mean_score=%.2f\n", mean_score);
+  std::printf("toy_run_std_score=%.2f\n", std::sqrt(variance));
   return 0;
 }

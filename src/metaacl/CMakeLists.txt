@@ -10,7 +10,7 @@ add_library(metaacl STATIC ${metaacl_sources})
 set_source_files_properties(gmm/vector_exp.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 set_source_files_properties(gmm/point_block.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-trapping-math;-fno-signed-zeros;-fassociative-math")
-target_include_directories(metaacl PUBLIC ${PROJECT_SOURCE_DIR}/src ${NANOFLANN_INCLUDE_DIR})
+target_include_directories(metaacl PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(metaacl PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
 
 if(METAACL_BUILD_TESTS)

@@ -1,0 +1,28 @@
+// metaacl: automatic curriculum learning and Meta-ACL from the command line.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "metaacl/core/error.hpp"
+#include "train_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"metaacl: Automatic Curriculum Learning and Meta-ACL (Portelas et al., 2021)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "metaacl 0.1.0");
+  metaacl::cli::register_train_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return app.exit(error);
+  } catch (const metaacl::InvalidArgument& error) {
+    fmt::print(stderr, "error: {}\n", error.what());
+    return 2;
+  } catch (const std::exception& error) {
+    fmt::print(stderr, "error: {}\n", error.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,44 @@
+// One student trained by one teacher, from flat settings: what `metaacl train` runs.
+// The result is a pure function of the settings (seed included), whatever the thread count.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "metaacl/envs/toy/toy_env.hpp"
+#include "metaacl/experiments/training_loop.hpp"
+#include "metaacl/teachers/factory.hpp"
+
+namespace metaacl {
+
+struct SingleRunSettings {
+  std::string env = "toy";
+  ToyVariant toy_variant = ToyVariant::kV1;
+  int student_type = -1;  // -1: drawn from the seed
+  TeacherSettings teacher;
+  TrainingSchedule schedule;
+  std::uint64_t seed = 0;
+};
+
+struct SingleRunResult {
+  SingleRunSettings settings;  // resolved: student_type drawn if it was -1
+  TrainingResult training;
+  int gmm_fits = 0;
+  double wall_time_s = 0.0;
+};
+
+// The student type a seed draws when none is given.
+int draw_student_type(ToyVariant variant, std::uint64_t seed);
+
+SingleRunResult run_single(SingleRunSettings settings, const TrainingHooks& hooks = {});
+
+nlohmann::json to_json(const SingleRunSettings& settings);
+
+// DIR/progress.csv (steps, score) and DIR/summary.json, each written to a temporary file and
+// renamed into place, so a crash never leaves a half-written result.
+void write_single_run(const SingleRunResult& result, const std::filesystem::path& dir);
+
+}  // namespace metaacl

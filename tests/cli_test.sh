@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# End-to-end checks of the metaacl command line: help, errors, determinism, outputs.
+#   tests/cli_test.sh path/to/metaacl
+set -euo pipefail
+metaacl="$1"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$metaacl" --help | grep -q "train" || fail "--help does not list train"
+"$metaacl" train --help | grep -q -- "--teacher" || fail "train --help does not list --teacher"
+
+# A wrong value gets a one-line error naming the flag, and a non-zero exit.
+if "$metaacl" train --teacher nope --out "$work/x" 2> "$work/err"; then fail "unknown teacher accepted"; fi
+grep -q -- "--teacher" "$work/err" || fail "error does not name --teacher: $(cat "$work/err")"
+if "$metaacl" train --teacher random --episodes 0 --out "$work/x" 2> "$work/err"; then fail "0 episodes accepted"; fi
+grep -q -- "--episodes" "$work/err" || fail "error does not name --episodes"
+if "$metaacl" train --teacher random --student-type 9 --out "$work/x" 2> "$work/err"; then fail "type 9 accepted"; fi
+grep -q "student-type" "$work/err" || fail "error does not name --student-type"
+[ ! -e "$work/x/summary.json" ] || fail "a failed run wrote a summary"
+
+# The same seed gives an identical progress.csv, whatever the thread count.
+"$metaacl" train --teacher alp-gmm --episodes 6000 --eval-every 1000 --seed 5 --threads 1 --out "$work/a" --quiet
+"$metaacl" train --teacher alp-gmm --episodes 6000 --eval-every 1000 --seed 5 --threads 2 --out "$work/b" --quiet
+cmp "$work/a/progress.csv" "$work/b/progress.csv" || fail "same seed, different progress.csv"
+[ "$(head -1 "$work/a/progress.csv")" = "episode,score" ] || fail "progress.csv header"
+[ "$(wc -l < "$work/a/progress.csv")" -eq 8 ] || fail "progress.csv should hold episodes 0..6000 by 1000"
+grep -q '"gmm_fits": 24' "$work/a/summary.json" || fail "6000 episodes should give 24 GMM fits"
+
+# A finished run is not overwritten by accident.
+if "$metaacl" train --teacher random --episodes 10 --out "$work/a" 2> "$work/err"; then fail "overwrote a run"; fi
+grep -q -- "--overwrite" "$work/err" || fail "error does not mention --overwrite"
+echo "cli tests passed"
