@@ -1,0 +1,53 @@
+// History H: the trajectories of previously trained students, and the choice of the one whose
+// curriculum a new student reuses (paper §3 steps 2-3):
+//   kc:           the k nearest classroom students in KC space (Euclidean, KC at the pre-test),
+//                 then the one with the highest j_s (first among ties);
+//   random:       one eligible student uniformly (AGAIN_RND);
+//   ground truth: the students with the same descriptor (toy: type; Box2D: body, then the k
+//                 closest limb scales), then the highest j_s among k of them (AGAIN_GT).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "metaacl/core/rng.hpp"
+#include "metaacl/meta/trajectory.hpp"
+
+namespace metaacl {
+
+enum class PriorSelection { kKnowledgeComponents, kRandom, kGroundTruth };
+
+PriorSelection parse_prior_selection(const std::string& text);  // "kc", "random", "ground-truth"
+std::string to_string(PriorSelection selection);
+
+struct SelectionOutcome {
+  int chosen = -1;             // index into History::trajectories()
+  std::vector<int> neighbours; // the k candidates considered (kc, ground truth)
+};
+
+class History {
+ public:
+  History() = default;
+  explicit History(std::vector<Trajectory> trajectories) : trajectories_(std::move(trajectories)) {}
+
+  const std::vector<Trajectory>& trajectories() const { return trajectories_; }
+  std::size_t size() const { return trajectories_.size(); }
+
+  // The classroom filter (reference §2.5): a student whose trajectory keeps at least one GMM at
+  // `lp_threshold` and whose score did not decrease from the first evaluation after 0 to the end.
+  History eligible(double lp_threshold) const;
+  // A seeded random subset with round(portion · size) trajectories (at least 1), in order.
+  History subset(double portion, std::uint64_t seed) const;
+
+  SelectionOutcome select_by_competence(const CompetenceVector& kc, long long pretest_steps, int k) const;
+  SelectionOutcome select_random(Rng& rng) const;
+  SelectionOutcome select_ground_truth(const StudentDescriptor& student, int k, Rng& rng) const;
+
+ private:
+  int best_score_among(const std::vector<int>& candidates) const;
+  std::vector<Trajectory> trajectories_;
+};
+
+}  // namespace metaacl

@@ -1,0 +1,43 @@
+#include "metaacl/meta/trajectory.hpp"
+
+#include <algorithm>
+
+namespace metaacl {
+
+const CompetenceVector* Trajectory::kc_at(long long steps) const {
+  for (std::size_t i = 0; i < kc_steps.size(); ++i) {
+    if (kc_steps[i] == steps) return &kc[i];
+  }
+  return nullptr;
+}
+
+std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits, const std::vector<int>& origins,
+                                             const std::vector<double>& rewards, double lp_threshold,
+                                             int last_tasks) {
+  std::vector<double> means;
+  const long long total = static_cast<long long>(std::min(origins.size(), rewards.size()));
+  for (std::size_t t = 0; t < fits.size(); ++t) {
+    const long long begin = std::min(fits[t].episode, total);
+    const long long end = t + 1 < fits.size() ? std::min(fits[t + 1].episode, total) : total;
+    std::vector<bool> kept(fits[t].gmm.size());
+    for (int c = 0; c < fits[t].gmm.size(); ++c) kept[c] = fits[t].mean_alp(c) > lp_threshold;
+    double sum = 0.0, window_sum = 0.0;
+    int count = 0;
+    for (long long e = end - 1; e >= begin; --e) {
+      window_sum += rewards[e];
+      const int origin = origins[e];
+      if (count < last_tasks && origin >= 0 && origin < static_cast<int>(kept.size()) && kept[origin]) {
+        sum += rewards[e];
+        ++count;
+      }
+    }
+    if (count > 0) {
+      means.push_back(sum / count);
+    } else {
+      means.push_back(end > begin ? window_sum / static_cast<double>(end - begin) : 0.0);
+    }
+  }
+  return means;
+}
+
+}  // namespace metaacl

@@ -1,0 +1,63 @@
+#include "metaacl/teachers/adr.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include <fmt/format.h>
+
+#include "metaacl/core/error.hpp"
+
+namespace metaacl {
+
+AdrTeacher::AdrTeacher(TaskSpace space, AdrOptions options, std::uint64_t seed)
+    : space_(std::move(space)), options_(std::move(options)), rng_(Rng(seed).split("adr")) {
+  const int dims = space_.size();
+  // The box starts inside the task space (the published Parkour code could start outside it).
+  space_.check_contains(options_.initial_task);
+  if (static_cast<int>(options_.step_sizes.size()) != dims) {
+    throw InvalidArgument(fmt::format("ADR: {} step sizes for {} dimensions", options_.step_sizes.size(), dims));
+  }
+  if (options_.queue_length < 1) throw InvalidArgument(fmt::format("ADR: queue length {} < 1", options_.queue_length));
+  low_ = high_ = options_.initial_task;
+  low_queues_.resize(dims);
+  high_queues_.resize(dims);
+}
+
+Task AdrTeacher::sample() {
+  Task task(space_.size());
+  for (int d = 0; d < space_.size(); ++d) task[d] = rng_.uniform(low_[d], high_[d]);
+  if (rng_.uniform() < options_.boundary_probability) {
+    const int d = static_cast<int>(rng_.below(space_.size()));
+    const bool low_capped = low_[d] <= space_.lows()[d];
+    const bool high_capped = high_[d] >= space_.highs()[d];
+    if (!low_capped && !high_capped) {
+      task[d] = rng_.uniform() < 0.5 ? low_[d] : high_[d];
+    } else if (!low_capped) {
+      task[d] = low_[d];
+    } else if (!high_capped) {
+      task[d] = high_[d];
+    }  // both capped: keep the uniform value
+  }
+  return task;
+}
+
+void AdrTeacher::feed(std::deque<double>& queue, double reward, double& bound, double step, double limit) {
+  queue.push_back(reward);
+  if (static_cast<int>(queue.size()) > options_.queue_length) queue.pop_front();
+  if (static_cast<int>(queue.size()) < options_.queue_length) return;
+  const double mean = std::accumulate(queue.begin(), queue.end(), 0.0) / options_.queue_length;
+  if (mean < options_.reward_threshold) return;
+  bound = step < 0 ? std::max(bound + step, limit) : std::min(bound + step, limit);
+  queue.clear();
+}
+
+void AdrTeacher::update(const Task& task, double reward) {
+  check_teacher_update(space_, task, reward);
+  for (int d = 0; d < space_.size(); ++d) {
+    // A task on a degenerate side feeds both queues.
+    if (task[d] == low_[d]) feed(low_queues_[d], reward, low_[d], -options_.step_sizes[d], space_.lows()[d]);
+    if (task[d] == high_[d]) feed(high_queues_[d], reward, high_[d], options_.step_sizes[d], space_.highs()[d]);
+  }
+}
+
+}  // namespace metaacl

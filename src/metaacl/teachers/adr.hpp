@@ -1,0 +1,47 @@
+// ADR, Automatic Domain Randomization (OpenAI et al. 2019) as the reference runs it (§4.1):
+// a box that starts at one initial task and only grows. With probability ρ_b one dimension of
+// the sampled task is set to a bound of the box; the rewards of tasks on a bound fill that
+// bound's queue, and when the queue is full with mean >= threshold the bound moves out by one
+// step (clamped to the task space) and the queue empties.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include "metaacl/core/rng.hpp"
+#include "metaacl/teachers/teacher.hpp"
+
+namespace metaacl {
+
+struct AdrOptions {
+  Task initial_task;                  // empty: drawn by the caller
+  std::vector<double> step_sizes;     // Δ per dimension (toy: [0.05, 0.1]; Parkour: [0.1, 0.1])
+  double reward_threshold = 1.0;      // in normalised reward units (toy 1; Parkour 230 → 0.76)
+  int queue_length = 10;              // q
+  double boundary_probability = 0.5;  // ρ_b
+};
+
+class AdrTeacher : public Teacher {
+ public:
+  AdrTeacher(TaskSpace space, AdrOptions options, std::uint64_t seed);
+
+  Task sample() override;
+  void update(const Task& task, double reward) override;
+  const TaskSpace& task_space() const override { return space_; }
+  std::string name() const override { return "adr"; }
+
+  const Eigen::VectorXd& lows() const { return low_; }
+  const Eigen::VectorXd& highs() const { return high_; }
+
+ private:
+  void feed(std::deque<double>& queue, double reward, double& bound, double step, double limit);
+
+  TaskSpace space_;
+  AdrOptions options_;
+  Rng rng_;
+  Eigen::VectorXd low_, high_;
+  std::vector<std::deque<double>> low_queues_, high_queues_;
+};
+
+}  // namespace metaacl

@@ -1,0 +1,81 @@
+// AGAIN, Alp-Gmm And Inferred progress Niches (paper §3 and algorithm 6; reference §3), and
+// IN alone (use_alp_gmm = false).
+//   1. Pre-training: ALP-GMM with ρ_high until the student's pre-test at K_pre, which the run
+//      loop delivers through observe_competence(); the priors provider then selects an earlier
+//      student in H and returns its curriculum priors C. With priors given at construction
+//      (AGAIN_RND, AGAIN_GT), there is no pre-training.
+//   2. Then: with probability ρ_low a uniform task; otherwise a Gaussian of the composite
+//      GMM = IN's current niches followed by ALP-GMM's current Gaussians, chosen in proportion
+//      to LP (ALP-GMM continues its pre-training instance: no new bootstrap). IN alone samples
+//      its niches only, never uniformly.
+//   3. AGAIN-R/T, once IN reaches its last GMM: every `lp_refresh_every` IN-sampled tasks, each
+//      IN niche's LP becomes the mean of the ALPs of its last `lp_window` tasks.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "metaacl/teachers/alp_gmm.hpp"
+#include "metaacl/teachers/curriculum_priors.hpp"
+#include "metaacl/teachers/niche_curriculum.hpp"
+
+namespace metaacl {
+
+struct AgainOptions {
+  bool use_alp_gmm = true;      // false: IN alone
+  NicheCurriculumOptions curriculum;
+  double random_ratio_low = 0.02;  // ρ_low after selection (toy 2%, Parkour 0%)
+  AlpGmmOptions alp_gmm;           // its random_ratio is ρ_high, used while pre-training
+  bool refresh_lp_at_end = true;   // step 3 (AGAIN-R and AGAIN-T only)
+  int lp_refresh_every = 100;
+  int lp_window = 100;
+};
+
+// Returns the priors of the earlier student chosen for this KC vector (may throw).
+using PriorsProvider = std::function<CurriculumPriors(const CompetenceVector&)>;
+
+// Where a task came from.
+enum class TaskOriginKind : std::int8_t { kRandom = 0, kAlpGmm = 1, kNiche = 2 };
+
+class AgainTeacher : public Teacher {
+ public:
+  // KC-based selection: pre-trains with ALP-GMM until observe_competence().
+  AgainTeacher(TaskSpace space, AgainOptions options, PriorsProvider provider, std::uint64_t seed);
+  // Priors chosen before training (random or ground-truth selection): no pre-training.
+  AgainTeacher(TaskSpace space, AgainOptions options, CurriculumPriors priors, std::uint64_t seed);
+
+  Task sample() override;
+  void update(const Task& task, double reward) override;
+  void observe_competence(const CompetenceVector& competence) override;
+  const TaskSpace& task_space() const override { return space_; }
+  std::string name() const override;
+
+  bool pretraining() const { return !curriculum_.has_value(); }
+  const NicheCurriculum* curriculum() const { return curriculum_ ? &*curriculum_ : nullptr; }
+  const AlpGmmTeacher& alp_gmm() const { return alp_gmm_; }
+  bool refreshing_lp() const { return refreshing_; }
+  const std::vector<TaskOriginKind>& origins() const { return origins_; }
+
+ private:
+  void start_curriculum(CurriculumPriors priors);
+  void refresh_lp(int niche_index);
+
+  TaskSpace space_;
+  AgainOptions options_;
+  PriorsProvider provider_;
+  Rng rng_;
+  AlpGmmTeacher alp_gmm_;
+  std::optional<NicheCurriculum> curriculum_;
+  std::vector<TaskOriginKind> origins_;
+  int last_niche_ = -1;  // the IN niche of the last sampled task, -1 if it came from elsewhere
+  // End-of-curriculum LP refresh.
+  bool refreshing_ = false;
+  std::vector<std::deque<double>> niche_alps_;
+  int added_since_refresh_ = 0;
+};
+
+}  // namespace metaacl

@@ -1,0 +1,196 @@
+#include "metaacl/teachers/again.hpp"
+
+#include <gtest/gtest.h>
+
+#include "metaacl/core/error.hpp"
+#include "metaacl/teachers/adr.hpp"
+#include "metaacl/teachers/gaussian_oracle.hpp"
+
+namespace metaacl {
+namespace {
+
+TaskSpace unit_square() { return TaskSpace({{"x", 0.0, 1.0}, {"y", 0.0, 1.0}}); }
+
+Niche niche_at(double x, double y, double lp) {
+  Eigen::VectorXd mean(3);
+  mean << x, y, lp;
+  return {mean, Eigen::MatrixXd::Identity(3, 3) * 1e-6, lp};
+}
+
+// Three GMMs with one niche each, at x = 0.1, 0.5, 0.9, thresholds 0.3, 0.6, 0.9.
+CurriculumPriors three_steps() {
+  CurriculumPriors priors;
+  for (int i = 0; i < 3; ++i) priors.steps.push_back({250LL * (i + 1), {niche_at(0.1 + 0.4 * i, 0.5, 0.5)}, 0.3 * (i + 1)});
+  return priors;
+}
+
+TEST(NicheCurriculumTest, RewardModeStepsOnlyWhenTheWindowMeanReachesTheThreshold) {
+  NicheCurriculum curriculum(three_steps(), {CurriculumMode::kReward, 250, 10, 1.0});
+  for (int i = 0; i < 9; ++i) curriculum.record(1.0, true);
+  EXPECT_EQ(curriculum.index(), 0);  // the window is not full yet
+  for (int i = 0; i < 20; ++i) curriculum.record(1.0, false);  // tasks from elsewhere do not count
+  EXPECT_EQ(curriculum.index(), 0);
+  curriculum.record(0.0, true);  // full: mean 0.9 >= 0.3
+  EXPECT_EQ(curriculum.index(), 1);
+  for (int i = 0; i < 10; ++i) curriculum.record(0.59, true);
+  EXPECT_EQ(curriculum.index(), 1);  // 0.59 < 0.6
+  curriculum.record(0.7, true);      // the window slides: mean (9·0.59 + 0.7)/10 = 0.601
+  EXPECT_EQ(curriculum.index(), 2);
+  EXPECT_TRUE(curriculum.at_last());
+  for (int i = 0; i < 30; ++i) curriculum.record(1.0, true);
+  EXPECT_EQ(curriculum.index(), 2);
+}
+
+TEST(NicheCurriculumTest, TimeModeStepsEveryPeriodFromItsStart) {
+  NicheCurriculum curriculum(three_steps(), {CurriculumMode::kTime, 250, 10, 1.0});
+  for (int i = 0; i < 249; ++i) curriculum.record(0.0, true);
+  EXPECT_EQ(curriculum.index(), 0);
+  curriculum.record(0.0, false);
+  EXPECT_EQ(curriculum.index(), 1);
+  for (int i = 0; i < 1000; ++i) curriculum.record(0.0, true);
+  EXPECT_EQ(curriculum.index(), 2);
+}
+
+TEST(NicheCurriculumTest, PoolModeSamplesEveryNiche) {
+  NicheCurriculum curriculum(three_steps(), {CurriculumMode::kPool, 250, 10, 1.0});
+  EXPECT_EQ(curriculum.current().size(), 3u);
+  EXPECT_TRUE(curriculum.at_last());
+  AgainOptions options;
+  options.use_alp_gmm = false;
+  options.curriculum.mode = CurriculumMode::kPool;
+  AgainTeacher in_pool(unit_square(), options, three_steps(), 1);
+  int near[3] = {0, 0, 0};
+  for (int i = 0; i < 3000; ++i) {
+    const Task t = in_pool.sample();
+    in_pool.update(t, 0.0);
+    near[static_cast<int>(std::lround((t[0] - 0.1) / 0.4))]++;
+  }
+  for (int count : near) EXPECT_NEAR(count / 3000.0, 1.0 / 3.0, 0.04);
+}
+
+TEST(NicheCurriculumTest, EmptyPriorsAreRejected) {
+  EXPECT_THROW(NicheCurriculum(CurriculumPriors{}, {}), InvalidArgument);
+}
+
+TEST(AgainTest, InAloneSamplesOnlyItsCurrentNiche) {
+  AgainOptions options;
+  options.use_alp_gmm = false;
+  AgainTeacher in(unit_square(), options, three_steps(), 3);
+  EXPECT_FALSE(in.pretraining());
+  for (int i = 0; i < 500; ++i) {
+    const Task t = in.sample();
+    EXPECT_NEAR(t[0], 0.1, 0.01);
+    EXPECT_EQ(in.origins().back(), TaskOriginKind::kNiche);
+    in.update(t, 0.0);  // rewards below the threshold: no step
+  }
+  EXPECT_EQ(in.curriculum()->index(), 0);
+}
+
+TEST(AgainTest, PretrainsWithAlpGmmUntilThePretestThenSelects) {
+  AgainOptions options;
+  CompetenceVector seen;
+  AgainTeacher again(unit_square(), options, [&](const CompetenceVector& kc) {
+    seen = kc;
+    return three_steps();
+  }, 5);
+  for (int i = 0; i < 300; ++i) {
+    const Task t = again.sample();
+    again.update(t, t[0] < 0.2 ? 0.5 * (i % 2) : 0.0);
+  }
+  EXPECT_TRUE(again.pretraining());
+  EXPECT_EQ(again.alp_gmm().fits().size(), 1u);
+  again.observe_competence(CompetenceVector::Constant(3, 7.0));
+  EXPECT_FALSE(again.pretraining());
+  EXPECT_EQ(seen.size(), 3);
+  // The composite GMM: the IN niche (LP 0.5) plus ALP-GMM's Gaussians, and 2% random tasks.
+  int niche = 0, alp_gmm = 0, random = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const Task t = again.sample();
+    switch (again.origins().back()) {
+      case TaskOriginKind::kNiche: ++niche; break;
+      case TaskOriginKind::kAlpGmm: ++alp_gmm; break;
+      case TaskOriginKind::kRandom: ++random; break;
+    }
+    again.update(t, 0.0);
+  }
+  EXPECT_GT(niche, 0);
+  EXPECT_GT(alp_gmm, 0);
+  EXPECT_NEAR(random / 4000.0, 0.02, 0.01);
+  EXPECT_EQ(again.alp_gmm().updates(), 4300);  // ALP-GMM continued: no new instance
+}
+
+TEST(AgainTest, RefreshesNicheLpAtTheEndOfTheCurriculum) {
+  CurriculumPriors one_step;
+  one_step.steps.push_back({250, {niche_at(0.2, 0.2, 0.9), niche_at(0.8, 0.8, 0.9)}, 0.0});
+  AgainOptions options;
+  options.random_ratio_low = 0.0;
+  AgainTeacher again(unit_square(), options, one_step, 9);
+  // Rewards constant everywhere: the ALPs of IN-sampled tasks are 0 (after the first tasks).
+  for (int i = 0; i < 600; ++i) {
+    const Task t = again.sample();
+    again.update(t, 0.5);
+  }
+  ASSERT_TRUE(again.alp_gmm().has_gmm());
+  EXPECT_TRUE(again.refreshing_lp());
+  for (const auto& niche : again.curriculum()->current()) EXPECT_LT(niche.lp, 0.05);
+}
+
+TEST(AdrTest, ExpandsABoundOnlyAfterSuccessesThere) {
+  AdrOptions options;
+  Task start(2);
+  start << 0.0, 0.0;
+  options.initial_task = start;
+  options.step_sizes = {0.05, 0.1};
+  options.reward_threshold = 1.0;
+  options.queue_length = 10;
+  AdrTeacher adr(unit_square(), options, 1);
+  // Failures never move the box.
+  for (int i = 0; i < 100; ++i) {
+    const Task t = adr.sample();
+    EXPECT_EQ(t, start);
+    adr.update(t, 0.5);
+  }
+  EXPECT_EQ(adr.highs(), start);
+  // Ten successes on the degenerate box: both bounds of both dims would move, the lows are capped.
+  for (int i = 0; i < 10; ++i) adr.update(adr.sample(), 1.0);
+  EXPECT_DOUBLE_EQ(adr.highs()[0], 0.05);
+  EXPECT_DOUBLE_EQ(adr.highs()[1], 0.1);
+  EXPECT_EQ(adr.lows(), start);
+  // Interior tasks (not on a bound) never count.
+  Task inside(2);
+  inside << 0.02, 0.05;
+  for (int i = 0; i < 50; ++i) adr.update(inside, 1.0);
+  EXPECT_DOUBLE_EQ(adr.highs()[0], 0.05);
+  for (int i = 0; i < 200; ++i) EXPECT_TRUE(unit_square().contains(adr.sample()));
+}
+
+TEST(AdrTest, RejectsAStartOutsideTheSpace) {
+  AdrOptions options;
+  Task outside(2);
+  outside << 1.5, 0.0;
+  options.initial_task = outside;
+  options.step_sizes = {0.1, 0.1};
+  EXPECT_THROW(AdrTeacher(unit_square(), options, 1), InvalidArgument);
+}
+
+TEST(OracleTest, StepsWhenTheWindowMeanReachesTheThreshold) {
+  const TaskSpace space({{"stump_height", 0.0, 3.0}, {"spacing", 0.0, 6.0}});
+  GaussianOracleOptions options;
+  options.start = Eigen::Vector2d(0.0, 6.0);
+  options.end = Eigen::Vector2d(3.0, 0.0);
+  GaussianOracleTeacher oracle(space, options, 2);
+  for (int i = 0; i < 100; ++i) oracle.update(oracle.sample(), 0.75);  // just below 230 → 0.76
+  EXPECT_EQ(oracle.index(), 0);
+  for (int i = 0; i < 49; ++i) oracle.update(oracle.sample(), 0.76);
+  EXPECT_EQ(oracle.index(), 0);
+  oracle.update(oracle.sample(), 0.77);  // the window of 50 now means >= 0.76
+  EXPECT_EQ(oracle.index(), 1);
+  EXPECT_NEAR(oracle.current_mean()[0], 3.0 / 49.0, 1e-12);
+  double mean_x = 0;
+  for (int i = 0; i < 4000; ++i) mean_x += oracle.sample()[0] / 4000;
+  EXPECT_GT(mean_x, 0.0);  // clipped at 0, centred at 3/49 with std 0.224
+  for (int i = 0; i < 100; ++i) EXPECT_TRUE(space.contains(oracle.sample()));
+}
+
+}  // namespace
+}  // namespace metaacl

@@ -1,0 +1,80 @@
+#include "metaacl/teachers/niche_curriculum.hpp"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "metaacl/core/error.hpp"
+
+namespace metaacl {
+
+CurriculumMode parse_curriculum_mode(const std::string& text) {
+  if (text == "time" || text == "T") return CurriculumMode::kTime;
+  if (text == "pool" || text == "P") return CurriculumMode::kPool;
+  if (text == "reward" || text == "R") return CurriculumMode::kReward;
+  throw InvalidArgument(fmt::format("curriculum '{}' is not one of reward, time, pool", text));
+}
+
+std::string to_string(CurriculumMode mode) {
+  switch (mode) {
+    case CurriculumMode::kTime: return "time";
+    case CurriculumMode::kPool: return "pool";
+    case CurriculumMode::kReward: return "reward";
+  }
+  return "reward";
+}
+
+char mode_letter(CurriculumMode mode) { return mode == CurriculumMode::kTime ? 'T' : mode == CurriculumMode::kPool ? 'P' : 'R'; }
+
+NicheCurriculum::NicheCurriculum(CurriculumPriors priors, NicheCurriculumOptions options)
+    : priors_(std::move(priors)), options_(options) {
+  if (priors_.empty()) throw InvalidArgument("IN: the curriculum priors are empty (no GMM kept)");
+  if (options_.period < 1 || options_.reward_window < 1) {
+    throw InvalidArgument(fmt::format("IN: period {} and reward window {} must be >= 1", options_.period,
+                                      options_.reward_window));
+  }
+  if (options_.mode == CurriculumMode::kPool) {
+    for (const auto& step : priors_.steps) current_.insert(current_.end(), step.niches.begin(), step.niches.end());
+  } else {
+    set_index(0);
+  }
+}
+
+void NicheCurriculum::set_index(int index) {
+  index_ = index;
+  current_ = priors_.steps[index].niches;
+}
+
+bool NicheCurriculum::record(double reward, bool from_niche) {
+  ++episodes_;
+  switch (options_.mode) {
+    case CurriculumMode::kPool:
+      return false;
+    case CurriculumMode::kTime: {
+      const int target = static_cast<int>(std::min<long long>(episodes_ / options_.period, last_index()));
+      if (target == index_) return false;
+      set_index(target);
+      return true;
+    }
+    case CurriculumMode::kReward: {
+      if (!from_niche) return false;
+      window_.push_back(reward);
+      window_sum_ += reward;
+      if (static_cast<int>(window_.size()) > options_.reward_window) {
+        window_sum_ -= window_.front();
+        window_.pop_front();
+      }
+      if (static_cast<int>(window_.size()) < options_.reward_window) return false;
+      const double mean = window_sum_ / options_.reward_window;
+      if (mean < priors_.steps[index_].reward_threshold * options_.tolerance_ratio) return false;
+      window_.clear();
+      window_sum_ = 0.0;
+      if (index_ == last_index()) return false;
+      set_index(index_ + 1);
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace metaacl

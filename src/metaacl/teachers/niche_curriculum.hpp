@@ -1,0 +1,58 @@
+// The Inferred progress Niches (IN) schedule over curriculum priors C (paper appendix,
+// algorithms 3-5): which GMM of C is current.
+//   time (IN-T):   step every `period` episodes counted from the start of IN;
+//   pool (IN-P):   one pool with every niche of every GMM, no stepping;
+//   reward (IN-R): step when the mean of the last `window` rewards of niche-sampled tasks
+//                  reaches the current GMM's threshold μ_r (>=), then empty the window.
+#pragma once
+
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "metaacl/teachers/curriculum_priors.hpp"
+
+namespace metaacl {
+
+enum class CurriculumMode { kTime, kPool, kReward };
+
+CurriculumMode parse_curriculum_mode(const std::string& text);  // "time", "pool", "reward"
+std::string to_string(CurriculumMode mode);
+char mode_letter(CurriculumMode mode);  // T, P, R
+
+struct NicheCurriculumOptions {
+  CurriculumMode mode = CurriculumMode::kReward;
+  int period = 250;            // IN-T: episodes per GMM (ALP-GMM's fit rate)
+  int reward_window = 10;      // IN-R: rewards averaged (the published code's -rlen default)
+  double tolerance_ratio = 1.0;  // IN-R: step when mean >= tolerance_ratio · μ_r
+};
+
+class NicheCurriculum {
+ public:
+  // Throws InvalidArgument when the priors are empty.
+  NicheCurriculum(CurriculumPriors priors, NicheCurriculumOptions options);
+
+  const std::vector<Niche>& current() const { return current_; }
+  std::vector<Niche>& current_mutable() { return current_; }
+  int index() const { return index_; }
+  int last_index() const { return static_cast<int>(priors_.steps.size()) - 1; }
+  bool at_last() const { return mode() == CurriculumMode::kPool || index_ == last_index(); }
+  CurriculumMode mode() const { return options_.mode; }
+
+  // One episode of the student: `from_niche` tells whether its task came from an IN niche.
+  // Returns true when the current GMM changed.
+  bool record(double reward, bool from_niche);
+
+ private:
+  void set_index(int index);
+
+  CurriculumPriors priors_;
+  NicheCurriculumOptions options_;
+  int index_ = 0;
+  long long episodes_ = 0;
+  std::deque<double> window_;
+  double window_sum_ = 0.0;
+  std::vector<Niche> current_;
+};
+
+}  // namespace metaacl
