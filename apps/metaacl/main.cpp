@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "metaacl/core/error.hpp"
+#include "experiment_commands.hpp"
 #include "train_command.hpp"
 
 int main(int argc, char** argv) {
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "metaacl 0.1.0");
   metaacl::cli::register_train_command(app);
+  metaacl::cli::register_experiment_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

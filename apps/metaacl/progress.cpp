@@ -7,18 +7,19 @@
 
 namespace metaacl::cli {
 
-Progress::Progress(std::string label, long long total, bool enabled)
+Progress::Progress(std::string label, long long total, bool enabled, long long already_done)
     : label_(std::move(label)),
       total_(total > 0 ? total : 1),
       enabled_(enabled),
       terminal_(isatty(STDERR_FILENO) != 0),
       start_(std::chrono::steady_clock::now()),
-      last_draw_(start_) {}
+      last_draw_(start_),
+      already_done_(already_done),
+      last_decile_(static_cast<int>(10 * already_done / (total > 0 ? total : 1))) {}
 
 void Progress::update(long long done) {
   if (!enabled_) return;
   if (terminal_) {
-    if ((done & 1023) != 0 && done != total_) return;  // look at the clock every 1024 calls only
     const auto now = std::chrono::steady_clock::now();
     if (now - last_draw_ < std::chrono::milliseconds(100) && done != total_) return;
     last_draw_ = now;
@@ -34,7 +35,8 @@ void Progress::update(long long done) {
 void Progress::draw(long long done) {
   const double fraction = static_cast<double>(done) / static_cast<double>(total_);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+  const long long done_here = done - already_done_;
+  const double eta = done_here > 0 ? elapsed * static_cast<double>(total_ - done) / static_cast<double>(done_here) : 0.0;
   if (terminal_) {
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(fraction * kWidth);

@@ -9,7 +9,9 @@ namespace metaacl::cli {
 
 class Progress {
  public:
-  Progress(std::string label, long long total, bool enabled = true);
+  // `already_done`: units finished before this process started (a resumed experiment); the
+  // ETA is estimated from the rate of this process only.
+  Progress(std::string label, long long total, bool enabled = true, long long already_done = 0);
   void update(long long done);  // cheap to call often; redraws at most 10 times a second
   void finish(const std::string& message);
 
@@ -22,6 +24,7 @@ class Progress {
   bool terminal_;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_;
+  long long already_done_ = 0;
   int last_decile_ = 0;
 };
 

@@ -24,6 +24,7 @@ TrainingResult train_student(Student& student, Teacher& teacher, const TrainingS
 
   evaluate();
   long long next_evaluation = schedule.eval_every;
+  bool pretested = false;
   while (student.steps() < schedule.budget) {
     const Task task = teacher.sample();
     if (!student.task_space().contains(task)) {
@@ -37,9 +38,17 @@ TrainingResult train_student(Student& student, Teacher& teacher, const TrainingS
                                         student.describe(), reward, result.episodes,
                                         fmt::join(task.data(), task.data() + task.size(), ", ")));
     }
-    teacher.update(task, range.normalise(reward));
+    const double normalised = range.normalise(reward);
+    teacher.update(task, normalised);
     ++result.episodes;
+    if (hooks.on_update) hooks.on_update(task, normalised);
     if (hooks.on_episode) hooks.on_episode(student.steps());
+    if (!pretested && schedule.pretest_at > 0 && student.steps() >= schedule.pretest_at) {
+      pretested = true;
+      const CompetenceVector competence = student.competence();
+      teacher.observe_competence(competence);
+      if (hooks.on_pretest) hooks.on_pretest(competence);
+    }
     if (student.steps() >= next_evaluation) {
       evaluate();
       while (next_evaluation <= student.steps()) next_evaluation += schedule.eval_every;

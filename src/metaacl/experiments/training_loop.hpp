@@ -1,5 +1,6 @@
 // The training loop every run goes through: sample a task, train one episode, give the
-// normalised reward to the teacher, evaluate every `eval_every` budget units.
+// normalised reward to the teacher, evaluate every `eval_every` budget units, and at K_pre
+// pre-test the student and give its KC vector to the teacher.
 #pragma once
 
 #include <functional>
@@ -13,6 +14,7 @@ namespace metaacl {
 struct TrainingSchedule {
   long long budget = 200000;     // in the student's units (toy: episodes; DRL: env steps)
   long long eval_every = 10000;  // evaluation period in the same units
+  long long pretest_at = 0;      // K_pre: the student's KC vector goes to the teacher then (0: never)
 };
 
 struct EvaluationPoint {
@@ -25,6 +27,10 @@ struct TrainingHooks {
   std::function<void(const EvaluationPoint&)> on_evaluation;
   // After each episode, with the budget consumed; cheap to call, the hook decides what to print.
   std::function<void(long long steps)> on_episode;
+  // After each teacher update, with the task and the normalised reward the teacher was given.
+  std::function<void(const Task& task, double normalised_reward)> on_update;
+  // At the pre-test, with the KC vector given to the teacher.
+  std::function<void(const CompetenceVector& competence)> on_pretest;
 };
 
 struct TrainingResult {

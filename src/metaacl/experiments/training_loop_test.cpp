@@ -23,6 +23,7 @@ class ScriptedStudent : public Student {
   double test_episode(const Task& task) override { return reward_(task); }
   long long steps() const override { return steps_; }
   double score() override { return static_cast<double>(steps_); }
+  CompetenceVector competence() override { return CompetenceVector::Constant(2, static_cast<double>(steps_)); }
   const TaskSpace& task_space() const override { return space_; }
   RewardRange reward_range() const override { return {-150.0, 350.0}; }
   std::string describe() const override { return "scripted"; }
@@ -39,9 +40,11 @@ class RecordingTeacher : public Teacher {
   explicit RecordingTeacher(double proposal) : proposal_(proposal) {}
   Task sample() override { return Task::Constant(1, proposal_); }
   void update(const Task&, double reward) override { rewards.push_back(reward); }
+  void observe_competence(const CompetenceVector& kc) override { competence_seen.push_back(kc[0]); }
   const TaskSpace& task_space() const override { return space_; }
   std::string name() const override { return "recording"; }
   std::vector<double> rewards;
+  std::vector<double> competence_seen;
 
  private:
   double proposal_;
@@ -59,6 +62,13 @@ TEST(TrainingLoopTest, NormalisesRewardsAndEvaluatesOnSchedule) {
   for (const auto& point : result.curve) evaluated.push_back(point.steps);
   EXPECT_EQ(evaluated, (std::vector<long long>{0, 6, 12, 18, 20}));
   EXPECT_EQ(result.final_score, 20.0);
+}
+
+TEST(TrainingLoopTest, PretestsOnceAtKpre) {
+  ScriptedStudent student([](const Task&) { return 0.0; });
+  RecordingTeacher teacher(0.5);
+  train_student(student, teacher, {40, 10, 13});
+  EXPECT_EQ(teacher.competence_seen, (std::vector<double>{14.0}));  // the first step count >= 13
 }
 
 TEST(TrainingLoopTest, ClipsRewardsOutsideTheRange) {

@@ -27,12 +27,16 @@ std::string to_string(PriorSelection selection) {
   return "kc";
 }
 
+History::History(std::vector<Trajectory> trajectories) {
+  for (auto& t : trajectories) trajectories_.push_back(std::make_shared<const Trajectory>(std::move(t)));
+}
+
 History History::eligible(double lp_threshold) const {
-  std::vector<Trajectory> kept;
+  std::vector<std::shared_ptr<const Trajectory>> kept;
   for (const auto& trajectory : trajectories_) {
-    const auto& scores = trajectory.curve_scores;
+    const auto& scores = trajectory->curve_scores;
     const bool progressed = scores.size() < 2 || scores.back() >= scores[1];
-    if (progressed && !extract_priors(trajectory, lp_threshold).empty()) kept.push_back(trajectory);
+    if (progressed && !extract_priors(*trajectory, lp_threshold).empty()) kept.push_back(trajectory);
   }
   return History(std::move(kept));
 }
@@ -46,7 +50,7 @@ History History::subset(double portion, std::uint64_t seed) const {
   for (std::size_t i = 0; i + 1 < order.size(); ++i) std::swap(order[i], order[i + rng.below(order.size() - i)]);
   order.resize(std::min(count, order.size()));
   std::sort(order.begin(), order.end());
-  std::vector<Trajectory> chosen;
+  std::vector<std::shared_ptr<const Trajectory>> chosen;
   for (auto i : order) chosen.push_back(trajectories_[i]);
   return History(std::move(chosen));
 }
@@ -54,7 +58,7 @@ History History::subset(double portion, std::uint64_t seed) const {
 int History::best_score_among(const std::vector<int>& candidates) const {
   int best = candidates.front();
   for (int c : candidates) {
-    if (trajectories_[c].score > trajectories_[best].score) best = c;  // first among ties
+    if (trajectories_[c]->score > trajectories_[best]->score) best = c;  // first among ties
   }
   return best;
 }
@@ -63,10 +67,10 @@ SelectionOutcome History::select_by_competence(const CompetenceVector& kc, long 
   if (trajectories_.empty()) throw InvalidArgument("prior selection: the history is empty");
   std::vector<std::pair<double, int>> distances;
   for (int i = 0; i < static_cast<int>(size()); ++i) {
-    const CompetenceVector* theirs = trajectories_[i].kc_at(pretest_steps);
+    const CompetenceVector* theirs = trajectories_[i]->kc_at(pretest_steps);
     if (!theirs) {
       throw InvalidArgument(fmt::format("prior selection: classroom student {} has no KC vector at step {}",
-                                        trajectories_[i].id, pretest_steps));
+                                        trajectories_[i]->id, pretest_steps));
     }
     if (theirs->size() != kc.size()) {
       throw InvalidArgument(fmt::format("prior selection: KC sizes differ ({} vs {})", theirs->size(), kc.size()));
@@ -92,7 +96,7 @@ SelectionOutcome History::select_random(Rng& rng) const {
 SelectionOutcome History::select_ground_truth(const StudentDescriptor& student, int k, Rng& rng) const {
   std::vector<std::pair<double, int>> same_kind;  // (|limb scale difference|, index)
   for (int i = 0; i < static_cast<int>(size()); ++i) {
-    const auto& d = trajectories_[i].descriptor;
+    const auto& d = trajectories_[i]->descriptor;
     if (d.env == student.env && d.variant == student.variant && d.student_type == student.student_type) {
       same_kind.push_back({std::abs(d.limb_scale - student.limb_scale), i});
     }

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,12 +28,13 @@ struct SelectionOutcome {
   std::vector<int> neighbours; // the k candidates considered (kc, ground truth)
 };
 
+// Trajectories are shared, immutable: copies and subsets of a History are cheap.
 class History {
  public:
   History() = default;
-  explicit History(std::vector<Trajectory> trajectories) : trajectories_(std::move(trajectories)) {}
+  explicit History(std::vector<Trajectory> trajectories);
 
-  const std::vector<Trajectory>& trajectories() const { return trajectories_; }
+  const Trajectory& at(std::size_t i) const { return *trajectories_[i]; }
   std::size_t size() const { return trajectories_.size(); }
 
   // The classroom filter (reference §2.5): a student whose trajectory keeps at least one GMM at
@@ -46,8 +48,9 @@ class History {
   SelectionOutcome select_ground_truth(const StudentDescriptor& student, int k, Rng& rng) const;
 
  private:
+  explicit History(std::vector<std::shared_ptr<const Trajectory>> trajectories) : trajectories_(std::move(trajectories)) {}
   int best_score_among(const std::vector<int>& candidates) const;
-  std::vector<Trajectory> trajectories_;
+  std::vector<std::shared_ptr<const Trajectory>> trajectories_;
 };
 
 }  // namespace metaacl

@@ -104,7 +104,7 @@ TEST(HistoryTest, EligibleDropsStudentsWithoutNichesOrProgress) {
   Trajectory good = make_trajectory(2, 0, 50, {make_fit(250, {0.5})}, 0);
   const History eligible = History({no_niche, regressed, good}).eligible(0.2);
   ASSERT_EQ(eligible.size(), 1u);
-  EXPECT_EQ(eligible.trajectories()[0].id, 2);
+  EXPECT_EQ(eligible.at(0).id, 2);
 }
 
 TEST(HistoryTest, SubsetIsSeededAndSized) {
@@ -114,9 +114,9 @@ TEST(HistoryTest, SubsetIsSeededAndSized) {
   const History a = history.subset(0.25, 3), b = history.subset(0.25, 3), c = history.subset(0.25, 4);
   ASSERT_EQ(a.size(), 10u);
   std::vector<int> ids_a, ids_b, ids_c;
-  for (const auto& t : a.trajectories()) ids_a.push_back(t.id);
-  for (const auto& t : b.trajectories()) ids_b.push_back(t.id);
-  for (const auto& t : c.trajectories()) ids_c.push_back(t.id);
+  for (std::size_t i = 0; i < a.size(); ++i) ids_a.push_back(a.at(i).id);
+  for (std::size_t i = 0; i < b.size(); ++i) ids_b.push_back(b.at(i).id);
+  for (std::size_t i = 0; i < c.size(); ++i) ids_c.push_back(c.at(i).id);
   EXPECT_EQ(ids_a, ids_b);
   EXPECT_NE(ids_a, ids_c);
   EXPECT_EQ(history.subset(1.0, 3).size(), 40u);

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "metaacl/core/competence.hpp"
 #include "metaacl/core/reward_range.hpp"
 #include "metaacl/core/task.hpp"
 #include "metaacl/core/task_space.hpp"
@@ -18,6 +19,9 @@ class Student {
   virtual long long steps() const = 0;                 // budget consumed (episodes or env steps)
   // The environment's performance metric, in % (toy: cells mastered; DRL: test tasks mastered).
   virtual double score() = 0;
+  // The KC vector of a pre-test (toy: the 400 raw cell counts; DRL: normalised returns on the
+  // pre-test grid).
+  virtual CompetenceVector competence() = 0;
 
   virtual const TaskSpace& task_space() const = 0;
   virtual RewardRange reward_range() const = 0;

@@ -41,6 +41,19 @@ TEST(NicheCurriculumTest, RewardModeStepsOnlyWhenTheWindowMeanReachesTheThreshol
   EXPECT_EQ(curriculum.index(), 2);
 }
 
+TEST(NicheCurriculumTest, RewardModeReachesAThresholdOfOneAfterMixedRewards) {
+  // Rounding in a running sum once left the mean of ten 1.0 rewards just below 1.0.
+  CurriculumPriors priors = three_steps();
+  priors.steps[0].reward_threshold = 1.0;
+  NicheCurriculum curriculum(priors, {CurriculumMode::kReward, 250, 10, 1.0});
+  // With this sequence a running sum gives 0.9999999999999998 after ten 1.0 rewards.
+  for (double r : {0.9, 0.03, 0.03, 0.54, 0.94, 0.38, 0.22, 0.42, 0.03}) curriculum.record(r, true);
+  for (int i = 0; i < 9; ++i) curriculum.record(1.0, true);
+  EXPECT_EQ(curriculum.index(), 0);
+  curriculum.record(1.0, true);
+  EXPECT_EQ(curriculum.index(), 1);
+}
+
 TEST(NicheCurriculumTest, TimeModeStepsEveryPeriodFromItsStart) {
   NicheCurriculum curriculum(three_steps(), {CurriculumMode::kTime, 250, 10, 1.0});
   for (int i = 0; i < 249; ++i) curriculum.record(0.0, true);

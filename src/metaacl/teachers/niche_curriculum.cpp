@@ -59,16 +59,15 @@ bool NicheCurriculum::record(double reward, bool from_niche) {
     case CurriculumMode::kReward: {
       if (!from_niche) return false;
       window_.push_back(reward);
-      window_sum_ += reward;
-      if (static_cast<int>(window_.size()) > options_.reward_window) {
-        window_sum_ -= window_.front();
-        window_.pop_front();
-      }
+      if (static_cast<int>(window_.size()) > options_.reward_window) window_.pop_front();
       if (static_cast<int>(window_.size()) < options_.reward_window) return false;
-      const double mean = window_sum_ / options_.reward_window;
+      // Summed afresh: a running sum drifts by rounding, and ten rewards of 1.0 must reach a
+      // threshold of exactly 1.0.
+      double sum = 0.0;
+      for (double r : window_) sum += r;
+      const double mean = sum / options_.reward_window;
       if (mean < priors_.steps[index_].reward_threshold * options_.tolerance_ratio) return false;
       window_.clear();
-      window_sum_ = 0.0;
       if (index_ == last_index()) return false;
       set_index(index_ + 1);
       return true;

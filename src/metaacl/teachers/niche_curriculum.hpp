@@ -51,7 +51,6 @@ class NicheCurriculum {
   int index_ = 0;
   long long episodes_ = 0;
   std::deque<double> window_;
-  double window_sum_ = 0.0;
   std::vector<Niche> current_;
 };
 

@@ -1,0 +1,154 @@
+#include "metaacl/store/codec.hpp"
+
+#include <fmt/format.h>
+
+#include "metaacl/store/sqlite.hpp"
+
+namespace metaacl::store {
+namespace {
+constexpr std::uint32_t kTrajectoryMagic = 0x4a415254;  // "TRAJ"
+constexpr std::uint32_t kTrajectoryVersion = 1;
+constexpr std::uint32_t kMaxCount = 1u << 28;
+}  // namespace
+
+void Writer::put_string(const std::string& text) {
+  put<std::uint32_t>(static_cast<std::uint32_t>(text.size()));
+  data_.insert(data_.end(), text.begin(), text.end());
+}
+
+void Writer::put_vector(const Eigen::VectorXd& vector) {
+  put<std::uint32_t>(static_cast<std::uint32_t>(vector.size()));
+  for (Eigen::Index i = 0; i < vector.size(); ++i) put<double>(vector[i]);
+}
+
+void Writer::put_matrix(const Eigen::MatrixXd& matrix) {
+  put<std::uint32_t>(static_cast<std::uint32_t>(matrix.rows()));
+  put<std::uint32_t>(static_cast<std::uint32_t>(matrix.cols()));
+  for (Eigen::Index i = 0; i < matrix.size(); ++i) put<double>(matrix.data()[i]);
+}
+
+void Reader::need(std::size_t bytes) const {
+  if (position_ + bytes > data_.size()) {
+    throw StoreError(fmt::format("corrupted blob: needs {} more bytes at offset {} of {}", bytes, position_, data_.size()));
+  }
+}
+
+std::string Reader::get_string() {
+  const auto size = get<std::uint32_t>();
+  need(size);
+  std::string text(reinterpret_cast<const char*>(data_.data() + position_), size);
+  position_ += size;
+  return text;
+}
+
+Eigen::VectorXd Reader::get_vector() {
+  const auto size = get<std::uint32_t>();
+  if (size > kMaxCount) throw StoreError("corrupted blob: vector too large");
+  Eigen::VectorXd vector(size);
+  for (std::uint32_t i = 0; i < size; ++i) vector[i] = get<double>();
+  return vector;
+}
+
+Eigen::MatrixXd Reader::get_matrix() {
+  const auto rows = get<std::uint32_t>();
+  const auto cols = get<std::uint32_t>();
+  if (static_cast<std::uint64_t>(rows) * cols > kMaxCount) throw StoreError("corrupted blob: matrix too large");
+  Eigen::MatrixXd matrix(rows, cols);
+  for (Eigen::Index i = 0; i < matrix.size(); ++i) matrix.data()[i] = get<double>();
+  return matrix;
+}
+
+std::vector<std::uint8_t> encode_trajectory(const Trajectory& t) {
+  Writer w;
+  w.put(kTrajectoryMagic);
+  w.put(kTrajectoryVersion);
+  w.put<std::int32_t>(t.id);
+  w.put_string(t.descriptor.env);
+  w.put_string(t.descriptor.variant);
+  w.put<std::int32_t>(t.descriptor.student_type);
+  w.put<double>(t.descriptor.limb_scale);
+  w.put<std::uint64_t>(t.descriptor.seed);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(t.fits.size()));
+  for (const auto& fit : t.fits) {
+    w.put<std::int64_t>(fit.episode);
+    w.put<std::uint32_t>(static_cast<std::uint32_t>(fit.gmm.size()));
+    for (const auto& c : fit.gmm.components()) {
+      w.put<double>(c.weight);
+      w.put_vector(c.mean);
+      w.put_matrix(c.covariance);
+    }
+  }
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(t.fit_reward_means.size()));
+  for (double value : t.fit_reward_means) w.put<double>(value);
+  w.put<double>(t.reward_lp_threshold);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(t.kc.size()));
+  for (std::size_t i = 0; i < t.kc.size(); ++i) {
+    w.put<std::int64_t>(t.kc_steps[i]);
+    w.put_vector(t.kc[i]);
+  }
+  w.put<double>(t.score);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(t.curve_scores.size()));
+  for (double value : t.curve_scores) w.put<double>(value);
+  return w.take();
+}
+
+Trajectory decode_trajectory(const std::vector<std::uint8_t>& blob) {
+  Reader r(blob);
+  if (r.get<std::uint32_t>() != kTrajectoryMagic) throw StoreError("corrupted blob: not a trajectory");
+  const auto version = r.get<std::uint32_t>();
+  if (version != kTrajectoryVersion) throw StoreError(fmt::format("trajectory format version {} is unknown", version));
+  Trajectory t;
+  t.id = r.get<std::int32_t>();
+  t.descriptor.env = r.get_string();
+  t.descriptor.variant = r.get_string();
+  t.descriptor.student_type = r.get<std::int32_t>();
+  t.descriptor.limb_scale = r.get<double>();
+  t.descriptor.seed = r.get<std::uint64_t>();
+  const auto fits = r.get<std::uint32_t>();
+  if (fits > kMaxCount) throw StoreError("corrupted blob: too many fits");
+  for (std::uint32_t f = 0; f < fits; ++f) {
+    const auto episode = r.get<std::int64_t>();
+    const auto components = r.get<std::uint32_t>();
+    if (components == 0 || components > 10000) throw StoreError("corrupted blob: bad component count");
+    std::vector<double> weights;
+    std::vector<Eigen::VectorXd> means;
+    std::vector<Eigen::MatrixXd> covariances;
+    for (std::uint32_t c = 0; c < components; ++c) {
+      weights.push_back(r.get<double>());
+      means.push_back(r.get_vector());
+      covariances.push_back(r.get_matrix());
+    }
+    t.fits.push_back(AlpGmmFit{episode, gmm::GaussianMixture(weights, means, covariances)});
+  }
+  const auto reward_means = r.get<std::uint32_t>();
+  if (reward_means > kMaxCount) throw StoreError("corrupted blob: too many reward means");
+  for (std::uint32_t i = 0; i < reward_means; ++i) t.fit_reward_means.push_back(r.get<double>());
+  t.reward_lp_threshold = r.get<double>();
+  const auto kcs = r.get<std::uint32_t>();
+  if (kcs > kMaxCount) throw StoreError("corrupted blob: too many KC vectors");
+  for (std::uint32_t i = 0; i < kcs; ++i) {
+    t.kc_steps.push_back(r.get<std::int64_t>());
+    t.kc.push_back(r.get_vector());
+  }
+  t.score = r.get<double>();
+  const auto curve = r.get<std::uint32_t>();
+  if (curve > kMaxCount) throw StoreError("corrupted blob: curve too long");
+  for (std::uint32_t i = 0; i < curve; ++i) t.curve_scores.push_back(r.get<double>());
+  if (!r.done()) throw StoreError("corrupted blob: trailing bytes after the trajectory");
+  return t;
+}
+
+std::vector<std::uint8_t> encode_vector(const Eigen::VectorXd& vector) {
+  Writer w;
+  w.put_vector(vector);
+  return w.take();
+}
+
+Eigen::VectorXd decode_vector(const std::vector<std::uint8_t>& blob) {
+  Reader r(blob);
+  Eigen::VectorXd vector = r.get_vector();
+  if (!r.done()) throw StoreError("corrupted blob: trailing bytes after a vector");
+  return vector;
+}
+
+}  // namespace metaacl::store

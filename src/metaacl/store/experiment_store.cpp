@@ -1,0 +1,208 @@
+#include "metaacl/store/experiment_store.hpp"
+
+#include <cstring>
+
+#include <fmt/format.h>
+
+#include "metaacl/store/codec.hpp"
+
+namespace metaacl::store {
+namespace {
+
+std::vector<std::uint8_t> encode_samples(const std::vector<SampledTask>& samples) {
+  Writer w;
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(samples.size()));
+  for (const auto& s : samples) {
+    w.put(s.x);
+    w.put(s.y);
+    w.put(s.origin);
+    w.put(s.episode);
+  }
+  return w.take();
+}
+
+std::vector<SampledTask> decode_samples(const std::vector<std::uint8_t>& blob) {
+  Reader r(blob);
+  const auto count = r.get<std::uint32_t>();
+  std::vector<SampledTask> samples;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    SampledTask s;
+    s.x = r.get<float>();
+    s.y = r.get<float>();
+    s.origin = r.get<std::int8_t>();
+    s.episode = r.get<std::int32_t>();
+    samples.push_back(s);
+  }
+  return samples;
+}
+
+std::string join_ints(const std::vector<int>& values) {
+  return fmt::format("{}", fmt::join(values, ","));
+}
+
+std::vector<int> split_ints(const std::string& text) {
+  std::vector<int> values;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const auto comma = text.find(',', start);
+    values.push_back(std::stoi(text.substr(start, comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return values;
+}
+
+}  // namespace
+
+ExperimentStore::ExperimentStore(const std::filesystem::path& db_path, Database::Mode mode) : db_(db_path, mode) {
+  if (mode == Database::Mode::kReadWrite) create_schema();
+  // A file that is SQLite but not ours is rejected by name.
+  auto check = db_.prepare("SELECT count(*) FROM sqlite_master WHERE type='table' AND name='runs'");
+  check.step();
+  if (check.column_int(0) == 0) throw StoreError(fmt::format("{} is not a metaacl experiment database", db_path.string()));
+}
+
+void ExperimentStore::create_schema() {
+  db_.execute(R"sql(
+    CREATE TABLE IF NOT EXISTS config (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+    CREATE TABLE IF NOT EXISTS runs (
+      phase TEXT NOT NULL, condition TEXT NOT NULL, student INTEGER NOT NULL,
+      student_type INTEGER NOT NULL, seed INTEGER NOT NULL, final_score REAL NOT NULL,
+      episodes INTEGER NOT NULL, wall_time_s REAL NOT NULL,
+      selected INTEGER, neighbours TEXT, pretest_kc BLOB,
+      PRIMARY KEY (phase, condition, student));
+    CREATE TABLE IF NOT EXISTS curves (
+      phase TEXT NOT NULL, condition TEXT NOT NULL, student INTEGER NOT NULL,
+      step INTEGER NOT NULL, score REAL NOT NULL,
+      PRIMARY KEY (phase, condition, student, step));
+    CREATE TABLE IF NOT EXISTS trajectories (student INTEGER PRIMARY KEY, data BLOB NOT NULL);
+    CREATE TABLE IF NOT EXISTS samples (
+      phase TEXT NOT NULL, condition TEXT NOT NULL, student INTEGER NOT NULL, data BLOB NOT NULL,
+      PRIMARY KEY (phase, condition, student));
+  )sql");
+}
+
+std::optional<std::string> ExperimentStore::config_json() {
+  std::lock_guard lock(mutex_);
+  auto statement = db_.prepare("SELECT value FROM config WHERE key = 'resolved'");
+  if (!statement.step()) return std::nullopt;
+  return statement.column_text(0);
+}
+
+void ExperimentStore::save_config_json(const std::string& json) {
+  std::lock_guard lock(mutex_);
+  db_.prepare("INSERT OR REPLACE INTO config (key, value) VALUES ('resolved', ?)").bind(1, json).run();
+}
+
+std::set<RunKey> ExperimentStore::finished() {
+  std::lock_guard lock(mutex_);
+  std::set<RunKey> keys;
+  auto statement = db_.prepare("SELECT phase, condition, student FROM runs");
+  while (statement.step()) {
+    keys.insert({statement.column_text(0), statement.column_text(1), static_cast<int>(statement.column_int(2))});
+  }
+  return keys;
+}
+
+void ExperimentStore::save(const RunRecord& r) {
+  std::lock_guard lock(mutex_);
+  Transaction transaction(db_);
+  {
+    auto insert = db_.prepare(
+        "INSERT OR REPLACE INTO runs (phase, condition, student, student_type, seed, final_score, episodes, "
+        "wall_time_s, selected, neighbours, pretest_kc) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    insert.bind(1, r.key.phase).bind(2, r.key.condition).bind(3, std::int64_t{r.key.student});
+    insert.bind(4, std::int64_t{r.student_type}).bind(5, static_cast<std::int64_t>(r.seed));
+    insert.bind(6, r.final_score).bind(7, static_cast<std::int64_t>(r.episodes)).bind(8, r.wall_time_s);
+    if (r.selected >= 0) insert.bind(9, std::int64_t{r.selected});
+    if (!r.neighbours.empty()) insert.bind(10, join_ints(r.neighbours));
+    if (r.pretest_kc) insert.bind_blob(11, encode_vector(*r.pretest_kc));
+    insert.run();
+  }
+  auto curve = db_.prepare("INSERT OR REPLACE INTO curves (phase, condition, student, step, score) VALUES (?, ?, ?, ?, ?)");
+  for (const auto& [step, score] : r.curve) {
+    curve.reset();
+    curve.bind(1, r.key.phase).bind(2, r.key.condition).bind(3, std::int64_t{r.key.student});
+    curve.bind(4, static_cast<std::int64_t>(step)).bind(5, score);
+    curve.run();
+  }
+  if (r.trajectory) {
+    db_.prepare("INSERT OR REPLACE INTO trajectories (student, data) VALUES (?, ?)")
+        .bind(1, std::int64_t{r.key.student})
+        .bind_blob(2, encode_trajectory(*r.trajectory))
+        .run();
+  }
+  if (!r.samples.empty()) {
+    db_.prepare("INSERT OR REPLACE INTO samples (phase, condition, student, data) VALUES (?, ?, ?, ?)")
+        .bind(1, r.key.phase)
+        .bind(2, r.key.condition)
+        .bind(3, std::int64_t{r.key.student})
+        .bind_blob(4, encode_samples(r.samples))
+        .run();
+  }
+  transaction.commit();
+}
+
+std::vector<RunRecord> ExperimentStore::runs(const std::string& phase) {
+  std::lock_guard lock(mutex_);
+  std::vector<RunRecord> records;
+  auto statement = db_.prepare(
+      "SELECT condition, student, student_type, seed, final_score, episodes, wall_time_s, selected, neighbours, "
+      "pretest_kc FROM runs WHERE phase = ? ORDER BY condition, student");
+  statement.bind(1, phase);
+  while (statement.step()) {
+    RunRecord r;
+    r.key = {phase, statement.column_text(0), static_cast<int>(statement.column_int(1))};
+    r.student_type = static_cast<int>(statement.column_int(2));
+    r.seed = static_cast<std::uint64_t>(statement.column_int(3));
+    r.final_score = statement.column_double(4);
+    r.episodes = statement.column_int(5);
+    r.wall_time_s = statement.column_double(6);
+    if (!statement.column_is_null(7)) r.selected = static_cast<int>(statement.column_int(7));
+    if (!statement.column_is_null(8)) r.neighbours = split_ints(statement.column_text(8));
+    if (!statement.column_is_null(9)) r.pretest_kc = decode_vector(statement.column_blob(9));
+    records.push_back(std::move(r));
+  }
+  auto curve = db_.prepare("SELECT condition, student, step, score FROM curves WHERE phase = ? ORDER BY condition, student, step");
+  curve.bind(1, phase);
+  std::size_t at = 0;
+  while (curve.step()) {
+    const RunKey key{phase, curve.column_text(0), static_cast<int>(curve.column_int(1))};
+    while (at < records.size() && records[at].key < key) ++at;
+    if (at < records.size() && records[at].key == key) records[at].curve.push_back({curve.column_int(2), curve.column_double(3)});
+  }
+  return records;
+}
+
+std::vector<Trajectory> ExperimentStore::trajectories() {
+  std::lock_guard lock(mutex_);
+  std::vector<Trajectory> trajectories;
+  auto statement = db_.prepare("SELECT student, data FROM trajectories ORDER BY student");
+  while (statement.step()) {
+    try {
+      trajectories.push_back(decode_trajectory(statement.column_blob(1)));
+    } catch (const StoreError& error) {
+      throw StoreError(fmt::format("{}: trajectory of classroom student {}: {}", db_.path().string(),
+                                   statement.column_int(0), error.what()));
+    }
+  }
+  return trajectories;
+}
+
+std::vector<SampledTask> ExperimentStore::samples(const RunKey& key) {
+  std::lock_guard lock(mutex_);
+  auto statement = db_.prepare("SELECT data FROM samples WHERE phase = ? AND condition = ? AND student = ?");
+  statement.bind(1, key.phase).bind(2, key.condition).bind(3, std::int64_t{key.student});
+  if (!statement.step()) return {};
+  return decode_samples(statement.column_blob(0));
+}
+
+std::vector<RunKey> ExperimentStore::sampled_runs() {
+  std::lock_guard lock(mutex_);
+  std::vector<RunKey> keys;
+  auto statement = db_.prepare("SELECT phase, condition, student FROM samples ORDER BY phase, condition, student");
+  while (statement.step()) keys.push_back({statement.column_text(0), statement.column_text(1), static_cast<int>(statement.column_int(2))});
+  return keys;
+}
+
+}  // namespace metaacl::store

@@ -1,0 +1,78 @@
+// ExperimentStore: one SQLite database per experiment (DIR/experiment.db, WAL mode).
+// A finished run is written in one transaction with everything it produced, so a killed
+// experiment loses only the runs in flight; `finished()` tells a resumed run what to skip.
+#pragma once
+
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "metaacl/meta/trajectory.hpp"
+#include "metaacl/store/sqlite.hpp"
+
+namespace metaacl::store {
+
+struct RunKey {
+  std::string phase;      // "classroom" or "test"
+  std::string condition;  // the condition name ("ALP-GMM" for the classroom)
+  int student = 0;
+  auto tie() const { return std::tie(phase, condition, student); }
+  bool operator<(const RunKey& other) const { return tie() < other.tie(); }
+  bool operator==(const RunKey& other) const { return tie() == other.tie(); }
+};
+
+struct SampledTask {
+  float x = 0.f, y = 0.f;
+  std::int8_t origin = 0;  // TaskOriginKind
+  std::int32_t episode = 0;
+};
+
+struct RunRecord {
+  RunKey key;
+  int student_type = 0;
+  std::uint64_t seed = 0;
+  double final_score = 0.0;
+  long long episodes = 0;
+  double wall_time_s = 0.0;
+  std::vector<std::pair<long long, double>> curve;  // (steps, score)
+  // Test runs of conditions that select priors.
+  int selected = -1;                      // the classroom id chosen
+  std::vector<int> neighbours;            // the candidates considered
+  std::optional<Eigen::VectorXd> pretest_kc;
+  // Classroom runs.
+  std::optional<Trajectory> trajectory;
+  // A subsample of the tasks sampled (kept for one run per condition, for plots).
+  std::vector<SampledTask> samples;
+};
+
+class ExperimentStore {
+ public:
+  // Opens or creates DIR/experiment.db.
+  explicit ExperimentStore(const std::filesystem::path& db_path,
+                           Database::Mode mode = Database::Mode::kReadWrite);
+
+  // The resolved configuration saved with the experiment (empty when new).
+  std::optional<std::string> config_json();
+  void save_config_json(const std::string& json);
+
+  std::set<RunKey> finished();
+  void save(const RunRecord& record);  // thread-safe, one transaction
+
+  std::vector<RunRecord> runs(const std::string& phase);  // without trajectories and samples
+  std::vector<Trajectory> trajectories();
+  std::vector<SampledTask> samples(const RunKey& key);
+  std::vector<RunKey> sampled_runs();
+
+  const std::filesystem::path& path() const { return db_.path(); }
+
+ private:
+  void create_schema();
+  Database db_;
+  std::mutex mutex_;
+};
+
+}  // namespace metaacl::store
