@@ -12,7 +12,7 @@ meta:
   knn: 5
 classroom:
   students: 24
-  types: random
+  types: each       # 6 students of each of the 4 types
 history: classroom
 test:
   students: 12

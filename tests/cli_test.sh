@@ -30,4 +30,35 @@ grep -q '"gmm_fits": 24' "$work/a/summary.json" || fail "6000 episodes should gi
 # A finished run is not overwritten by accident.
 if "$metaacl" train --teacher random --episodes 10 --out "$work/a" 2> "$work/err"; then fail "overwrote a run"; fi
 grep -q -- "--overwrite" "$work/err" || fail "error does not mention --overwrite"
+# Experiments: a malformed file is refused before anything is written.
+printf 'budget: 100\nbudgett: 3\nconditions:\n  - {name: ALP-GMM, teacher: alp-gmm}\n' > "$work/bad.yaml"
+if "$metaacl" run "$work/bad.yaml" --out "$work/bad" 2> "$work/err"; then fail "malformed experiment accepted"; fi
+grep -q "budgett is not a known key" "$work/err" || fail "error does not name the key: $(cat "$work/err")"
+[ ! -e "$work/bad" ] || fail "a refused experiment created its folder"
+
+# A tiny experiment end to end: run, report (Markdown and JSON), plots.
+cat > "$work/tiny.yaml" <<'YAML'
+name: tiny
+budget: 12000
+eval_every: 3000
+pretest_at: 3000
+classroom: {students: 4, types: each}
+test: {students: 2}
+conditions:
+  - {name: AGAIN-R, teacher: again}
+  - {name: ALP-GMM, teacher: alp-gmm}
+  - {name: Random, teacher: random}
+YAML
+"$metaacl" run "$work/tiny.yaml" --out "$work/tiny" --jobs 2 --quiet > "$work/table.md"
+grep -q "| AGAIN-R |" "$work/table.md" || fail "run did not print the table"
+for plot in learning_curves final_scores kc_pca task_sampling; do
+  [ -s "$work/tiny/plots/$plot.png" ] || fail "missing plot $plot.png"
+done
+[ -s "$work/tiny/config.resolved.yaml" ] || fail "missing config.resolved.yaml"
+"$metaacl" report "$work/tiny" --json --no-plots > "$work/report.json"
+grep -q '"p_vs_baseline"' "$work/report.json" || fail "report --json lacks p_vs_baseline"
+grep -q '"Random"' "$work/report.json" || fail "report --json lacks a condition"
+# Running again finds everything done.
+"$metaacl" run "$work/tiny.yaml" --out "$work/tiny" --no-plots 2> "$work/err" > /dev/null
+grep -q "0 runs computed, 10 found finished" "$work/err" || fail "resume did not skip finished runs: $(cat "$work/err")"
 echo "cli tests passed"

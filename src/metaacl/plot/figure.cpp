@@ -138,7 +138,12 @@ void Figure::save_png(const std::filesystem::path& path) const {
         }
       }
     }
-    if (!has_x_range_ && std::isfinite(ax)) { xl = ax; xh = bx > ax ? bx : ax + 1; }
+    if (!has_x_range_ && std::isfinite(ax)) {
+      const bool scatter = std::any_of(series_.begin(), series_.end(), [](const Series& s) { return s.kind == Series::Kind::kPoints; });
+      const double pad = scatter ? (bx > ax ? 0.05 * (bx - ax) : 1.0) : 0.0;  // room for markers
+      xl = ax - pad;
+      xh = bx > ax ? bx + pad : ax + 1;
+    }
     if (!has_y_range_ && std::isfinite(ay)) {
       const double pad = by > ay ? 0.05 * (by - ay) : 1.0;
       yl = ay - pad;
@@ -152,7 +157,7 @@ void Figure::save_png(const std::filesystem::path& path) const {
   cairo_paint(cr);
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
 
-  const double left = 70, right = categories_.empty() ? 190 : 20, top = 40;
+  const double left = 70, right = categories_.empty() ? 250 : 20, top = 40;
   const double bottom = categories_.empty() ? 55 : 110;
   const double plot_w = width_ - left - right, plot_h = height_ - top - bottom;
   auto px = [&](double x) { return left + (x - xl) / (xh - xl) * plot_w; };
@@ -290,10 +295,19 @@ void Figure::save_png(const std::filesystem::path& path) const {
   for (const auto& s : series_) {
     if (s.label.empty()) continue;
     const double lx = categories_.empty() ? left + plot_w + 12 : left + plot_w - 150;
-    set_color(cr, s.color.with_alpha(1.0));
+    set_color(cr, s.edge_width > 0 ? s.color : s.color.with_alpha(1.0));
     if (s.kind == Series::Kind::kPoints) {
-      draw_marker(cr, s.marker, lx + 10, legend_y - 4, 4);
-      if (s.marker == Marker::kCross) cairo_stroke(cr); else cairo_fill(cr);
+      draw_marker(cr, s.marker, lx + 10, legend_y - 4, s.edge_width > 0 ? 5 : 4);
+      if (s.marker == Marker::kCross) {
+        cairo_stroke(cr);
+      } else if (s.edge_width > 0) {  // a ring: the edge is what identifies it
+        cairo_fill_preserve(cr);
+        set_color(cr, s.edge);
+        cairo_set_line_width(cr, s.edge_width);
+        cairo_stroke(cr);
+      } else {
+        cairo_fill(cr);
+      }
     } else {
       cairo_set_line_width(cr, 3);
       cairo_move_to(cr, lx, legend_y - 4);

@@ -1,0 +1,154 @@
+#include "metaacl/experiments/experiment.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "metaacl/core/error.hpp"
+#include "metaacl/experiments/report.hpp"
+
+namespace metaacl {
+namespace {
+
+// A small but complete experiment: 8 classroom students, 4 test students, 4 conditions.
+const char* kSmallExperiment = R"yaml(
+name: small
+seed: 3
+env: {name: toy, variant: v1}
+budget: 24000
+eval_every: 4000
+pretest_at: 8000
+classroom: {students: 8, types: each}
+test: {students: 4}
+conditions:
+  - {name: AGAIN-R, teacher: again, curriculum: reward, selection: kc}
+  - {name: IN-T_GT, teacher: in, curriculum: time, selection: ground-truth}
+  - {name: ALP-GMM, teacher: alp-gmm}
+  - {name: ADR, teacher: adr}
+)yaml";
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("metaacl_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+TEST(ExperimentTest, InterruptedThenResumedGivesTheSameTable) {
+  const ExperimentConfig config = parse_experiment_config(kSmallExperiment, "small.yaml");
+  const auto whole = fresh_dir("whole");
+  const auto parts = fresh_dir("parts");
+  ExperimentOptions options;
+  options.jobs = 2;
+  const ExperimentOutcome uninterrupted = run_experiment(config, whole, options);
+  EXPECT_TRUE(uninterrupted.complete);
+  EXPECT_EQ(uninterrupted.runs_done, 8 + 4 * 4);
+
+  options.stop_after_runs = 5;  // stops during the classroom phase
+  EXPECT_FALSE(run_experiment(config, parts, options).complete);
+  options.stop_after_runs = 9;  // then during the test phase
+  const ExperimentOutcome second = run_experiment(config, parts, options);
+  EXPECT_FALSE(second.complete);
+  EXPECT_GE(second.runs_skipped, 5);
+  options.stop_after_runs = -1;
+  const ExperimentOutcome last = run_experiment(config, parts, options);
+  EXPECT_TRUE(last.complete);
+  EXPECT_EQ(last.runs_done + last.runs_skipped, 8 + 4 * 4);
+
+  EXPECT_EQ(to_markdown(build_report(whole)), to_markdown(build_report(parts)));
+  const auto report = build_report(whole);
+  ASSERT_EQ(report.conditions.size(), 4u);
+  for (const auto& c : report.conditions) EXPECT_EQ(c.n, 4) << c.name;
+  std::filesystem::remove_all(whole);
+  std::filesystem::remove_all(parts);
+}
+
+TEST(ExperimentTest, ResumingWithADifferentConfigIsRefused) {
+  const auto dir = fresh_dir("changed");
+  ExperimentOptions options;
+  options.stop_after_runs = 1;
+  run_experiment(parse_experiment_config(kSmallExperiment, "small.yaml"), dir, options);
+  const ExperimentConfig changed = parse_experiment_config(kSmallExperiment, "small.yaml", {"budget=30000"});
+  try {
+    run_experiment(changed, dir, options);
+    FAIL() << "no error";
+  } catch (const InvalidArgument& error) {
+    EXPECT_NE(std::string(error.what()).find("/budget"), std::string::npos) << error.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ExperimentTest, ResultsDoNotDependOnJobs) {
+  const ExperimentConfig config = parse_experiment_config(kSmallExperiment, "small.yaml", {"test.students=2"});
+  const auto one = fresh_dir("jobs1");
+  const auto two = fresh_dir("jobs2");
+  ExperimentOptions options;
+  options.jobs = 1;
+  run_experiment(config, one, options);
+  options.jobs = 2;
+  run_experiment(config, two, options);
+  EXPECT_EQ(to_markdown(build_report(one)), to_markdown(build_report(two)));
+  std::filesystem::remove_all(one);
+  std::filesystem::remove_all(two);
+}
+
+TEST(ExperimentTest, ACorruptedDatabaseIsAClearError) {
+  const auto dir = fresh_dir("corrupt");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "experiment.db") << "this is not a database, just some text that is long enough to matter";
+  try {
+    run_experiment(parse_experiment_config(kSmallExperiment, "small.yaml"), dir);
+    FAIL() << "no error";
+  } catch (const std::exception& error) {
+    EXPECT_NE(std::string(error.what()).find("experiment.db"), std::string::npos) << error.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Malformed files: the message names the file, the key and the value, and nothing is written.
+void expect_config_error(const std::string& yaml, const std::string& expected_fragment) {
+  try {
+    parse_experiment_config(yaml, "bad.yaml");
+    FAIL() << "no error for: " << yaml;
+  } catch (const InvalidArgument& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("bad.yaml"), std::string::npos) << message;
+    EXPECT_NE(message.find(expected_fragment), std::string::npos) << message;
+  }
+}
+
+TEST(ConfigTest, MalformedFilesNameFileKeyAndValue) {
+  const std::string conditions = "conditions:\n  - {name: ALP-GMM, teacher: alp-gmm}\n";
+  expect_config_error("budgett: 100\n" + conditions, "budgett is not a known key");
+  expect_config_error("budget: lots\n" + conditions, "budget has the wrong type (value 'lots')");
+  expect_config_error("budget: -5\n" + conditions, "budget = -5 must be >= 1");
+  expect_config_error("classroom: {students: 4, size: 3}\n" + conditions, "classroom.size is not a known key");
+  expect_config_error("conditions:\n  - {name: X, teacher: magic}\nreport: {baseline: X}\n",
+                      "conditions[0].teacher = magic must be one of");
+  expect_config_error("conditions:\n  - {name: X, teacher: again, random_ratio_low: 2}\nreport: {baseline: X}\n",
+                      "conditions[0].random_ratio_low = 2 must be in [0, 1]");
+  expect_config_error("budget: 100\npretest_at: 200\n" + conditions, "pretest_at = 200 must be below budget = 100");
+  expect_config_error(conditions + "report: {baseline: Nope}\n", "report.baseline = 'Nope' is not a condition name");
+  expect_config_error("budget: [1\n", "not valid YAML");
+}
+
+TEST(ConfigTest, SetOverridesKeysAndConditions) {
+  const ExperimentConfig config = parse_experiment_config(
+      kSmallExperiment, "small.yaml", {"budget=30000", "classroom.students=5", "conditions.AGAIN-R.random_ratio_low=0.05"});
+  EXPECT_EQ(config.budget, 30000);
+  EXPECT_EQ(config.classroom_students, 5);
+  EXPECT_DOUBLE_EQ(config.conditions[0].random_ratio_low, 0.05);
+  EXPECT_THROW(parse_experiment_config(kSmallExperiment, "small.yaml", {"conditions.Nope.random_ratio=0.1"}),
+               InvalidArgument);
+  EXPECT_THROW(parse_experiment_config(kSmallExperiment, "small.yaml", {"budget"}), InvalidArgument);
+}
+
+TEST(ConfigTest, ShippedConfigsParse) {
+  for (const char* name : {"quickstart.yaml", "toy_table.yaml", "toy_classroom_size.yaml"}) {
+    const auto config = load_experiment_config(std::filesystem::path(METAACL_SOURCE_DIR) / "configs" / name);
+    EXPECT_FALSE(config.conditions.empty()) << name;
+  }
+}
+
+}  // namespace
+}  // namespace metaacl
