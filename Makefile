@@ -17,11 +17,11 @@ build: deps
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
-# The quickstart: one 200,000-episode ALP-GMM run on the toy environment (about a second).
+# The quickstart: the whole Meta-ACL pipeline on the toy environment (about 40 s on 2 cores):
+# a classroom builds the history H, then AGAIN-R, IN-R, ALP-GMM and Random train new students.
+# Prints the results table; plots go to results/quickstart/plots. Rerunning resumes (nothing to do).
 run: build
-	$(BUILD)/metaacl train --env toy --teacher alp-gmm --seed 1 --out results/quickstart --overwrite
-	@echo "--- results/quickstart/summary.json"
-	@cat results/quickstart/summary.json
+	$(BUILD)/metaacl run configs/quickstart.yaml --out results/quickstart
 
 # Speed and memory, side by side with the Python references (installs python3-sklearn).
 bench: build

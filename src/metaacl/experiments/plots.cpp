@@ -42,8 +42,10 @@ std::filesystem::path learning_curves(const std::vector<store::RunRecord>& runs,
       low.push_back(m - sem);
       high.push_back(m + sem);
     }
-    figure.band(x, low, high, plot::palette(static_cast<int>(c)).with_alpha(0.2));
-    figure.line(x, mean, plot::palette(static_cast<int>(c)), names[c]);
+    // Ten colours, then the same colours dashed, so that up to 20 conditions stay distinct.
+    const plot::Color color = plot::palette(static_cast<int>(c % 10));
+    figure.band(x, low, high, color.with_alpha(0.15));
+    figure.line(x, mean, color, names[c], 2.0, (c / 10) % 2 == 1);
   }
   figure.vertical_line(config.value("pretest_at", 0.0), {0.3, 0.3, 0.3, 0.8}, "end of pre-training");
   figure.y_range(0, 100);
@@ -69,7 +71,7 @@ std::filesystem::path final_scores(const std::vector<store::RunRecord>& runs, co
       ++i;
     }
     if (y.empty()) continue;
-    const Color color = plot::palette(static_cast<int>(c));
+    const Color color = plot::palette(static_cast<int>(c % 10));
     figure.points(x, y, color.with_alpha(0.45), 3.0);
     const double m = stats::mean(y), s = stats::standard_deviation(y);
     figure.error_bar(static_cast<double>(c), m, m - s, m + s, {0.1, 0.1, 0.1, 1.0});

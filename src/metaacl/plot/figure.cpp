@@ -309,10 +309,13 @@ void Figure::save_png(const std::filesystem::path& path) const {
         cairo_fill(cr);
       }
     } else {
+      const double dash[] = {5.0, 3.0};
+      cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
       cairo_set_line_width(cr, 3);
       cairo_move_to(cr, lx, legend_y - 4);
       cairo_line_to(cr, lx + 20, legend_y - 4);
       cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0);
     }
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
     cairo_move_to(cr, lx + 26, legend_y);
