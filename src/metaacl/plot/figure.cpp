@@ -118,6 +118,24 @@ void draw_marker(cairo_t* cr, Marker marker, double x, double y, double r) {
   }
 }
 
+// A marker filled with `fill` (crosses are stroked), with an edge when edge_width > 0.
+void paint_marker(cairo_t* cr, Marker marker, double x, double y, double r, const Color& fill, const Color& edge,
+                  double edge_width) {
+  draw_marker(cr, marker, x, y, r);
+  set_color(cr, fill);
+  if (marker == Marker::kCross) {
+    cairo_set_line_width(cr, 1.5);
+    cairo_stroke(cr);
+  } else if (edge_width > 0) {
+    cairo_fill_preserve(cr);
+    set_color(cr, edge);
+    cairo_set_line_width(cr, edge_width);
+    cairo_stroke(cr);
+  } else {
+    cairo_fill(cr);
+  }
+}
+
 }  // namespace
 
 void Figure::save_png(const std::filesystem::path& path) const {
@@ -241,21 +259,7 @@ void Figure::save_png(const std::filesystem::path& path) const {
         break;
       case Series::Kind::kPoints:
         for (std::size_t i = 0; i < s.x.size(); ++i) {
-          draw_marker(cr, s.marker, px(s.x[i]), py(s.y[i]), s.width);
-          set_color(cr, s.color);
-          if (s.marker == Marker::kCross) {
-            cairo_set_line_width(cr, 1.5);
-            cairo_stroke(cr);
-            continue;
-          }
-          if (s.edge_width > 0) {
-            cairo_fill_preserve(cr);
-            set_color(cr, s.edge);
-            cairo_set_line_width(cr, s.edge_width);
-            cairo_stroke(cr);
-          } else {
-            cairo_fill(cr);
-          }
+          paint_marker(cr, s.marker, px(s.x[i]), py(s.y[i]), s.width, s.color, s.edge, s.edge_width);
         }
         break;
       case Series::Kind::kErrorBar: {
@@ -295,19 +299,11 @@ void Figure::save_png(const std::filesystem::path& path) const {
   for (const auto& s : series_) {
     if (s.label.empty()) continue;
     const double lx = categories_.empty() ? left + plot_w + 12 : left + plot_w - 150;
-    set_color(cr, s.edge_width > 0 ? s.color : s.color.with_alpha(1.0));
+    set_color(cr, s.color.with_alpha(1.0));
     if (s.kind == Series::Kind::kPoints) {
-      draw_marker(cr, s.marker, lx + 10, legend_y - 4, s.edge_width > 0 ? 5 : 4);
-      if (s.marker == Marker::kCross) {
-        cairo_stroke(cr);
-      } else if (s.edge_width > 0) {  // a ring: the edge is what identifies it
-        cairo_fill_preserve(cr);
-        set_color(cr, s.edge);
-        cairo_set_line_width(cr, s.edge_width);
-        cairo_stroke(cr);
-      } else {
-        cairo_fill(cr);
-      }
+      // A ring keeps its (transparent) fill: the edge is what identifies it.
+      paint_marker(cr, s.marker, lx + 10, legend_y - 4, s.edge_width > 0 ? 5 : 4,
+                   s.edge_width > 0 ? s.color : s.color.with_alpha(1.0), s.edge, s.edge_width);
     } else {
       const double dash[] = {5.0, 3.0};
       cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
