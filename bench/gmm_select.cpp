@@ -13,7 +13,9 @@
 
 namespace {
 
-std::string default_script() { return std::string(METAACL_SOURCE_DIR) + "/../shared/bench/sklearn_gmm_bench.py"; }
+std::string default_script() {
+  return std::string(METAACL_SOURCE_DIR) + "/../shared/bench/sklearn_gmm_bench.py";
+}
 
 }  // namespace
 
@@ -38,7 +40,8 @@ int main(int argc, char** argv) {
   const Eigen::MatrixXd window = metaacl::bench::make_reference_window();
   const metaacl::gmm::SelectionOptions options;  // k = 2..10, AIC, sklearn's EM settings
   metaacl::gmm::SelectionResult selection;
-  for (int i = 0; i < 5; ++i) selection = metaacl::gmm::select_gaussian_mixture(window, options, 42);
+  for (int i = 0; i < 5; ++i)
+    selection = metaacl::gmm::select_gaussian_mixture(window, options, 42);
   std::vector<double> times_ms;
   for (int i = 0; i < reps; ++i) {
     const auto start = std::chrono::steady_clock::now();
@@ -60,10 +63,12 @@ int main(int argc, char** argv) {
     return 0;
   }
   const auto output = metaacl::bench::run_command("/usr/bin/python3 '" + script + "' 2>/dev/null");
-  const auto theirs = output ? metaacl::bench::parse_value(*output, "sklearn_gmm_select_ms") : std::nullopt;
+  const auto theirs =
+      output ? metaacl::bench::parse_value(*output, "sklearn_gmm_select_ms") : std::nullopt;
   if (!theirs) {
-    std::fprintf(stderr, "no sklearn comparison: the script failed (is python3-sklearn installed? "
-                         "scripts/install-deps --bench)\n");
+    std::fprintf(stderr,
+                 "no sklearn comparison: the script failed (is python3-sklearn installed? "
+                 "scripts/install-deps --bench)\n");
     return 0;
   }
   std::printf("sklearn_gmm_select_ms=%.4f\n", *theirs);

@@ -2,12 +2,11 @@
 // bit for bit (splitmix64 + Box-Muller), so both sides fit exactly the same points.
 #pragma once
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
-
-#include <Eigen/Core>
 
 namespace metaacl::bench {
 

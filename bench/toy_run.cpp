@@ -34,7 +34,9 @@ int main(int argc, char** argv) {
     } else if (arg == "--teacher" && i + 1 < argc) {
       teacher_name = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: toy_run [--seeds N] [--episodes N] [--threads T] [--teacher alp-gmm|random]\n");
+      std::fprintf(
+          stderr,
+          "usage: toy_run [--seeds N] [--episodes N] [--threads T] [--teacher alp-gmm|random]\n");
       return 2;
     }
   }
@@ -50,16 +52,19 @@ int main(int argc, char** argv) {
     } else {
       metaacl::AlpGmmOptions options;
       options.selection.threads = threads;
-      teacher = std::make_unique<metaacl::AlpGmmTeacher>(student.task_space(), options, teacher_seed);
+      teacher =
+          std::make_unique<metaacl::AlpGmmTeacher>(student.task_space(), options, teacher_seed);
     }
     const auto result = metaacl::train_student(student, *teacher, {episodes, episodes});
     times.push_back(metaacl::bench::seconds_since(start));
     scores.push_back(result.final_score);
-    std::fprintf(stderr, "seed %d type %d: %.3f s, score %.2f\n", seed, type, times.back(), result.final_score);
+    std::fprintf(stderr, "seed %d type %d: %.3f s, score %.2f\n", seed, type, times.back(),
+                 result.final_score);
   }
   double mean_score = 0, variance = 0;
   for (double s : scores) mean_score += s / scores.size();
-  for (double s : scores) variance += (s - mean_score) * (s - mean_score) / std::max<std::size_t>(1, scores.size() - 1);
+  for (double s : scores)
+    variance += (s - mean_score) * (s - mean_score) / std::max<std::size_t>(1, scores.size() - 1);
   std::printf("toy_run_s=%.4f\n", metaacl::bench::median(times));
   std::printf("toy_run_peak_rss_mib=%.1f\n", metaacl::bench::peak_rss_mib());
   std::printf("toy_run_mean_score=%.2f\n", mean_score);

@@ -1,10 +1,10 @@
 #include "experiment_commands.hpp"
 
+#include <fmt/format.h>
+
 #include <iostream>
 #include <memory>
 #include <optional>
-
-#include <fmt/format.h>
 
 #include "metaacl/experiments/experiment.hpp"
 #include "metaacl/experiments/plots.hpp"
@@ -55,8 +55,8 @@ void run_command(const RunOptions& options) {
   const ExperimentOutcome outcome = run_experiment(config, options.out, run_options);
   if (progress) progress->finish(fmt::format("{}: done", phase));
   if (!options.quiet) {
-    fmt::print(stderr, "{} runs computed, {} found finished in {}\n", outcome.runs_done, outcome.runs_skipped,
-               (options.out / "experiment.db").string());
+    fmt::print(stderr, "{} runs computed, {} found finished in {}\n", outcome.runs_done,
+               outcome.runs_skipped, (options.out / "experiment.db").string());
   }
   std::cout << to_markdown(build_report(options.out));
   if (!options.no_plots) draw_plots(options.out, options.quiet);
@@ -76,21 +76,32 @@ void report_command(const ReportOptions& options) {
 
 void register_experiment_commands(CLI::App& app) {
   auto run_options = std::make_shared<RunOptions>();
-  auto* run = app.add_subcommand("run", "Run a whole experiment from a YAML file (resumes an interrupted one)");
-  run->add_option("file", run_options->file, "Experiment file (YAML)")->required()->check(CLI::ExistingFile);
-  run->add_option("--out", run_options->out, "Results folder: experiment.db, config.resolved.yaml, plots/")->required();
-  run->add_option("--jobs", run_options->jobs, "Runs in parallel (0: the file's jobs, or all cores)")
+  auto* run = app.add_subcommand(
+      "run", "Run a whole experiment from a YAML file (resumes an interrupted one)");
+  run->add_option("file", run_options->file, "Experiment file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  run->add_option("--out", run_options->out,
+                  "Results folder: experiment.db, config.resolved.yaml, plots/")
+      ->required();
+  run->add_option("--jobs", run_options->jobs,
+                  "Runs in parallel (0: the file's jobs, or all cores)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  run->add_option("--set", run_options->overrides, "Override a key: --set budget=50000 --set conditions.IN-R.random_ratio=0.2");
+  run->add_option("--set", run_options->overrides,
+                  "Override a key: --set budget=50000 --set conditions.IN-R.random_ratio=0.2");
   run->add_flag("--quiet", run_options->quiet, "No progress output");
   run->add_flag("--no-plots", run_options->no_plots, "Do not draw the plots");
   run->callback([run_options] { run_command(*run_options); });
 
   auto report_options = std::make_shared<ReportOptions>();
-  auto* report = app.add_subcommand("report", "Print an experiment's results table and draw its plots");
-  report->add_option("dir", report_options->dir, "Results folder of `metaacl run`")->required()->check(CLI::ExistingDirectory);
-  report->add_option("--baseline", report_options->baseline, "Condition the others are tested against (default: the file's)");
+  auto* report =
+      app.add_subcommand("report", "Print an experiment's results table and draw its plots");
+  report->add_option("dir", report_options->dir, "Results folder of `metaacl run`")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  report->add_option("--baseline", report_options->baseline,
+                     "Condition the others are tested against (default: the file's)");
   report->add_flag("--json", report_options->json, "Print JSON instead of a Markdown table");
   report->add_flag("--no-plots", report_options->no_plots, "Do not draw the plots");
   report->callback([report_options] { report_command(*report_options); });

@@ -1,12 +1,12 @@
 // metaacl: automatic curriculum learning and Meta-ACL from the command line.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-
-#include "metaacl/core/error.hpp"
 #include "experiment_commands.hpp"
+#include "metaacl/core/error.hpp"
 #include "train_command.hpp"
 
 int main(int argc, char** argv) {

@@ -1,9 +1,9 @@
 #include "progress.hpp"
 
-#include <cstdio>
-
 #include <fmt/format.h>
 #include <unistd.h>
+
+#include <cstdio>
 
 namespace metaacl::cli {
 
@@ -34,17 +34,21 @@ void Progress::update(long long done) {
 
 void Progress::draw(long long done) {
   const double fraction = static_cast<double>(done) / static_cast<double>(total_);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const long long done_here = done - already_done_;
-  const double eta = done_here > 0 ? elapsed * static_cast<double>(total_ - done) / static_cast<double>(done_here) : 0.0;
+  const double eta =
+      done_here > 0 ? elapsed * static_cast<double>(total_ - done) / static_cast<double>(done_here)
+                    : 0.0;
   if (terminal_) {
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(fraction * kWidth);
-    fmt::print(stderr, "\r{} [{}{}] {:5.1f}%  {}/{}  {:.1f}s, ETA {:.1f}s ", label_, std::string(filled, '#'),
-               std::string(kWidth - filled, '.'), 100.0 * fraction, done, total_, elapsed, eta);
+    fmt::print(stderr, "\r{} [{}{}] {:5.1f}%  {}/{}  {:.1f}s, ETA {:.1f}s ", label_,
+               std::string(filled, '#'), std::string(kWidth - filled, '.'), 100.0 * fraction, done,
+               total_, elapsed, eta);
   } else {
-    fmt::print(stderr, "{}: {}/{} ({:.0f}%), {:.1f}s elapsed, ETA {:.1f}s\n", label_, done, total_, 100.0 * fraction,
-               elapsed, eta);
+    fmt::print(stderr, "{}: {}/{} ({:.0f}%), {:.1f}s elapsed, ETA {:.1f}s\n", label_, done, total_,
+               100.0 * fraction, elapsed, eta);
   }
   std::fflush(stderr);
 }

@@ -1,10 +1,10 @@
 #include "train_command.hpp"
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <memory>
 #include <thread>
-
-#include <fmt/format.h>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/single_run.hpp"
@@ -38,16 +38,19 @@ struct TrainOptions {
 void run_train(const TrainOptions& options) {
   SingleRunSettings settings = options.settings;
   settings.toy_variant = parse_toy_variant(options.toy_variant);
-  settings.teacher.alp_gmm.selection.criterion = options.criterion == "bic" ? gmm::Criterion::kBic : gmm::Criterion::kAic;
+  settings.teacher.alp_gmm.selection.criterion =
+      options.criterion == "bic" ? gmm::Criterion::kBic : gmm::Criterion::kAic;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   settings.teacher.alp_gmm.selection.threads = options.threads > 0 ? options.threads : cores;
   if (settings.student_type >= ToyEnv::student_types(settings.toy_variant)) {
-    throw InvalidArgument(fmt::format("--student-type {} is not in [0, {}) for toy {}", settings.student_type,
-                                      ToyEnv::student_types(settings.toy_variant), options.toy_variant));
+    throw InvalidArgument(
+        fmt::format("--student-type {} is not in [0, {}) for toy {}", settings.student_type,
+                    ToyEnv::student_types(settings.toy_variant), options.toy_variant));
   }
   if (!options.overwrite && std::filesystem::exists(options.out / "summary.json")) {
-    throw InvalidArgument(fmt::format("{} already holds a finished run (summary.json); pass --overwrite to replace it",
-                                      options.out.string()));
+    throw InvalidArgument(fmt::format(
+        "{} already holds a finished run (summary.json); pass --overwrite to replace it",
+        options.out.string()));
   }
 
   Progress progress("train", settings.schedule.budget, !options.quiet);
@@ -55,52 +58,74 @@ void run_train(const TrainOptions& options) {
   hooks.on_episode = [&](long long steps) { progress.update(steps); };
   const SingleRunResult result = run_single(settings, hooks);
   write_single_run(result, options.out);
-  progress.finish(fmt::format("final score {:.2f}% (toy {}, student type {}, {}, seed {}) in {:.2f} s -> {}",
-                              result.training.final_score, to_string(result.settings.toy_variant),
-                              result.settings.student_type, result.settings.teacher.name, result.settings.seed,
-                              result.wall_time_s, options.out.string()));
+  progress.finish(
+      fmt::format("final score {:.2f}% (toy {}, student type {}, {}, seed {}) in {:.2f} s -> {}",
+                  result.training.final_score, to_string(result.settings.toy_variant),
+                  result.settings.student_type, result.settings.teacher.name, result.settings.seed,
+                  result.wall_time_s, options.out.string()));
 }
 
 }  // namespace
 
 void register_train_command(CLI::App& app) {
   auto options = std::make_shared<TrainOptions>();
-  auto* train = app.add_subcommand("train", "Train one student with one teacher and record its learning curve");
+  auto* train = app.add_subcommand(
+      "train", "Train one student with one teacher and record its learning curve");
   auto& s = options->settings;
-  train->add_option("--env", s.env, "Environment")->check(CLI::IsMember({"toy"}))->capture_default_str();
-  train->add_option("--toy-variant", options->toy_variant, "Toy env variant: v1 (4 student types), v2 (400)")
+  train->add_option("--env", s.env, "Environment")
+      ->check(CLI::IsMember({"toy"}))
+      ->capture_default_str();
+  train
+      ->add_option("--toy-variant", options->toy_variant,
+                   "Toy env variant: v1 (4 student types), v2 (400)")
       ->check(CLI::IsMember({"v1", "v2"}))
       ->capture_default_str();
-  train->add_option("--student-type", s.student_type, "Student type (v1: 0-3, v2: 0-399); default: drawn from the seed")
+  train
+      ->add_option("--student-type", s.student_type,
+                   "Student type (v1: 0-3, v2: 0-399); default: drawn from the seed")
       ->check(CLI::NonNegativeNumber);
-  train->add_option("--teacher", s.teacher.name, "Teacher")->required()->check(CLI::IsMember(teacher_names()));
+  train->add_option("--teacher", s.teacher.name, "Teacher")
+      ->required()
+      ->check(CLI::IsMember(teacher_names()));
   train->add_option("--episodes", s.schedule.budget, "Training episodes")
       ->check(kPositiveInteger)
       ->capture_default_str();
-  train->add_option("--seed", s.seed, "Seed: the same seed gives the same results")->capture_default_str();
-  train->add_option("--eval-every", s.schedule.eval_every, "Episodes between two evaluations of the score")
+  train->add_option("--seed", s.seed, "Seed: the same seed gives the same results")
+      ->capture_default_str();
+  train
+      ->add_option("--eval-every", s.schedule.eval_every,
+                   "Episodes between two evaluations of the score")
       ->check(kPositiveInteger)
       ->capture_default_str();
-  train->add_option("--out", options->out, "Output folder (progress.csv, summary.json)")->required();
+  train->add_option("--out", options->out, "Output folder (progress.csv, summary.json)")
+      ->required();
   train->add_flag("--overwrite", options->overwrite, "Replace a finished run already in --out");
   train->add_flag("--quiet", options->quiet, "No progress output");
   auto& alp = s.teacher.alp_gmm;
-  train->add_option("--random-ratio", alp.random_ratio, "ALP-GMM: probability of a uniform task (rho_rnd)")
+  train
+      ->add_option("--random-ratio", alp.random_ratio,
+                   "ALP-GMM: probability of a uniform task (rho_rnd)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  train->add_option("--fit-rate", alp.fit_rate, "ALP-GMM: episodes between GMM fits, and the fit window")
+  train
+      ->add_option("--fit-rate", alp.fit_rate,
+                   "ALP-GMM: episodes between GMM fits, and the fit window")
       ->check(CLI::Range(2, 1000000))
       ->capture_default_str();
   train->add_option("--bootstrap", alp.bootstrap, "ALP-GMM: random episodes before the first fit")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  train->add_option("--k-max", alp.selection.k_max, "ALP-GMM: largest number of Gaussians tried (from 2)")
+  train
+      ->add_option("--k-max", alp.selection.k_max,
+                   "ALP-GMM: largest number of Gaussians tried (from 2)")
       ->check(CLI::Range(2, 50))
       ->capture_default_str();
   train->add_option("--criterion", options->criterion, "ALP-GMM: model selection criterion")
       ->check(CLI::IsMember({"aic", "bic"}))
       ->capture_default_str();
-  train->add_option("--threads", options->threads, "Threads for the GMM fits (0: all cores); results do not change")
+  train
+      ->add_option("--threads", options->threads,
+                   "Threads for the GMM fits (0: all cores); results do not change")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   train->callback([options] { run_train(*options); });

@@ -9,7 +9,9 @@ namespace metaacl {
 struct RewardRange {
   double low = 0.0;
   double high = 1.0;
-  double normalise(double reward) const { return std::clamp((reward - low) / (high - low), 0.0, 1.0); }
+  double normalise(double reward) const {
+    return std::clamp((reward - low) / (high - low), 0.0, 1.0);
+  }
 };
 
 }  // namespace metaacl

@@ -18,10 +18,10 @@ class Rng {
   Rng split(std::uint64_t stream) const;
 
   std::uint64_t next_u64();
-  double uniform();                        // [0, 1), 53 random bits
-  double uniform(double low, double high); // [low, high)
-  double normal();                         // standard normal (Marsaglia polar method)
-  std::uint64_t below(std::uint64_t n);    // uniform integer in [0, n), n > 0, unbiased
+  double uniform();                         // [0, 1), 53 random bits
+  double uniform(double low, double high);  // [low, high)
+  double normal();                          // standard normal (Marsaglia polar method)
+  std::uint64_t below(std::uint64_t n);     // uniform integer in [0, n), n > 0, unbiased
   bool bernoulli(double p) { return uniform() < p; }
 
   std::uint64_t seed() const { return seed_; }

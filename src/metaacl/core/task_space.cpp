@@ -1,8 +1,8 @@
 #include "metaacl/core/task_space.hpp"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "metaacl/core/error.hpp"
 
@@ -15,8 +15,9 @@ TaskSpace::TaskSpace(std::vector<TaskDimension> dimensions) : dimensions_(std::m
   for (int d = 0; d < size(); ++d) {
     const auto& dim = dimensions_[d];
     if (!std::isfinite(dim.low) || !std::isfinite(dim.high) || !(dim.low < dim.high)) {
-      throw InvalidArgument(fmt::format("task space: dimension '{}' has bounds [{}, {}]; need low < high",
-                                        dim.name, dim.low, dim.high));
+      throw InvalidArgument(
+          fmt::format("task space: dimension '{}' has bounds [{}, {}]; need low < high", dim.name,
+                      dim.low, dim.high));
     }
     lows_[d] = dim.low;
     highs_[d] = dim.high;
@@ -35,12 +36,13 @@ bool TaskSpace::contains(const Task& task) const {
 
 void TaskSpace::check_contains(const Task& task) const {
   if (task.size() != size()) {
-    throw InvalidArgument(fmt::format("task has {} dimensions; the task space has {}", task.size(), size()));
+    throw InvalidArgument(
+        fmt::format("task has {} dimensions; the task space has {}", task.size(), size()));
   }
   for (int d = 0; d < size(); ++d) {
     if (!(task[d] >= lows_[d] && task[d] <= highs_[d])) {
-      throw InvalidArgument(fmt::format("task dimension '{}' = {} is outside [{}, {}]", dimensions_[d].name,
-                                        task[d], lows_[d], highs_[d]));
+      throw InvalidArgument(fmt::format("task dimension '{}' = {} is outside [{}, {}]",
+                                        dimensions_[d].name, task[d], lows_[d], highs_[d]));
     }
   }
 }

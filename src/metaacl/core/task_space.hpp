@@ -25,8 +25,8 @@ class TaskSpace {
   const Eigen::VectorXd& highs() const { return highs_; }
 
   Task clip(const Task& task) const;
-  bool contains(const Task& task) const;   // finite and within the bounds, inclusive
-  Task sample_uniform(Rng& rng) const;     // uniform over the box
+  bool contains(const Task& task) const;  // finite and within the bounds, inclusive
+  Task sample_uniform(Rng& rng) const;    // uniform over the box
   // Throws InvalidArgument naming the dimension when `task` is not in the space.
   void check_contains(const Task& task) const;
 

@@ -1,12 +1,12 @@
 #include "metaacl/experiments/config.hpp"
 
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
 #include <fstream>
 #include <functional>
 #include <set>
 #include <sstream>
-
-#include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include "metaacl/core/error.hpp"
 
@@ -33,9 +33,11 @@ class MapReader {
     }
   }
   template <class T>
-  void read(const std::string& key, T& value, std::function<bool(const T&)> valid, const std::string& expected) {
+  void read(const std::string& key, T& value, std::function<bool(const T&)> valid,
+            const std::string& expected) {
     read(key, value);
-    if (node_[key] && !valid(value)) fail(key_path(key), fmt::format("= {} must be {}", YAML::Dump(node_[key]), expected));
+    if (node_[key] && !valid(value))
+      fail(key_path(key), fmt::format("= {} must be {}", YAML::Dump(node_[key]), expected));
   }
   YAML::Node child(const std::string& key) {
     seen_.insert(key);
@@ -47,7 +49,9 @@ class MapReader {
       if (!seen_.count(key)) fail(key_path(key), "is not a known key");
     }
   }
-  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  std::string key_path(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
     throw InvalidArgument(fmt::format("{}: {} {}", source_, key, what));
   }
@@ -69,8 +73,8 @@ std::function<bool(const double&)> probability() {
 
 // Sets parts[i..] below `node` to `value`; a condition is found by its name. Recursive because
 // assigning one YAML::Node to another rebinds the tree, not the variable.
-void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t i, const YAML::Node& value,
-              const std::string& key, const std::string& source) {
+void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
+              const YAML::Node& value, const std::string& key, const std::string& source) {
   if (i + 1 == parts.size()) {
     node[parts[i]] = value;
     return;
@@ -83,7 +87,8 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_
         return set_path(conditions[c], parts, i + 2, value, key, source);
       }
     }
-    throw InvalidArgument(fmt::format("--set {}: {} has no condition named '{}'", key, source, parts[i + 1]));
+    throw InvalidArgument(
+        fmt::format("--set {}: {} has no condition named '{}'", key, source, parts[i + 1]));
   }
   if (!node[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
   set_path(node[parts[i]], parts, i + 1, value, key, source);
@@ -103,29 +108,35 @@ void apply_override(YAML::Node root, const std::string& assignment, const std::s
   set_path(root, parts, 0, value, key, source);
 }
 
-ConditionConfig read_condition(YAML::Node node, const std::string& source, const std::string& path) {
+ConditionConfig read_condition(YAML::Node node, const std::string& source,
+                               const std::string& path) {
   MapReader r(node, source, path);
   ConditionConfig c;
   r.read("name", c.name);
   if (c.name.empty()) r.fail(r.key_path("name"), "is required");
   const std::set<std::string> teachers = {"random", "alp-gmm", "adr", "again", "in"};
-  r.read<std::string>("teacher", c.teacher, [&](const std::string& v) { return teachers.count(v) > 0; },
-                      "one of random, alp-gmm, adr, again, in");
+  r.read<std::string>(
+      "teacher", c.teacher, [&](const std::string& v) { return teachers.count(v) > 0; },
+      "one of random, alp-gmm, adr, again, in");
   std::string curriculum = to_string(c.curriculum), selection = to_string(c.selection);
-  r.read<std::string>("curriculum", curriculum,
-                      [](const std::string& v) { return v == "reward" || v == "time" || v == "pool"; },
-                      "one of reward, time, pool");
-  r.read<std::string>("selection", selection,
-                      [](const std::string& v) { return v == "kc" || v == "random" || v == "ground-truth"; },
-                      "one of kc, random, ground-truth");
+  r.read<std::string>(
+      "curriculum", curriculum,
+      [](const std::string& v) { return v == "reward" || v == "time" || v == "pool"; },
+      "one of reward, time, pool");
+  r.read<std::string>(
+      "selection", selection,
+      [](const std::string& v) { return v == "kc" || v == "random" || v == "ground-truth"; },
+      "one of kc, random, ground-truth");
   c.curriculum = parse_curriculum_mode(curriculum);
   c.selection = parse_prior_selection(selection);
   r.read("random_ratio", c.random_ratio, probability(), "in [0, 1]");
   r.read("random_ratio_low", c.random_ratio_low, probability(), "in [0, 1]");
-  r.read<double>("history_portion", c.history_portion, [](const double& v) { return v > 0.0 && v <= 1.0; },
-                 "in (0, 1]");
+  r.read<double>(
+      "history_portion", c.history_portion, [](const double& v) { return v > 0.0 && v <= 1.0; },
+      "in (0, 1]");
   r.read("adr_steps", c.adr_steps);
-  r.read<double>("adr_threshold", c.adr_threshold, probability(), "in [0, 1] (a normalised reward)");
+  r.read<double>("adr_threshold", c.adr_threshold, probability(),
+                 "in [0, 1] (a normalised reward)");
   r.read("adr_queue", c.adr_queue, at_least(1), ">= 1");
   r.read("adr_boundary_probability", c.adr_boundary_probability, probability(), "in [0, 1]");
   r.finish();
@@ -155,9 +166,12 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   r.read("history", c.history);
   if (YAML::Node env = r.child("env")) {
     MapReader e(env, source, "env");
-    e.read<std::string>("name", c.env, [](const std::string& v) { return v == "toy"; }, "toy (Box2D comes later)");
+    e.read<std::string>(
+        "name", c.env, [](const std::string& v) { return v == "toy"; }, "toy (Box2D comes later)");
     std::string variant = to_string(c.toy_variant);
-    e.read<std::string>("variant", variant, [](const std::string& v) { return v == "v1" || v == "v2"; }, "v1 or v2");
+    e.read<std::string>(
+        "variant", variant, [](const std::string& v) { return v == "v1" || v == "v2"; },
+        "v1 or v2");
     c.toy_variant = parse_toy_variant(variant);
     e.finish();
   }
@@ -172,8 +186,9 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   if (YAML::Node classroom = r.child("classroom")) {
     MapReader m(classroom, source, "classroom");
     m.read("students", c.classroom_students, at_least(0), ">= 0");
-    m.read<std::string>("types", c.classroom_types, [](const std::string& v) { return v == "random" || v == "each"; },
-                        "random or each");
+    m.read<std::string>(
+        "types", c.classroom_types,
+        [](const std::string& v) { return v == "random" || v == "each"; }, "random or each");
     m.read("random_ratio", c.classroom_random_ratio, probability(), "in [0, 1]");
     m.finish();
   }
@@ -193,26 +208,33 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   }
   std::set<std::string> names;
   for (std::size_t i = 0; i < conditions.size(); ++i) {
-    ConditionConfig condition = read_condition(conditions[i], source, fmt::format("conditions[{}]", i));
-    if (!names.insert(condition.name).second) r.fail(fmt::format("conditions[{}].name", i), "repeats '" + condition.name + "'");
+    ConditionConfig condition =
+        read_condition(conditions[i], source, fmt::format("conditions[{}]", i));
+    if (!names.insert(condition.name).second)
+      r.fail(fmt::format("conditions[{}].name", i), "repeats '" + condition.name + "'");
     if (condition.teacher == "adr" && condition.adr_steps.size() != 2) {
-      r.fail(fmt::format("conditions[{}].adr_steps", i), "must hold one step per task dimension (2)");
+      r.fail(fmt::format("conditions[{}].adr_steps", i),
+             "must hold one step per task dimension (2)");
     }
     c.conditions.push_back(std::move(condition));
   }
   r.finish();
 
-  if (c.pretest_at >= c.budget) r.fail("pretest_at", fmt::format("= {} must be below budget = {}", c.pretest_at, c.budget));
-  const bool needs_history = std::any_of(c.conditions.begin(), c.conditions.end(),
-                                         [](const ConditionConfig& cond) { return cond.uses_history(); });
+  if (c.pretest_at >= c.budget)
+    r.fail("pretest_at", fmt::format("= {} must be below budget = {}", c.pretest_at, c.budget));
+  const bool needs_history =
+      std::any_of(c.conditions.begin(), c.conditions.end(),
+                  [](const ConditionConfig& cond) { return cond.uses_history(); });
   if (needs_history && c.history == "classroom" && c.classroom_students == 0) {
     r.fail("classroom.students", "= 0, but conditions use the history and history = classroom");
   }
-  if (!names.count(c.baseline)) r.fail("report.baseline", fmt::format("= '{}' is not a condition name", c.baseline));
+  if (!names.count(c.baseline))
+    r.fail("report.baseline", fmt::format("= '{}' is not a condition name", c.baseline));
   return c;
 }
 
-ExperimentConfig load_experiment_config(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+ExperimentConfig load_experiment_config(const std::filesystem::path& path,
+                                        const std::vector<std::string>& overrides) {
   std::ifstream file(path);
   if (!file) throw InvalidArgument(fmt::format("cannot read experiment file {}", path.string()));
   std::stringstream text;
@@ -247,10 +269,14 @@ nlohmann::json to_json(const ExperimentConfig& c) {
           {"eval_every", c.eval_every},
           {"pretest_at", c.pretest_at},
           {"meta",
-           {{"lp_threshold", c.lp_threshold}, {"knn", c.knn}, {"reward_window", c.reward_window},
+           {{"lp_threshold", c.lp_threshold},
+            {"knn", c.knn},
+            {"reward_window", c.reward_window},
             {"time_period", c.time_period}}},
           {"classroom",
-           {{"students", c.classroom_students}, {"types", c.classroom_types}, {"random_ratio", c.classroom_random_ratio}}},
+           {{"students", c.classroom_students},
+            {"types", c.classroom_types},
+            {"random_ratio", c.classroom_random_ratio}}},
           {"history", c.history},
           {"test", {{"students", c.test_students}}},
           {"report", {{"baseline", c.baseline}}},

@@ -6,10 +6,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "metaacl/envs/toy/toy_env.hpp"
 #include "metaacl/meta/history.hpp"
@@ -18,15 +17,15 @@
 namespace metaacl {
 
 struct ConditionConfig {
-  std::string name;                 // as shown in reports, e.g. "AGAIN-R"
-  std::string teacher = "alp-gmm";  // random | alp-gmm | adr | again | in
-  CurriculumMode curriculum = CurriculumMode::kReward;   // again, in
+  std::string name;                                     // as shown in reports, e.g. "AGAIN-R"
+  std::string teacher = "alp-gmm";                      // random | alp-gmm | adr | again | in
+  CurriculumMode curriculum = CurriculumMode::kReward;  // again, in
   PriorSelection selection = PriorSelection::kKnowledgeComponents;  // again, in
-  double random_ratio = 0.1;        // alp-gmm ρ_rnd; again/in ρ_high while pre-training
-  double random_ratio_low = 0.02;   // again ρ_low
-  double history_portion = 1.0;     // again, in: share of H used (classroom-size experiment)
+  double random_ratio = 0.1;       // alp-gmm ρ_rnd; again/in ρ_high while pre-training
+  double random_ratio_low = 0.02;  // again ρ_low
+  double history_portion = 1.0;    // again, in: share of H used (classroom-size experiment)
   std::vector<double> adr_steps = {0.05, 0.1};
-  double adr_threshold = 1.0;       // normalised reward
+  double adr_threshold = 1.0;  // normalised reward
   int adr_queue = 10;
   double adr_boundary_probability = 0.5;
   bool uses_history() const { return teacher == "again" || teacher == "in"; }
@@ -49,7 +48,7 @@ struct ExperimentConfig {
   int classroom_students = 128;
   std::string classroom_types = "random";  // random | each (student i has type i mod types)
   double classroom_random_ratio = 0.1;
-  std::string history = "classroom";       // "classroom" or another experiment's .db file
+  std::string history = "classroom";  // "classroom" or another experiment's .db file
   // Test phase.
   int test_students = 48;
   std::vector<ConditionConfig> conditions;
@@ -59,7 +58,8 @@ struct ExperimentConfig {
 
 // Reads and validates a file; `overrides` are "dotted.key=value" pairs applied first
 // (a condition is addressed by its name: conditions.AGAIN-R.random_ratio_low=0.05).
-ExperimentConfig load_experiment_config(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+ExperimentConfig load_experiment_config(const std::filesystem::path& path,
+                                        const std::vector<std::string>& overrides = {});
 ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& source,
                                          const std::vector<std::string>& overrides = {});
 

@@ -9,9 +9,11 @@
 namespace metaacl {
 
 LocalExecutor::LocalExecutor(int threads)
-    : threads_(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))) {}
+    : threads_(threads > 0 ? threads
+                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))) {}
 
-void LocalExecutor::run(std::size_t count, const std::function<void(std::size_t)>& job, const std::atomic<bool>* stop) {
+void LocalExecutor::run(std::size_t count, const std::function<void(std::size_t)>& job,
+                        const std::atomic<bool>* stop) {
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::exception_ptr first_error;
@@ -29,7 +31,8 @@ void LocalExecutor::run(std::size_t count, const std::function<void(std::size_t)
       }
     }
   };
-  const int workers = static_cast<int>(std::min<std::size_t>(threads_, std::max<std::size_t>(count, 1)));
+  const int workers =
+      static_cast<int>(std::min<std::size_t>(threads_, std::max<std::size_t>(count, 1)));
   std::vector<std::thread> pool;
   for (int t = 1; t < workers; ++t) pool.emplace_back(worker);
   worker();

@@ -1,8 +1,8 @@
 #include "metaacl/experiments/experiment.hpp"
 
-#include <atomic>
-
 #include <fmt/format.h>
+
+#include <atomic>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
@@ -15,7 +15,8 @@ namespace {
 // The parts of the config that decide results (`jobs` does not).
 nlohmann::json result_defining(const ExperimentConfig& config) { return to_json(config); }
 
-void check_same_config(store::ExperimentStore& store, const ExperimentConfig& config, const std::filesystem::path& dir) {
+void check_same_config(store::ExperimentStore& store, const ExperimentConfig& config,
+                       const std::filesystem::path& dir) {
   const auto saved = store.config_json();
   const nlohmann::json current = result_defining(config);
   if (!saved) {
@@ -25,10 +26,11 @@ void check_same_config(store::ExperimentStore& store, const ExperimentConfig& co
   const nlohmann::json previous = nlohmann::json::parse(*saved);
   if (previous == current) return;
   const nlohmann::json difference = nlohmann::json::diff(previous, current);
-  throw InvalidArgument(fmt::format("{} holds an experiment with a different configuration ({} at {}); "
-                                    "resume it with the same file and --set values, or use another --out",
-                                    dir.string(), difference.empty() ? "a change" : difference[0].value("op", "change"),
-                                    difference.empty() ? "?" : difference[0].value("path", "?")));
+  throw InvalidArgument(fmt::format(
+      "{} holds an experiment with a different configuration ({} at {}); "
+      "resume it with the same file and --set values, or use another --out",
+      dir.string(), difference.empty() ? "a change" : difference[0].value("op", "change"),
+      difference.empty() ? "?" : difference[0].value("path", "?")));
 }
 
 ConditionConfig classroom_condition(const ExperimentConfig& config) {
@@ -42,13 +44,15 @@ ConditionConfig classroom_condition(const ExperimentConfig& config) {
 }  // namespace
 
 History load_history(const ExperimentConfig& config, store::ExperimentStore& own_store) {
-  if (config.history == "classroom") return History(own_store.trajectories()).eligible(config.lp_threshold);
+  if (config.history == "classroom")
+    return History(own_store.trajectories()).eligible(config.lp_threshold);
   if (!std::filesystem::exists(config.history)) {
     throw InvalidArgument(fmt::format("history: {} does not exist", config.history));
   }
   store::ExperimentStore other(config.history, store::Database::Mode::kReadOnly);
   History history = History(other.trajectories()).eligible(config.lp_threshold);
-  if (history.size() == 0) throw InvalidArgument(fmt::format("history: {} holds no usable trajectory", config.history));
+  if (history.size() == 0)
+    throw InvalidArgument(fmt::format("history: {} holds no usable trajectory", config.history));
   return history;
 }
 
@@ -65,7 +69,8 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
   std::atomic<bool> stop{false};
   std::atomic<long long> new_runs{0};
 
-  auto run_phase = [&](const std::string& phase, std::vector<RunSpec> all_specs, const History& history) {
+  auto run_phase = [&](const std::string& phase, std::vector<RunSpec> all_specs,
+                       const History& history) {
     std::vector<RunSpec> todo;
     for (auto& spec : all_specs) {
       if (finished.count(spec.key)) {
@@ -78,16 +83,19 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
     std::atomic<long long> done{total - static_cast<long long>(todo.size())};
     std::mutex progress_mutex;
     if (options.on_progress) options.on_progress({phase, done, total, nullptr});
-    executor.run(todo.size(), [&](std::size_t i) {
-      const store::RunRecord record = execute_run(config, todo[i], history);
-      store.save(record);
-      ++done;
-      if (options.stop_after_runs >= 0 && ++new_runs >= options.stop_after_runs) stop = true;
-      if (options.on_progress) {
-        std::lock_guard lock(progress_mutex);
-        options.on_progress({phase, done, total, &record});
-      }
-    }, &stop);
+    executor.run(
+        todo.size(),
+        [&](std::size_t i) {
+          const store::RunRecord record = execute_run(config, todo[i], history);
+          store.save(record);
+          ++done;
+          if (options.stop_after_runs >= 0 && ++new_runs >= options.stop_after_runs) stop = true;
+          if (options.on_progress) {
+            std::lock_guard lock(progress_mutex);
+            options.on_progress({phase, done, total, &record});
+          }
+        },
+        &stop);
     outcome.runs_done += done - (total - static_cast<long long>(todo.size()));
   };
 
@@ -96,8 +104,12 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
   if (config.history == "classroom" && config.classroom_students > 0) {
     std::vector<RunSpec> specs;
     for (int i = 0; i < config.classroom_students; ++i) {
-      specs.push_back({{"classroom", classroom.name, i}, run_student_type(config, "classroom", i),
-                       run_seed(config.seed, "classroom", i), &classroom, true, false});
+      specs.push_back({{"classroom", classroom.name, i},
+                       run_student_type(config, "classroom", i),
+                       run_seed(config.seed, "classroom", i),
+                       &classroom,
+                       true,
+                       false});
     }
     run_phase("classroom", std::move(specs), History());
     if (stop) return outcome;
@@ -108,13 +120,18 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
                                          [](const ConditionConfig& c) { return c.uses_history(); });
   const History history = needs_history ? load_history(config, store) : History();
   if (needs_history && history.size() == 0) {
-    throw InvalidArgument("the classroom produced no usable trajectory (no GMM with LP above meta.lp_threshold)");
+    throw InvalidArgument(
+        "the classroom produced no usable trajectory (no GMM with LP above meta.lp_threshold)");
   }
   std::vector<RunSpec> specs;
   for (const auto& condition : config.conditions) {
     for (int j = 0; j < config.test_students; ++j) {
-      specs.push_back({{"test", condition.name, j}, run_student_type(config, "test", j), run_seed(config.seed, "test", j),
-                       &condition, false, j == 0});
+      specs.push_back({{"test", condition.name, j},
+                       run_student_type(config, "test", j),
+                       run_seed(config.seed, "test", j),
+                       &condition,
+                       false,
+                       j == 0});
     }
   }
   run_phase("test", std::move(specs), history);

@@ -1,8 +1,8 @@
 #include "metaacl/experiments/experiment_run.hpp"
 
-#include <chrono>
-
 #include <fmt/format.h>
+
+#include <chrono>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/training_loop.hpp"
@@ -17,10 +17,14 @@ namespace {
 
 // The share of H a condition uses; the same subset for every student of every condition with
 // that share.
-History condition_history(const ExperimentConfig& config, const ConditionConfig& condition, const History& history) {
+History condition_history(const ExperimentConfig& config, const ConditionConfig& condition,
+                          const History& history) {
   if (condition.history_portion >= 1.0) return history;
   return history.subset(condition.history_portion,
-                        Rng(config.seed).split("history-portion").split(static_cast<std::uint64_t>(condition.history_portion * 1e6)).seed());
+                        Rng(config.seed)
+                            .split("history-portion")
+                            .split(static_cast<std::uint64_t>(condition.history_portion * 1e6))
+                            .seed());
 }
 
 struct BuiltTeacher {
@@ -29,8 +33,9 @@ struct BuiltTeacher {
   AlpGmmTeacher* alp_gmm = nullptr;
 };
 
-BuiltTeacher build_teacher(const ExperimentConfig& config, const RunSpec& spec, const TaskSpace& space,
-                           const History& history, store::RunRecord& record) {
+BuiltTeacher build_teacher(const ExperimentConfig& config, const RunSpec& spec,
+                           const TaskSpace& space, const History& history,
+                           store::RunRecord& record) {
   const ConditionConfig& c = *spec.condition;
   BuiltTeacher built;
   if (c.teacher == "random") {
@@ -42,11 +47,14 @@ BuiltTeacher build_teacher(const ExperimentConfig& config, const RunSpec& spec, 
     built.alp_gmm = teacher.get();
     built.teacher = std::move(teacher);
   } else if (c.teacher == "adr") {
-    // The initial easy task: one of the corners of the space at random (the student's type is unknown).
+    // The initial easy task: one of the corners of the space at random (the student's type is
+    // unknown).
     Rng start_rng = Rng(spec.seed).split("adr-start");
     Task start(space.size());
-    for (int d = 0; d < space.size(); ++d) start[d] = start_rng.bernoulli(0.5) ? space.highs()[d] : space.lows()[d];
-    AdrOptions options{start, c.adr_steps, c.adr_threshold, c.adr_queue, c.adr_boundary_probability};
+    for (int d = 0; d < space.size(); ++d)
+      start[d] = start_rng.bernoulli(0.5) ? space.highs()[d] : space.lows()[d];
+    AdrOptions options{start, c.adr_steps, c.adr_threshold, c.adr_queue,
+                       c.adr_boundary_probability};
     built.teacher = std::make_unique<AdrTeacher>(space, options, spec.seed);
   } else if (c.teacher == "again" || c.teacher == "in") {
     AgainOptions options;
@@ -55,11 +63,13 @@ BuiltTeacher build_teacher(const ExperimentConfig& config, const RunSpec& spec, 
     options.random_ratio_low = c.random_ratio_low;
     options.alp_gmm.random_ratio = c.random_ratio;
     const History chosen_from = condition_history(config, c, history);
-    if (chosen_from.size() == 0) throw InvalidArgument(fmt::format("condition {}: the history H is empty", c.name));
+    if (chosen_from.size() == 0)
+      throw InvalidArgument(fmt::format("condition {}: the history H is empty", c.name));
     std::unique_ptr<AgainTeacher> teacher;
     if (c.selection == PriorSelection::kKnowledgeComponents) {
       auto provider = [chosen_from, &config, &record](const CompetenceVector& kc) {
-        const SelectionOutcome outcome = chosen_from.select_by_competence(kc, config.pretest_at, config.knn);
+        const SelectionOutcome outcome =
+            chosen_from.select_by_competence(kc, config.pretest_at, config.knn);
         const Trajectory& trajectory = chosen_from.at(outcome.chosen);
         record.selected = trajectory.id;
         for (int n : outcome.neighbours) record.neighbours.push_back(chosen_from.at(n).id);
@@ -69,14 +79,17 @@ BuiltTeacher build_teacher(const ExperimentConfig& config, const RunSpec& spec, 
       teacher = std::make_unique<AgainTeacher>(space, options, provider, spec.seed);
     } else {
       Rng selection_rng = Rng(spec.seed).split("selection");
-      const StudentDescriptor student{config.env, to_string(config.toy_variant), spec.student_type, 1.0, spec.seed};
-      const SelectionOutcome outcome = c.selection == PriorSelection::kRandom
-                                           ? chosen_from.select_random(selection_rng)
-                                           : chosen_from.select_ground_truth(student, config.knn, selection_rng);
+      const StudentDescriptor student{config.env, to_string(config.toy_variant), spec.student_type,
+                                      1.0, spec.seed};
+      const SelectionOutcome outcome =
+          c.selection == PriorSelection::kRandom
+              ? chosen_from.select_random(selection_rng)
+              : chosen_from.select_ground_truth(student, config.knn, selection_rng);
       const Trajectory& trajectory = chosen_from.at(outcome.chosen);
       record.selected = trajectory.id;
       for (int n : outcome.neighbours) record.neighbours.push_back(chosen_from.at(n).id);
-      teacher = std::make_unique<AgainTeacher>(space, options, extract_priors(trajectory, config.lp_threshold), spec.seed);
+      teacher = std::make_unique<AgainTeacher>(
+          space, options, extract_priors(trajectory, config.lp_threshold), spec.seed);
     }
     built.again = teacher.get();
     built.teacher = std::move(teacher);
@@ -95,10 +108,14 @@ std::uint64_t run_seed(std::uint64_t experiment_seed, const std::string& phase, 
 int run_student_type(const ExperimentConfig& config, const std::string& phase, int student) {
   const int types = ToyEnv::student_types(config.toy_variant);
   if (phase == "classroom" && config.classroom_types == "each") return student % types;
-  return static_cast<int>(Rng(config.seed).split(phase + "-type").split(static_cast<std::uint64_t>(student)).below(types));
+  return static_cast<int>(Rng(config.seed)
+                              .split(phase + "-type")
+                              .split(static_cast<std::uint64_t>(student))
+                              .below(types));
 }
 
-store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec, const History& history) {
+store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec,
+                             const History& history) {
   const auto start = std::chrono::steady_clock::now();
   store::RunRecord record;
   record.key = spec.key;
@@ -126,9 +143,13 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
     if (spec.record_trajectory) rewards.push_back(reward);
     if (spec.keep_samples && episode % 10 == 0) {
       const std::int8_t origin =
-          built.again ? static_cast<std::int8_t>(built.again->origins().back())
-                      : (built.alp_gmm ? static_cast<std::int8_t>(built.alp_gmm->origins().back() == kRandomOrigin ? 0 : 1) : 0);
-      record.samples.push_back({static_cast<float>(task[0]), static_cast<float>(task[1]), origin, static_cast<std::int32_t>(episode)});
+          built.again
+              ? static_cast<std::int8_t>(built.again->origins().back())
+              : (built.alp_gmm ? static_cast<std::int8_t>(
+                                     built.alp_gmm->origins().back() == kRandomOrigin ? 0 : 1)
+                               : 0);
+      record.samples.push_back({static_cast<float>(task[0]), static_cast<float>(task[1]), origin,
+                                static_cast<std::int32_t>(episode)});
     }
     ++episode;
   };
@@ -141,16 +162,18 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
   if (spec.record_trajectory) {
     if (!built.alp_gmm) throw InvalidArgument("the classroom must be trained with ALP-GMM");
     trajectory.id = spec.key.student;
-    trajectory.descriptor = {config.env, to_string(config.toy_variant), spec.student_type, 1.0, spec.seed};
+    trajectory.descriptor = {config.env, to_string(config.toy_variant), spec.student_type, 1.0,
+                             spec.seed};
     trajectory.fits = built.alp_gmm->fits();
     trajectory.reward_lp_threshold = config.lp_threshold;
-    trajectory.fit_reward_means =
-        compute_fit_reward_means(trajectory.fits, built.alp_gmm->origins(), rewards, config.lp_threshold);
+    trajectory.fit_reward_means = compute_fit_reward_means(
+        trajectory.fits, built.alp_gmm->origins(), rewards, config.lp_threshold);
     trajectory.score = trajectory.kc.back().sum();
     for (const auto& point : result.curve) trajectory.curve_scores.push_back(point.score);
     record.trajectory = std::move(trajectory);
   }
-  record.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  record.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return record;
 }
 

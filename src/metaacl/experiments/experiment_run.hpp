@@ -13,7 +13,7 @@ namespace metaacl {
 struct RunSpec {
   store::RunKey key;
   int student_type = 0;
-  std::uint64_t seed = 0;         // the teacher's seed
+  std::uint64_t seed = 0;  // the teacher's seed
   const ConditionConfig* condition = nullptr;
   bool record_trajectory = false;  // classroom runs
   bool keep_samples = false;       // keep every 10th sampled task (for the plots)
@@ -24,6 +24,7 @@ std::uint64_t run_seed(std::uint64_t experiment_seed, const std::string& phase, 
 int run_student_type(const ExperimentConfig& config, const std::string& phase, int student);
 
 // `history` is the eligible H (already filtered), used by again/in conditions.
-store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec, const History& history);
+store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec,
+                             const History& history);
 
 }  // namespace metaacl

@@ -1,9 +1,9 @@
 #include "metaacl/experiments/experiment.hpp"
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/report.hpp"
@@ -29,7 +29,8 @@ conditions:
 )yaml";
 
 std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("metaacl_test_" + name + "_" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("metaacl_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   return dir;
 }
@@ -68,7 +69,8 @@ TEST(ExperimentTest, ResumingWithADifferentConfigIsRefused) {
   ExperimentOptions options;
   options.stop_after_runs = 1;
   run_experiment(parse_experiment_config(kSmallExperiment, "small.yaml"), dir, options);
-  const ExperimentConfig changed = parse_experiment_config(kSmallExperiment, "small.yaml", {"budget=30000"});
+  const ExperimentConfig changed =
+      parse_experiment_config(kSmallExperiment, "small.yaml", {"budget=30000"});
   try {
     run_experiment(changed, dir, options);
     FAIL() << "no error";
@@ -79,7 +81,8 @@ TEST(ExperimentTest, ResumingWithADifferentConfigIsRefused) {
 }
 
 TEST(ExperimentTest, ResultsDoNotDependOnJobs) {
-  const ExperimentConfig config = parse_experiment_config(kSmallExperiment, "small.yaml", {"test.students=2"});
+  const ExperimentConfig config =
+      parse_experiment_config(kSmallExperiment, "small.yaml", {"test.students=2"});
   const auto one = fresh_dir("jobs1");
   const auto two = fresh_dir("jobs2");
   ExperimentOptions options;
@@ -95,7 +98,8 @@ TEST(ExperimentTest, ResultsDoNotDependOnJobs) {
 TEST(ExperimentTest, ACorruptedDatabaseIsAClearError) {
   const auto dir = fresh_dir("corrupt");
   std::filesystem::create_directories(dir);
-  std::ofstream(dir / "experiment.db") << "this is not a database, just some text that is long enough to matter";
+  std::ofstream(dir / "experiment.db")
+      << "this is not a database, just some text that is long enough to matter";
   try {
     run_experiment(parse_experiment_config(kSmallExperiment, "small.yaml"), dir);
     FAIL() << "no error";
@@ -122,30 +126,38 @@ TEST(ConfigTest, MalformedFilesNameFileKeyAndValue) {
   expect_config_error("budgett: 100\n" + conditions, "budgett is not a known key");
   expect_config_error("budget: lots\n" + conditions, "budget has the wrong type (value 'lots')");
   expect_config_error("budget: -5\n" + conditions, "budget = -5 must be >= 1");
-  expect_config_error("classroom: {students: 4, size: 3}\n" + conditions, "classroom.size is not a known key");
+  expect_config_error("classroom: {students: 4, size: 3}\n" + conditions,
+                      "classroom.size is not a known key");
   expect_config_error("conditions:\n  - {name: X, teacher: magic}\nreport: {baseline: X}\n",
                       "conditions[0].teacher = magic must be one of");
-  expect_config_error("conditions:\n  - {name: X, teacher: again, random_ratio_low: 2}\nreport: {baseline: X}\n",
-                      "conditions[0].random_ratio_low = 2 must be in [0, 1]");
-  expect_config_error("budget: 100\npretest_at: 200\n" + conditions, "pretest_at = 200 must be below budget = 100");
-  expect_config_error(conditions + "report: {baseline: Nope}\n", "report.baseline = 'Nope' is not a condition name");
+  expect_config_error(
+      "conditions:\n  - {name: X, teacher: again, random_ratio_low: 2}\nreport: {baseline: X}\n",
+      "conditions[0].random_ratio_low = 2 must be in [0, 1]");
+  expect_config_error("budget: 100\npretest_at: 200\n" + conditions,
+                      "pretest_at = 200 must be below budget = 100");
+  expect_config_error(conditions + "report: {baseline: Nope}\n",
+                      "report.baseline = 'Nope' is not a condition name");
   expect_config_error("budget: [1\n", "not valid YAML");
 }
 
 TEST(ConfigTest, SetOverridesKeysAndConditions) {
   const ExperimentConfig config = parse_experiment_config(
-      kSmallExperiment, "small.yaml", {"budget=30000", "classroom.students=5", "conditions.AGAIN-R.random_ratio_low=0.05"});
+      kSmallExperiment, "small.yaml",
+      {"budget=30000", "classroom.students=5", "conditions.AGAIN-R.random_ratio_low=0.05"});
   EXPECT_EQ(config.budget, 30000);
   EXPECT_EQ(config.classroom_students, 5);
   EXPECT_DOUBLE_EQ(config.conditions[0].random_ratio_low, 0.05);
-  EXPECT_THROW(parse_experiment_config(kSmallExperiment, "small.yaml", {"conditions.Nope.random_ratio=0.1"}),
+  EXPECT_THROW(
+      parse_experiment_config(kSmallExperiment, "small.yaml", {"conditions.Nope.random_ratio=0.1"}),
+      InvalidArgument);
+  EXPECT_THROW(parse_experiment_config(kSmallExperiment, "small.yaml", {"budget"}),
                InvalidArgument);
-  EXPECT_THROW(parse_experiment_config(kSmallExperiment, "small.yaml", {"budget"}), InvalidArgument);
 }
 
 TEST(ConfigTest, ShippedConfigsParse) {
   for (const char* name : {"quickstart.yaml", "toy_table.yaml", "toy_classroom_size.yaml"}) {
-    const auto config = load_experiment_config(std::filesystem::path(METAACL_SOURCE_DIR) / "configs" / name);
+    const auto config =
+        load_experiment_config(std::filesystem::path(METAACL_SOURCE_DIR) / "configs" / name);
     EXPECT_FALSE(config.conditions.empty()) << name;
   }
 }

@@ -1,8 +1,8 @@
 #include "metaacl/experiments/plots.hpp"
 
-#include <map>
-
 #include <fmt/format.h>
+
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "metaacl/core/error.hpp"
@@ -22,10 +22,13 @@ std::vector<std::string> condition_names(const nlohmann::json& config) {
   return names;
 }
 
-std::filesystem::path learning_curves(const std::vector<store::RunRecord>& runs, const nlohmann::json& config,
+std::filesystem::path learning_curves(const std::vector<store::RunRecord>& runs,
+                                      const nlohmann::json& config,
                                       const std::filesystem::path& dir) {
-  Figure figure(1000, 560, fmt::format("{}: learning curves (mean ± sem over test students)", config.value("name", "")),
-                "episodes", "% mastered");
+  Figure figure(
+      1000, 560,
+      fmt::format("{}: learning curves (mean ± sem over test students)", config.value("name", "")),
+      "episodes", "% mastered");
   const auto names = condition_names(config);
   for (std::size_t c = 0; c < names.size(); ++c) {
     std::map<long long, std::vector<double>> by_step;
@@ -47,26 +50,29 @@ std::filesystem::path learning_curves(const std::vector<store::RunRecord>& runs,
     figure.band(x, low, high, color.with_alpha(0.15));
     figure.line(x, mean, color, names[c], 2.0, (c / 10) % 2 == 1);
   }
-  figure.vertical_line(config.value("pretest_at", 0.0), {0.3, 0.3, 0.3, 0.8}, "end of pre-training");
+  figure.vertical_line(config.value("pretest_at", 0.0), {0.3, 0.3, 0.3, 0.8},
+                       "end of pre-training");
   figure.y_range(0, 100);
   const auto path = dir / "learning_curves.png";
   figure.save_png(path);
   return path;
 }
 
-std::filesystem::path final_scores(const std::vector<store::RunRecord>& runs, const nlohmann::json& config,
-                                   const std::filesystem::path& dir) {
+std::filesystem::path final_scores(const std::vector<store::RunRecord>& runs,
+                                   const nlohmann::json& config, const std::filesystem::path& dir) {
   const auto names = condition_names(config);
   Figure figure(std::max(600, 70 * static_cast<int>(names.size()) + 120), 560,
-                fmt::format("{}: final scores (points: students; bars: mean ± std)", config.value("name", "")), "",
-                "% mastered at the end");
+                fmt::format("{}: final scores (points: students; bars: mean ± std)",
+                            config.value("name", "")),
+                "", "% mastered at the end");
   figure.x_categories(names);
   for (std::size_t c = 0; c < names.size(); ++c) {
     std::vector<double> x, y;
     int i = 0;
     for (const auto& run : runs) {
       if (run.key.condition != names[c]) continue;
-      x.push_back(static_cast<double>(c) + 0.3 * (((i * 37) % 21) / 20.0 - 0.5));  // deterministic jitter
+      x.push_back(static_cast<double>(c) +
+                  0.3 * (((i * 37) % 21) / 20.0 - 0.5));  // deterministic jitter
       y.push_back(run.final_score);
       ++i;
     }
@@ -82,18 +88,22 @@ std::filesystem::path final_scores(const std::vector<store::RunRecord>& runs, co
   return path;
 }
 
-std::optional<std::filesystem::path> kc_pca(store::ExperimentStore& store, const std::vector<store::RunRecord>& runs,
-                                            const nlohmann::json& config, const std::filesystem::path& dir) {
+std::optional<std::filesystem::path> kc_pca(store::ExperimentStore& store,
+                                            const std::vector<store::RunRecord>& runs,
+                                            const nlohmann::json& config,
+                                            const std::filesystem::path& dir) {
   const long long pretest = config.value("pretest_at", 0LL);
   std::vector<Trajectory> classroom;
-  if (config.value("history", std::string("classroom")) == "classroom") classroom = store.trajectories();
+  if (config.value("history", std::string("classroom")) == "classroom")
+    classroom = store.trajectories();
   std::vector<const Trajectory*> with_kc;
   for (const auto& t : classroom) {
     if (t.kc_at(pretest)) with_kc.push_back(&t);
   }
   if (with_kc.size() < 3) return std::nullopt;
   Eigen::MatrixXd data(with_kc.size(), with_kc[0]->kc_at(pretest)->size());
-  for (std::size_t i = 0; i < with_kc.size(); ++i) data.row(i) = with_kc[i]->kc_at(pretest)->transpose();
+  for (std::size_t i = 0; i < with_kc.size(); ++i)
+    data.row(i) = with_kc[i]->kc_at(pretest)->transpose();
   const stats::Pca pca = stats::fit_pca(data, 2);
   const Eigen::MatrixXd projected = pca.project(data);
 
@@ -108,9 +118,10 @@ std::optional<std::filesystem::path> kc_pca(store::ExperimentStore& store, const
   const bool few_types = by_type.size() <= 8;
   int shown = 0;
   for (const auto& [type, xy] : by_type) {
-    figure.points(xy.first, xy.second, few_types ? plot::palette(type) : Color{0.3, 0.45, 0.7, 0.6}, 5.0,
-                  few_types ? fmt::format("classroom, type {}", type) : (shown++ == 0 ? "classroom" : ""),
-                  plot::Marker::kTriangle);
+    figure.points(
+        xy.first, xy.second, few_types ? plot::palette(type) : Color{0.3, 0.45, 0.7, 0.6}, 5.0,
+        few_types ? fmt::format("classroom, type {}", type) : (shown++ == 0 ? "classroom" : ""),
+        plot::Marker::kTriangle);
   }
   // One new student's selection: the first test run that selected by KC.
   for (const auto& run : runs) {
@@ -121,15 +132,17 @@ std::optional<std::filesystem::path> kc_pca(store::ExperimentStore& store, const
       nx.push_back(projected(row_of_id[id], 0));
       ny.push_back(projected(row_of_id[id], 1));
     }
-    figure.points(nx, ny, {0, 0, 0, 0}, 9.0, "k nearest", plot::Marker::kCircle, {0.85, 0.1, 0.1, 1}, 2.5);
+    figure.points(nx, ny, {0, 0, 0, 0}, 9.0, "k nearest", plot::Marker::kCircle,
+                  {0.85, 0.1, 0.1, 1}, 2.5);
     if (row_of_id.count(run.selected)) {
       const int row = row_of_id[run.selected];
-      figure.points({projected(row, 0)}, {projected(row, 1)}, {0, 0, 0, 0}, 11.0, "selected (best j_s)",
-                    plot::Marker::kCircle, {0.95, 0.7, 0.0, 1}, 3.5);
+      figure.points({projected(row, 0)}, {projected(row, 1)}, {0, 0, 0, 0}, 11.0,
+                    "selected (best j_s)", plot::Marker::kCircle, {0.95, 0.7, 0.0, 1}, 3.5);
     }
     const Eigen::MatrixXd mine = pca.project(run.pretest_kc->transpose());
     figure.points({mine(0, 0)}, {mine(0, 1)}, {0.55, 0.2, 0.75, 1}, 7.0,
-                  fmt::format("new student ({} #{})", run.key.condition, run.key.student), plot::Marker::kSquare);
+                  fmt::format("new student ({} #{})", run.key.condition, run.key.student),
+                  plot::Marker::kSquare);
     break;
   }
   const auto path = dir / "kc_pca.png";
@@ -137,7 +150,8 @@ std::optional<std::filesystem::path> kc_pca(store::ExperimentStore& store, const
   return path;
 }
 
-std::optional<std::filesystem::path> task_sampling(store::ExperimentStore& store, const nlohmann::json& config,
+std::optional<std::filesystem::path> task_sampling(store::ExperimentStore& store,
+                                                   const nlohmann::json& config,
                                                    const std::filesystem::path& dir) {
   std::string chosen;
   for (const auto& c : config["conditions"]) {
@@ -150,32 +164,38 @@ std::optional<std::filesystem::path> task_sampling(store::ExperimentStore& store
   const auto samples = store.samples({"test", chosen, 0});
   if (samples.empty()) return std::nullopt;
   const double last_episode = std::max(1, samples.back().episode);
-  Figure figure(900, 760, fmt::format("Tasks sampled by {} for test student 0 (every 10th)", chosen), "task dim 1",
-                "task dim 2");
+  Figure figure(900, 760,
+                fmt::format("Tasks sampled by {} for test student 0 (every 10th)", chosen),
+                "task dim 1", "task dim 2");
   constexpr int kPeriods = 5;
-  const plot::Marker markers[3] = {plot::Marker::kCross, plot::Marker::kTriangle, plot::Marker::kCircle};
+  const plot::Marker markers[3] = {plot::Marker::kCross, plot::Marker::kTriangle,
+                                   plot::Marker::kCircle};
   const char* origin_names[3] = {"random", "ALP-GMM", "IN"};
   for (int period = 0; period < kPeriods; ++period) {
     const double t = period / (kPeriods - 1.0);
-    const Color color{0.27 + 0.7 * t, 0.0 + 0.8 * t, 0.33 + 0.1 * (1 - t), 0.55};  // purple → yellow
+    const Color color{0.27 + 0.7 * t, 0.0 + 0.8 * t, 0.33 + 0.1 * (1 - t),
+                      0.55};  // purple → yellow
     for (int origin = 0; origin < 3; ++origin) {
       std::vector<double> x, y;
       for (const auto& s : samples) {
-        const int p = std::min(kPeriods - 1, static_cast<int>(kPeriods * s.episode / (last_episode + 1)));
+        const int p =
+            std::min(kPeriods - 1, static_cast<int>(kPeriods * s.episode / (last_episode + 1)));
         if (p == period && s.origin == origin) {
           x.push_back(s.x);
           y.push_back(s.y);
         }
       }
       const std::string label =
-          origin == 2 ? fmt::format("episodes {:.0f}k-{:.0f}k", last_episode * period / kPeriods / 1000,
-                                    last_episode * (period + 1) / kPeriods / 1000)
-                      : "";
+          origin == 2
+              ? fmt::format("episodes {:.0f}k-{:.0f}k", last_episode * period / kPeriods / 1000,
+                            last_episode * (period + 1) / kPeriods / 1000)
+              : "";
       figure.points(x, y, color, 2.5, label, markers[origin]);
     }
   }
   for (int origin = 0; origin < 3; ++origin) {
-    figure.points({}, {}, {0.1, 0.1, 0.1, 1}, 3.0, fmt::format("marker: {}", origin_names[origin]), markers[origin]);
+    figure.points({}, {}, {0.1, 0.1, 0.1, 1}, 3.0, fmt::format("marker: {}", origin_names[origin]),
+                  markers[origin]);
   }
   figure.x_range(0, 1);
   figure.y_range(0, 1);
@@ -189,7 +209,8 @@ std::optional<std::filesystem::path> task_sampling(store::ExperimentStore& store
 std::vector<std::filesystem::path> write_experiment_plots(const std::filesystem::path& dir) {
   store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
   const auto config_text = store.config_json();
-  if (!config_text) throw InvalidArgument(fmt::format("{}: no experiment configuration", dir.string()));
+  if (!config_text)
+    throw InvalidArgument(fmt::format("{}: no experiment configuration", dir.string()));
   const nlohmann::json config = nlohmann::json::parse(*config_text);
   const auto plots = dir / "plots";
   std::filesystem::create_directories(plots);

@@ -1,8 +1,8 @@
 #include "metaacl/experiments/report.hpp"
 
-#include <map>
-
 #include <fmt/format.h>
+
+#include <map>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/stats/summary.hpp"
@@ -16,7 +16,9 @@ ExperimentReport build_report(const std::filesystem::path& dir, const std::strin
   }
   store::ExperimentStore store(db_path, store::Database::Mode::kReadOnly);
   const auto config_text = store.config_json();
-  if (!config_text) throw InvalidArgument(fmt::format("{}: the experiment has no saved configuration", db_path.string()));
+  if (!config_text)
+    throw InvalidArgument(
+        fmt::format("{}: the experiment has no saved configuration", db_path.string()));
   const nlohmann::json config = nlohmann::json::parse(*config_text);
 
   ExperimentReport report;
@@ -24,7 +26,8 @@ ExperimentReport build_report(const std::filesystem::path& dir, const std::strin
   report.baseline = baseline.empty() ? config["report"].value("baseline", "ALP-GMM") : baseline;
   report.expected_runs_per_condition = config["test"].value("students", 0);
   std::map<std::string, std::vector<double>> scores;
-  for (const auto& record : store.runs("test")) scores[record.key.condition].push_back(record.final_score);
+  for (const auto& record : store.runs("test"))
+    scores[record.key.condition].push_back(record.final_score);
 
   bool baseline_found = false;
   for (const auto& condition : config["conditions"]) {
@@ -38,7 +41,8 @@ ExperimentReport build_report(const std::filesystem::path& dir, const std::strin
     report.conditions.push_back(std::move(summary));
   }
   if (!baseline_found) {
-    throw InvalidArgument(fmt::format("baseline '{}' is not a condition of {}", report.baseline, report.experiment));
+    throw InvalidArgument(
+        fmt::format("baseline '{}' is not a condition of {}", report.baseline, report.experiment));
   }
   const ConditionSummary* base = nullptr;
   for (const auto& c : report.conditions) {
@@ -53,11 +57,15 @@ ExperimentReport build_report(const std::filesystem::path& dir, const std::strin
 }
 
 std::string to_markdown(const ExperimentReport& report) {
-  std::string out = fmt::format("## {}: final score (% mastered), mean ± std\n\n", report.experiment);
-  out += fmt::format("| condition | mean ± std | n | p vs {} (Welch) |\n|---|---|---|---|\n", report.baseline);
+  std::string out =
+      fmt::format("## {}: final score (% mastered), mean ± std\n\n", report.experiment);
+  out += fmt::format("| condition | mean ± std | n | p vs {} (Welch) |\n|---|---|---|---|\n",
+                     report.baseline);
   for (const auto& c : report.conditions) {
     std::string p = c.name == report.baseline ? "baseline" : "n/a";
-    if (c.p_vs_baseline) p = *c.p_vs_baseline < 1e-4 ? fmt::format("{:.1e}", *c.p_vs_baseline) : fmt::format("{:.4f}", *c.p_vs_baseline);
+    if (c.p_vs_baseline)
+      p = *c.p_vs_baseline < 1e-4 ? fmt::format("{:.1e}", *c.p_vs_baseline)
+                                  : fmt::format("{:.4f}", *c.p_vs_baseline);
     const std::string n = c.n < report.expected_runs_per_condition
                               ? fmt::format("{} of {}", c.n, report.expected_runs_per_condition)
                               : fmt::format("{}", c.n);
@@ -69,10 +77,14 @@ std::string to_markdown(const ExperimentReport& report) {
 nlohmann::json to_json(const ExperimentReport& report) {
   nlohmann::json conditions = nlohmann::json::object();
   for (const auto& c : report.conditions) {
-    conditions[c.name] = {{"mean", c.mean}, {"std", c.std}, {"n", c.n},
-                          {"p_vs_baseline", c.p_vs_baseline ? nlohmann::json(*c.p_vs_baseline) : nlohmann::json()}};
+    conditions[c.name] = {
+        {"mean", c.mean},
+        {"std", c.std},
+        {"n", c.n},
+        {"p_vs_baseline", c.p_vs_baseline ? nlohmann::json(*c.p_vs_baseline) : nlohmann::json()}};
   }
-  return {{"experiment", report.experiment}, {"baseline", report.baseline}, {"conditions", conditions}};
+  return {
+      {"experiment", report.experiment}, {"baseline", report.baseline}, {"conditions", conditions}};
 }
 
 }  // namespace metaacl

@@ -1,9 +1,9 @@
 #include "metaacl/experiments/single_run.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <fstream>
-
-#include <fmt/format.h>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/core/rng.hpp"
@@ -18,19 +18,23 @@ int draw_student_type(ToyVariant variant, std::uint64_t seed) {
 
 SingleRunResult run_single(SingleRunSettings settings, const TrainingHooks& hooks) {
   if (settings.env != "toy") {
-    throw InvalidArgument(fmt::format("environment '{}' is not available yet; known: toy", settings.env));
+    throw InvalidArgument(
+        fmt::format("environment '{}' is not available yet; known: toy", settings.env));
   }
-  if (settings.student_type < 0) settings.student_type = draw_student_type(settings.toy_variant, settings.seed);
+  if (settings.student_type < 0)
+    settings.student_type = draw_student_type(settings.toy_variant, settings.seed);
   const auto start = std::chrono::steady_clock::now();
   ToyStudent student(settings.toy_variant, settings.student_type);
-  const auto teacher = make_teacher(settings.teacher, student.task_space(), Rng(settings.seed).split("teacher").seed());
+  const auto teacher = make_teacher(settings.teacher, student.task_space(),
+                                    Rng(settings.seed).split("teacher").seed());
 
   SingleRunResult result;
   result.training = train_student(student, *teacher, settings.schedule, hooks);
   if (const auto* alp_gmm = dynamic_cast<const AlpGmmTeacher*>(teacher.get())) {
     result.gmm_fits = static_cast<int>(alp_gmm->fits().size());
   }
-  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.settings = std::move(settings);
   return result;
 }
@@ -63,14 +67,13 @@ nlohmann::json to_json(const SingleRunSettings& settings) {
 void write_single_run(const SingleRunResult& result, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   std::string csv = "episode,score\n";
-  for (const auto& point : result.training.curve) csv += fmt::format("{},{}\n", point.steps, point.score);
+  for (const auto& point : result.training.curve)
+    csv += fmt::format("{},{}\n", point.steps, point.score);
   write_file_atomically(dir / "progress.csv", csv);
 
   const nlohmann::json summary = {
-      {"settings", to_json(result.settings)},
-      {"final_score", result.training.final_score},
-      {"episodes", result.training.episodes},
-      {"gmm_fits", result.gmm_fits},
+      {"settings", to_json(result.settings)}, {"final_score", result.training.final_score},
+      {"episodes", result.training.episodes}, {"gmm_fits", result.gmm_fits},
       {"wall_time_s", result.wall_time_s},
   };
   write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");

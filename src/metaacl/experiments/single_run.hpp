@@ -4,9 +4,8 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "metaacl/envs/toy/toy_env.hpp"
 #include "metaacl/experiments/training_loop.hpp"

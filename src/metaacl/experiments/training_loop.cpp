@@ -1,8 +1,8 @@
 #include "metaacl/experiments/training_loop.hpp"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "metaacl/core/error.hpp"
 
@@ -10,7 +10,8 @@ namespace metaacl {
 
 TrainingResult train_student(Student& student, Teacher& teacher, const TrainingSchedule& schedule,
                              const TrainingHooks& hooks) {
-  if (schedule.budget <= 0) throw InvalidArgument(fmt::format("training budget {} must be > 0", schedule.budget));
+  if (schedule.budget <= 0)
+    throw InvalidArgument(fmt::format("training budget {} must be > 0", schedule.budget));
   if (schedule.eval_every <= 0) {
     throw InvalidArgument(fmt::format("evaluation period {} must be > 0", schedule.eval_every));
   }
@@ -28,15 +29,15 @@ TrainingResult train_student(Student& student, Teacher& teacher, const TrainingS
   while (student.steps() < schedule.budget) {
     const Task task = teacher.sample();
     if (!student.task_space().contains(task)) {
-      throw InvalidArgument(fmt::format("teacher '{}' proposed task ({}) outside the task space at episode {}",
-                                        teacher.name(), fmt::join(task.data(), task.data() + task.size(), ", "),
-                                        result.episodes));
+      throw InvalidArgument(fmt::format(
+          "teacher '{}' proposed task ({}) outside the task space at episode {}", teacher.name(),
+          fmt::join(task.data(), task.data() + task.size(), ", "), result.episodes));
     }
     const double reward = student.train_episode(task);
     if (!std::isfinite(reward)) {
-      throw InvalidArgument(fmt::format("student ({}) returned reward {} at episode {} on task ({})",
-                                        student.describe(), reward, result.episodes,
-                                        fmt::join(task.data(), task.data() + task.size(), ", ")));
+      throw InvalidArgument(fmt::format(
+          "student ({}) returned reward {} at episode {} on task ({})", student.describe(), reward,
+          result.episodes, fmt::join(task.data(), task.data() + task.size(), ", ")));
     }
     const double normalised = range.normalise(reward);
     teacher.update(task, normalised);

@@ -14,7 +14,7 @@ namespace metaacl {
 struct TrainingSchedule {
   long long budget = 200000;     // in the student's units (toy: episodes; DRL: env steps)
   long long eval_every = 10000;  // evaluation period in the same units
-  long long pretest_at = 0;      // K_pre: the student's KC vector goes to the teacher then (0: never)
+  long long pretest_at = 0;  // K_pre: the student's KC vector goes to the teacher then (0: never)
 };
 
 struct EvaluationPoint {

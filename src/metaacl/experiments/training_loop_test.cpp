@@ -1,9 +1,9 @@
 #include "metaacl/experiments/training_loop.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/single_run.hpp"
@@ -15,7 +15,8 @@ namespace {
 // A student whose return is given by a function of the task; counts 2 budget units an episode.
 class ScriptedStudent : public Student {
  public:
-  explicit ScriptedStudent(std::function<double(const Task&)> reward) : reward_(std::move(reward)) {}
+  explicit ScriptedStudent(std::function<double(const Task&)> reward)
+      : reward_(std::move(reward)) {}
   double train_episode(const Task& task) override {
     steps_ += 2;
     return reward_(task);
@@ -23,7 +24,9 @@ class ScriptedStudent : public Student {
   double test_episode(const Task& task) override { return reward_(task); }
   long long steps() const override { return steps_; }
   double score() override { return static_cast<double>(steps_); }
-  CompetenceVector competence() override { return CompetenceVector::Constant(2, static_cast<double>(steps_)); }
+  CompetenceVector competence() override {
+    return CompetenceVector::Constant(2, static_cast<double>(steps_));
+  }
   const TaskSpace& task_space() const override { return space_; }
   RewardRange reward_range() const override { return {-150.0, 350.0}; }
   std::string describe() const override { return "scripted"; }

@@ -1,9 +1,9 @@
 #include "metaacl/gmm/em.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <limits>
-
-#include <fmt/format.h>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/gmm/vector_exp.hpp"
@@ -28,11 +28,13 @@ class EmState {
 
   Eigen::ArrayXXd& responsibilities() { return responsibilities_; }
 
-  // M-step: π_c = N_c/n, μ_c = Σ_i r_ic x_i / N_c, Σ_c = Σ_i r_ic (x_i − μ_c)(x_i − μ_c)ᵀ / N_c + reg·I.
+  // M-step: π_c = N_c/n, μ_c = Σ_i r_ic x_i / N_c, Σ_c = Σ_i r_ic (x_i − μ_c)(x_i − μ_c)ᵀ / N_c +
+  // reg·I.
   void maximisation(double reg_covar) {
     const double n = static_cast<double>(points_.cols());
     for (int c = 0; c < k_; ++c) {
-      const double count = weighted_moments(points_, responsibilities_.col(c).data(), means_[c], covariances_[c]);
+      const double count =
+          weighted_moments(points_, responsibilities_.col(c).data(), means_[c], covariances_[c]);
       weights_[c] = count / n;
       covariances_[c].diagonal().array() += reg_covar;
       factorise(c);
@@ -70,7 +72,8 @@ class EmState {
 
   void weighted_log_prob() {
     for (int c = 0; c < k_; ++c) {
-      gaussian_log_density(points_, means_[c], precision_cholesky_[c], log_det_cholesky_[c], scratch_, log_prob_.col(c));
+      gaussian_log_density(points_, means_[c], precision_cholesky_[c], log_det_cholesky_[c],
+                           scratch_, log_prob_.col(c));
       log_prob_.col(c) += std::log(weights_[c]);
     }
   }
@@ -95,7 +98,8 @@ EmResult fit_gaussian_mixture(const PointBlock& points, int k, Rng& rng, const E
   if (n == 0 || k < 1 || k > n) {
     throw InvalidArgument(fmt::format("Gaussian mixture: k = {} needs 1 <= k <= n = {}", k, n));
   }
-  if (!points.allFinite()) throw InvalidArgument("Gaussian mixture: the points contain NaN or infinity");
+  if (!points.allFinite())
+    throw InvalidArgument("Gaussian mixture: the points contain NaN or infinity");
 
   // Initialisation: hard responsibilities from k-means labels, then one M-step.
   const KMeansResult init = kmeans(points, k, rng, options.kmeans);

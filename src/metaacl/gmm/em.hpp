@@ -3,9 +3,8 @@
 // log-likelihood lower bound changes by less than `tol`, at most `max_iter` iterations.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "metaacl/core/rng.hpp"
 #include "metaacl/gmm/gaussian_mixture.hpp"
@@ -28,10 +27,12 @@ struct EmResult {
 };
 
 // Fits k components; requires 1 <= k <= n.
-EmResult fit_gaussian_mixture(const PointBlock& points, int k, Rng& rng, const EmOptions& options = {});
+EmResult fit_gaussian_mixture(const PointBlock& points, int k, Rng& rng,
+                              const EmOptions& options = {});
 
 // The same for points given one column per point (D × n, column-major).
-inline EmResult fit_gaussian_mixture(const Eigen::MatrixXd& points, int k, Rng& rng, const EmOptions& options = {}) {
+inline EmResult fit_gaussian_mixture(const Eigen::MatrixXd& points, int k, Rng& rng,
+                                     const EmOptions& options = {}) {
   return fit_gaussian_mixture(PointBlock(points), k, rng, options);
 }
 

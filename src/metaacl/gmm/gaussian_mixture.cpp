@@ -1,8 +1,8 @@
 #include "metaacl/gmm/gaussian_mixture.hpp"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/gmm/vector_exp.hpp"
@@ -16,17 +16,19 @@ Eigen::ArrayXd log_sum_exp_rows(const Eigen::ArrayXXd& values) {
   return row_max + shifted.rowwise().sum().log();
 }
 
-GaussianMixture::GaussianMixture(const std::vector<double>& weights, const std::vector<Eigen::VectorXd>& means,
+GaussianMixture::GaussianMixture(const std::vector<double>& weights,
+                                 const std::vector<Eigen::VectorXd>& means,
                                  const std::vector<Eigen::MatrixXd>& covariances) {
   if (weights.size() != means.size() || means.size() != covariances.size() || means.empty()) {
-    throw InvalidArgument(fmt::format("GaussianMixture: {} weights, {} means and {} covariances", weights.size(),
-                                      means.size(), covariances.size()));
+    throw InvalidArgument(fmt::format("GaussianMixture: {} weights, {} means and {} covariances",
+                                      weights.size(), means.size(), covariances.size()));
   }
   const auto dim = means[0].size();
   components_.resize(means.size());
   for (std::size_t c = 0; c < means.size(); ++c) {
     if (means[c].size() != dim || covariances[c].rows() != dim || covariances[c].cols() != dim) {
-      throw InvalidArgument(fmt::format("GaussianMixture: component {} does not have dimension {}", c, dim));
+      throw InvalidArgument(
+          fmt::format("GaussianMixture: component {} does not have dimension {}", c, dim));
     }
     auto& comp = components_[c];
     comp.weight = weights[c];
@@ -43,7 +45,8 @@ Eigen::ArrayXXd GaussianMixture::weighted_log_prob(const PointBlock& points) con
   Eigen::ArrayXd scratch;
   for (int c = 0; c < size(); ++c) {
     const auto& comp = components_[c];
-    gaussian_log_density(points, comp.mean, comp.precision_cholesky, comp.log_det_cholesky, scratch, result.col(c));
+    gaussian_log_density(points, comp.mean, comp.precision_cholesky, comp.log_det_cholesky, scratch,
+                         result.col(c));
     result.col(c) += std::log(comp.weight);
   }
   return result;
@@ -95,7 +98,8 @@ Eigen::VectorXd GaussianMixture::sample_component(int c, Rng& rng, int leading_d
   for (int d = 0; d < dims; ++d) z[d] = rng.normal();
   // The first rows of L z only involve the first coordinates of z (L is lower triangular),
   // so this is an exact draw from the marginal of the leading coordinates.
-  return comp.mean.head(dims) + comp.cholesky.topLeftCorner(dims, dims).triangularView<Eigen::Lower>() * z;
+  return comp.mean.head(dims) +
+         comp.cholesky.topLeftCorner(dims, dims).triangularView<Eigen::Lower>() * z;
 }
 
 }  // namespace metaacl::gmm

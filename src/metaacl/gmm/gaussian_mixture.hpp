@@ -2,9 +2,8 @@
 // Points are passed as D × n matrices, one column per point.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "metaacl/core/rng.hpp"
 #include "metaacl/gmm/point_block.hpp"
@@ -12,10 +11,10 @@
 namespace metaacl::gmm {
 
 struct GaussianComponent {
-  double weight = 0.0;           // π_c
-  Eigen::VectorXd mean;          // μ_c
-  Eigen::MatrixXd covariance;    // Σ_c
-  Eigen::MatrixXd cholesky;      // L_c, lower triangular, Σ_c = L_c L_cᵀ
+  double weight = 0.0;                 // π_c
+  Eigen::VectorXd mean;                // μ_c
+  Eigen::MatrixXd covariance;          // Σ_c
+  Eigen::MatrixXd cholesky;            // L_c, lower triangular, Σ_c = L_c L_cᵀ
   Eigen::MatrixXd precision_cholesky;  // L_c⁻¹
   double log_det_cholesky = 0.0;       // Σ_d log (L_c)_dd = ½ log |Σ_c|
 };
@@ -46,8 +45,12 @@ class GaussianMixture {
   double bic(const PointBlock& points) const;  // −2·n·mean_loglik + p·ln n
 
   // The same for points given one column per point (D × n, column-major).
-  Eigen::ArrayXd log_density(const Eigen::MatrixXd& points) const { return log_density(PointBlock(points)); }
-  double mean_log_likelihood(const Eigen::MatrixXd& points) const { return mean_log_likelihood(PointBlock(points)); }
+  Eigen::ArrayXd log_density(const Eigen::MatrixXd& points) const {
+    return log_density(PointBlock(points));
+  }
+  double mean_log_likelihood(const Eigen::MatrixXd& points) const {
+    return mean_log_likelihood(PointBlock(points));
+  }
   double aic(const Eigen::MatrixXd& points) const { return aic(PointBlock(points)); }
   double bic(const Eigen::MatrixXd& points) const { return bic(PointBlock(points)); }
 

@@ -1,7 +1,7 @@
-#include <cmath>
+#include <gtest/gtest.h>
 
 #include <Eigen/LU>
-#include <gtest/gtest.h>
+#include <cmath>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/gmm/em.hpp"
@@ -15,7 +15,8 @@ Eigen::MatrixXd clusters(const Eigen::MatrixXd& centres, int per_cluster, double
   Eigen::MatrixXd points(centres.rows(), centres.cols() * per_cluster);
   for (int c = 0; c < centres.cols(); ++c) {
     for (int i = 0; i < per_cluster; ++i) {
-      for (int d = 0; d < centres.rows(); ++d) points(d, c * per_cluster + i) = centres(d, c) + spread * rng.normal();
+      for (int d = 0; d < centres.rows(); ++d)
+        points(d, c * per_cluster + i) = centres(d, c) + spread * rng.normal();
     }
   }
   return points;
@@ -66,7 +67,8 @@ TEST(EmTest, LowerBoundNeverDecreases) {
     const auto fit = fit_gaussian_mixture(points, k, fit_rng, options);
     ASSERT_GT(fit.lower_bounds.size(), 3u);
     for (std::size_t i = 1; i < fit.lower_bounds.size(); ++i) {
-      EXPECT_GE(fit.lower_bounds[i], fit.lower_bounds[i - 1] - 1e-12) << "k=" << k << " iteration " << i;
+      EXPECT_GE(fit.lower_bounds[i], fit.lower_bounds[i - 1] - 1e-12)
+          << "k=" << k << " iteration " << i;
     }
   }
 }
@@ -150,8 +152,10 @@ void expect_finite(const GaussianMixture& model, const Eigen::MatrixXd& points) 
 
 TEST(DegenerateWindowTest, DuplicatePointsGiveFiniteFits) {
   Eigen::MatrixXd points(3, 250);
-  for (int i = 0; i < 250; ++i) points.col(i) = (i % 2 == 0) ? Eigen::Vector3d(0, 0, 0) : Eigen::Vector3d(1, 1, 0);
-  const auto selection = select_gaussian_mixture(points, SelectionOptions{}, 1);  // 2 distinct points, k up to 10
+  for (int i = 0; i < 250; ++i)
+    points.col(i) = (i % 2 == 0) ? Eigen::Vector3d(0, 0, 0) : Eigen::Vector3d(1, 1, 0);
+  const auto selection =
+      select_gaussian_mixture(points, SelectionOptions{}, 1);  // 2 distinct points, k up to 10
   expect_finite(selection.model, points);
   EXPECT_EQ(selection.candidate_ks.size(), 9u);
   for (double score : selection.scores) EXPECT_TRUE(std::isfinite(score));
@@ -211,8 +215,9 @@ TEST(SamplingTest, ComponentSamplesFollowItsMoments) {
 
 TEST(SamplingTest, MixtureSamplesFollowTheWeights) {
   const Eigen::MatrixXd tiny = Eigen::MatrixXd::Identity(1, 1) * 1e-6;
-  const GaussianMixture model({0.25, 0.75}, {Eigen::VectorXd::Constant(1, -5.0), Eigen::VectorXd::Constant(1, 5.0)},
-                              {tiny, tiny});
+  const GaussianMixture model(
+      {0.25, 0.75}, {Eigen::VectorXd::Constant(1, -5.0), Eigen::VectorXd::Constant(1, 5.0)},
+      {tiny, tiny});
   Rng rng(1);
   int positive = 0;
   for (int i = 0; i < 40000; ++i) positive += model.sample(rng)[0] > 0 ? 1 : 0;

@@ -1,10 +1,10 @@
 #include "metaacl/gmm/kmeans.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-
-#include <fmt/format.h>
 
 #include "metaacl/core/error.hpp"
 
@@ -12,9 +12,11 @@ namespace metaacl::gmm {
 namespace {
 
 // Squared distances from `center` to every point, written into `out`.
-void squared_distances(const PointBlock& points, const Eigen::VectorXd& center, Eigen::ArrayXd& out) {
+void squared_distances(const PointBlock& points, const Eigen::VectorXd& center,
+                       Eigen::ArrayXd& out) {
   out = (points.row(0).transpose().array() - center[0]).square();
-  for (Eigen::Index d = 1; d < points.rows(); ++d) out += (points.row(d).transpose().array() - center[d]).square();
+  for (Eigen::Index d = 1; d < points.rows(); ++d)
+    out += (points.row(d).transpose().array() - center[d]).square();
 }
 
 // Index of the first entry of the running sum `cumulative` that exceeds `value` (searchsorted).
@@ -24,14 +26,17 @@ int search_cumulative(const std::vector<double>& cumulative, double value) {
 }
 
 // Assigns each point to its closest centre; returns the squared distance of each point.
-Eigen::ArrayXd assign_labels(const PointBlock& points, const Eigen::MatrixXd& centers, std::vector<int>& labels) {
+Eigen::ArrayXd assign_labels(const PointBlock& points, const Eigen::MatrixXd& centers,
+                             std::vector<int>& labels) {
   const int n = static_cast<int>(points.cols());
   Eigen::ArrayXd best = Eigen::ArrayXd::Constant(n, std::numeric_limits<double>::infinity());
   Eigen::ArrayXd best_label = Eigen::ArrayXd::Zero(n);  // as doubles, so that the select vectorises
   Eigen::ArrayXd dist(n);
   for (int c = 0; c < centers.cols(); ++c) {
     squared_distances(points, centers.col(c), dist);
-    best_label = (dist < best).select(static_cast<double>(c), best_label);  // strict: the first centre wins ties
+    best_label =
+        (dist < best)
+            .select(static_cast<double>(c), best_label);  // strict: the first centre wins ties
     best = best.min(dist);
   }
   for (int i = 0; i < n; ++i) labels[i] = static_cast<int>(best_label[i]);
@@ -76,12 +81,13 @@ Eigen::MatrixXd kmeans_plus_plus(const PointBlock& points, int k, Rng& rng) {
 
 KMeansResult kmeans(const PointBlock& points, int k, Rng& rng, const KMeansOptions& options) {
   const int n = static_cast<int>(points.cols());
-  if (k < 1 || k > n) throw InvalidArgument(fmt::format("kmeans: k = {} needs 1 <= k <= n = {}", k, n));
+  if (k < 1 || k > n)
+    throw InvalidArgument(fmt::format("kmeans: k = {} needs 1 <= k <= n = {}", k, n));
 
   const Eigen::VectorXd mean = points.rowwise().mean();
   // scikit-learn: tol × mean over dimensions of the per-dimension variance.
-  const double tolerance =
-      options.tol * (points.colwise() - mean).rowwise().squaredNorm().mean() / static_cast<double>(n);
+  const double tolerance = options.tol * (points.colwise() - mean).rowwise().squaredNorm().mean() /
+                           static_cast<double>(n);
 
   KMeansResult result;
   result.centers = kmeans_plus_plus(points, k, rng);
@@ -108,7 +114,8 @@ KMeansResult kmeans(const PointBlock& points, int k, Rng& rng, const KMeansOptio
     if (!empty.empty()) {
       std::vector<int> order(n);
       std::iota(order.begin(), order.end(), 0);
-      std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return distances[a] > distances[b]; });
+      std::stable_sort(order.begin(), order.end(),
+                       [&](int a, int b) { return distances[a] > distances[b]; });
       for (std::size_t e = 0; e < empty.size(); ++e) {
         const int far_point = order[e];
         const int old_cluster = result.labels[far_point];

@@ -2,9 +2,8 @@
 // it initialises GaussianMixture's EM.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "metaacl/core/rng.hpp"
 #include "metaacl/gmm/point_block.hpp"

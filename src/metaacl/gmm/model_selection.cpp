@@ -1,12 +1,12 @@
 #include "metaacl/gmm/model_selection.hpp"
 
+#include <fmt/format.h>
+
 #include <atomic>
 #include <exception>
 #include <limits>
 #include <optional>
 #include <thread>
-
-#include <fmt/format.h>
 
 #include "metaacl/core/error.hpp"
 
@@ -15,12 +15,14 @@ namespace metaacl::gmm {
 SelectionResult select_gaussian_mixture(const PointBlock& points, const SelectionOptions& options,
                                         std::uint64_t seed) {
   if (options.k_min < 1 || options.k_max < options.k_min) {
-    throw InvalidArgument(fmt::format("GMM selection: need 1 <= k_min <= k_max, got k_min = {}, k_max = {}",
-                                      options.k_min, options.k_max));
+    throw InvalidArgument(
+        fmt::format("GMM selection: need 1 <= k_min <= k_max, got k_min = {}, k_max = {}",
+                    options.k_min, options.k_max));
   }
   const auto n = points.cols();
   if (n < options.k_min) {
-    throw InvalidArgument(fmt::format("GMM selection: {} points are fewer than k_min = {}", n, options.k_min));
+    throw InvalidArgument(
+        fmt::format("GMM selection: {} points are fewer than k_min = {}", n, options.k_min));
   }
   const int k_last = static_cast<int>(std::min<Eigen::Index>(options.k_max, n));
   const int candidates = k_last - options.k_min + 1;
@@ -33,7 +35,8 @@ SelectionResult select_gaussian_mixture(const PointBlock& points, const Selectio
     const int k = options.k_min + slot;
     Rng rng = base.split(static_cast<std::uint64_t>(k));
     fits[slot] = fit_gaussian_mixture(points, k, rng, options.em);
-    scores[slot] = options.criterion == Criterion::kAic ? fits[slot]->model.aic(points) : fits[slot]->model.bic(points);
+    scores[slot] = options.criterion == Criterion::kAic ? fits[slot]->model.aic(points)
+                                                        : fits[slot]->model.bic(points);
   };
   const int threads = std::clamp(options.threads, 1, candidates);
   if (threads == 1) {

@@ -2,10 +2,9 @@
 // as ALP-GMM does at every fit.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "metaacl/gmm/em.hpp"
 
@@ -33,7 +32,8 @@ struct SelectionResult {
 // new data restarts from the same random state (scikit-learn's fixed random_state).
 SelectionResult select_gaussian_mixture(const PointBlock& points, const SelectionOptions& options,
                                         std::uint64_t seed);
-inline SelectionResult select_gaussian_mixture(const Eigen::MatrixXd& points, const SelectionOptions& options,
+inline SelectionResult select_gaussian_mixture(const Eigen::MatrixXd& points,
+                                               const SelectionOptions& options,
                                                std::uint64_t seed) {
   return select_gaussian_mixture(PointBlock(points), options, seed);
 }

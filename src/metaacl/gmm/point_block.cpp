@@ -14,7 +14,8 @@ namespace {
 // registers, vectorised over points by the compiler.
 template <int Dim>
 void gaussian_log_density_fixed(const PointBlock& points, const Eigen::VectorXd& mean,
-                                const Eigen::MatrixXd& precision_cholesky, double log_norm, double* __restrict out) {
+                                const Eigen::MatrixXd& precision_cholesky, double log_norm,
+                                double* __restrict out) {
   const double* rows[Dim];
   double mu[Dim];
   double precision[Dim][Dim];
@@ -38,8 +39,8 @@ void gaussian_log_density_fixed(const PointBlock& points, const Eigen::VectorXd&
 }
 
 template <int Dim>
-double weighted_moments_fixed(const PointBlock& points, const double* __restrict weights, Eigen::VectorXd& mean,
-                              Eigen::MatrixXd& covariance) {
+double weighted_moments_fixed(const PointBlock& points, const double* __restrict weights,
+                              Eigen::VectorXd& mean, Eigen::MatrixXd& covariance) {
   const double* rows[Dim];
   for (int d = 0; d < Dim; ++d) rows[d] = points.row(d).data();
   const Eigen::Index n = points.cols();
@@ -75,19 +76,26 @@ double weighted_moments_fixed(const PointBlock& points, const double* __restrict
 double weighted_moments(const PointBlock& points, const double* weights, Eigen::VectorXd& mean,
                         Eigen::MatrixXd& covariance) {
   switch (points.rows()) {
-    case 2: return weighted_moments_fixed<2>(points, weights, mean, covariance);
-    case 3: return weighted_moments_fixed<3>(points, weights, mean, covariance);
-    case 4: return weighted_moments_fixed<4>(points, weights, mean, covariance);
-    default: break;
+    case 2:
+      return weighted_moments_fixed<2>(points, weights, mean, covariance);
+    case 3:
+      return weighted_moments_fixed<3>(points, weights, mean, covariance);
+    case 4:
+      return weighted_moments_fixed<4>(points, weights, mean, covariance);
+    default:
+      break;
   }
   const auto dim = points.rows();
   const Eigen::Map<const Eigen::ArrayXd> r(weights, points.cols());
   const double count = r.sum() + 10.0 * std::numeric_limits<double>::epsilon();
-  for (Eigen::Index d = 0; d < dim; ++d) mean[d] = (r * points.row(d).transpose().array()).sum() / count;
+  for (Eigen::Index d = 0; d < dim; ++d)
+    mean[d] = (r * points.row(d).transpose().array()).sum() / count;
   const PointBlock centred = points.colwise() - mean;
   for (Eigen::Index a = 0; a < dim; ++a) {
     for (Eigen::Index b = 0; b <= a; ++b) {
-      covariance(a, b) = (r * centred.row(a).transpose().array() * centred.row(b).transpose().array()).sum() / count;
+      covariance(a, b) =
+          (r * centred.row(a).transpose().array() * centred.row(b).transpose().array()).sum() /
+          count;
       covariance(b, a) = covariance(a, b);
     }
   }
@@ -98,12 +106,17 @@ void gaussian_log_density(const PointBlock& points, const Eigen::VectorXd& mean,
                           const Eigen::MatrixXd& precision_cholesky, double log_det_cholesky,
                           Eigen::ArrayXd& scratch, Eigen::Ref<Eigen::ArrayXd> out) {
   const auto dim = points.rows();
-  const double log_norm = -0.5 * static_cast<double>(dim) * std::log(2.0 * std::numbers::pi) - log_det_cholesky;
+  const double log_norm =
+      -0.5 * static_cast<double>(dim) * std::log(2.0 * std::numbers::pi) - log_det_cholesky;
   switch (dim) {
-    case 2: return gaussian_log_density_fixed<2>(points, mean, precision_cholesky, log_norm, out.data());
-    case 3: return gaussian_log_density_fixed<3>(points, mean, precision_cholesky, log_norm, out.data());
-    case 4: return gaussian_log_density_fixed<4>(points, mean, precision_cholesky, log_norm, out.data());
-    default: break;
+    case 2:
+      return gaussian_log_density_fixed<2>(points, mean, precision_cholesky, log_norm, out.data());
+    case 3:
+      return gaussian_log_density_fixed<3>(points, mean, precision_cholesky, log_norm, out.data());
+    case 4:
+      return gaussian_log_density_fixed<4>(points, mean, precision_cholesky, log_norm, out.data());
+    default:
+      break;
   }
   scratch.resize(points.cols());
   out.setZero();

@@ -12,7 +12,8 @@ namespace metaacl::gmm {
 
 void exp_in_place(double* values, Eigen::Index n) {
   // exp(x) = 2^m · exp(r), m = round(x / ln 2), r = x − m ln 2 (|r| ≤ ln2 / 2, Cody-Waite split),
-  // exp(r) by its Taylor series to degree 12 (truncation error < 2e-16), 2^m built in the exponent bits.
+  // exp(r) by its Taylor series to degree 12 (truncation error < 2e-16), 2^m built in the exponent
+  // bits.
   constexpr double kLog2e = 1.4426950408889634074;
   constexpr double kLn2High = 6.93145751953125e-1;
   constexpr double kLn2Low = 1.42860682030941723212e-6;
@@ -39,7 +40,8 @@ void exp_in_place(double* values, Eigen::Index n) {
     const double c8_11 = c89 + r2 * c1011;
     const double c8_12 = c8_11 + r4 * (1.0 / 479001600.0);
     const double p = (c0_3 + r4 * c4_7) + r8 * c8_12;
-    const std::int64_t exponent = std::bit_cast<std::int64_t>(shifted) - magic_bits;  // m as an integer
+    const std::int64_t exponent =
+        std::bit_cast<std::int64_t>(shifted) - magic_bits;  // m as an integer
     const double scale = std::bit_cast<double>((exponent + 1023) << 52);
     const double result = x < -708.0 ? 0.0 : p * scale;
     values[i] = x > 709.0 ? std::numeric_limits<double>::infinity() : result;

@@ -13,6 +13,8 @@ namespace metaacl::gmm {
 // and runs the scalar loop whenever they are the same array.
 void exp_in_place(double* values, Eigen::Index n);
 
-inline void exp_in_place(Eigen::Ref<Eigen::ArrayXd> values) { exp_in_place(values.data(), values.size()); }
+inline void exp_in_place(Eigen::Ref<Eigen::ArrayXd> values) {
+  exp_in_place(values.data(), values.size());
+}
 
 }  // namespace metaacl::gmm

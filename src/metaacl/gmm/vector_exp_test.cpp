@@ -1,10 +1,10 @@
 #include "metaacl/gmm/vector_exp.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace metaacl::gmm {
 namespace {

@@ -1,10 +1,10 @@
 #include "metaacl/meta/history.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-
-#include <fmt/format.h>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/meta/priors.hpp"
@@ -20,15 +20,19 @@ PriorSelection parse_prior_selection(const std::string& text) {
 
 std::string to_string(PriorSelection selection) {
   switch (selection) {
-    case PriorSelection::kKnowledgeComponents: return "kc";
-    case PriorSelection::kRandom: return "random";
-    case PriorSelection::kGroundTruth: return "ground-truth";
+    case PriorSelection::kKnowledgeComponents:
+      return "kc";
+    case PriorSelection::kRandom:
+      return "random";
+    case PriorSelection::kGroundTruth:
+      return "ground-truth";
   }
   return "kc";
 }
 
 History::History(std::vector<Trajectory> trajectories) {
-  for (auto& t : trajectories) trajectories_.push_back(std::make_shared<const Trajectory>(std::move(t)));
+  for (auto& t : trajectories)
+    trajectories_.push_back(std::make_shared<const Trajectory>(std::move(t)));
 }
 
 History History::eligible(double lp_threshold) const {
@@ -36,18 +40,22 @@ History History::eligible(double lp_threshold) const {
   for (const auto& trajectory : trajectories_) {
     const auto& scores = trajectory->curve_scores;
     const bool progressed = scores.size() < 2 || scores.back() >= scores[1];
-    if (progressed && !extract_priors(*trajectory, lp_threshold).empty()) kept.push_back(trajectory);
+    if (progressed && !extract_priors(*trajectory, lp_threshold).empty())
+      kept.push_back(trajectory);
   }
   return History(std::move(kept));
 }
 
 History History::subset(double portion, std::uint64_t seed) const {
-  if (!(portion > 0.0 && portion <= 1.0)) throw InvalidArgument(fmt::format("history portion {} is not in (0, 1]", portion));
-  const auto count = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(portion * size())));
+  if (!(portion > 0.0 && portion <= 1.0))
+    throw InvalidArgument(fmt::format("history portion {} is not in (0, 1]", portion));
+  const auto count =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(portion * size())));
   std::vector<std::size_t> order(size());
   std::iota(order.begin(), order.end(), 0);
   Rng rng(seed);
-  for (std::size_t i = 0; i + 1 < order.size(); ++i) std::swap(order[i], order[i + rng.below(order.size() - i)]);
+  for (std::size_t i = 0; i + 1 < order.size(); ++i)
+    std::swap(order[i], order[i + rng.below(order.size() - i)]);
   order.resize(std::min(count, order.size()));
   std::sort(order.begin(), order.end());
   std::vector<std::shared_ptr<const Trajectory>> chosen;
@@ -63,17 +71,20 @@ int History::best_score_among(const std::vector<int>& candidates) const {
   return best;
 }
 
-SelectionOutcome History::select_by_competence(const CompetenceVector& kc, long long pretest_steps, int k) const {
+SelectionOutcome History::select_by_competence(const CompetenceVector& kc, long long pretest_steps,
+                                               int k) const {
   if (trajectories_.empty()) throw InvalidArgument("prior selection: the history is empty");
   std::vector<std::pair<double, int>> distances;
   for (int i = 0; i < static_cast<int>(size()); ++i) {
     const CompetenceVector* theirs = trajectories_[i]->kc_at(pretest_steps);
     if (!theirs) {
-      throw InvalidArgument(fmt::format("prior selection: classroom student {} has no KC vector at step {}",
-                                        trajectories_[i]->id, pretest_steps));
+      throw InvalidArgument(
+          fmt::format("prior selection: classroom student {} has no KC vector at step {}",
+                      trajectories_[i]->id, pretest_steps));
     }
     if (theirs->size() != kc.size()) {
-      throw InvalidArgument(fmt::format("prior selection: KC sizes differ ({} vs {})", theirs->size(), kc.size()));
+      throw InvalidArgument(
+          fmt::format("prior selection: KC sizes differ ({} vs {})", theirs->size(), kc.size()));
     }
     distances.push_back({(*theirs - kc).squaredNorm(), i});
   }
@@ -93,23 +104,29 @@ SelectionOutcome History::select_random(Rng& rng) const {
   return outcome;
 }
 
-SelectionOutcome History::select_ground_truth(const StudentDescriptor& student, int k, Rng& rng) const {
+SelectionOutcome History::select_ground_truth(const StudentDescriptor& student, int k,
+                                              Rng& rng) const {
   std::vector<std::pair<double, int>> same_kind;  // (|limb scale difference|, index)
   for (int i = 0; i < static_cast<int>(size()); ++i) {
     const auto& d = trajectories_[i]->descriptor;
-    if (d.env == student.env && d.variant == student.variant && d.student_type == student.student_type) {
+    if (d.env == student.env && d.variant == student.variant &&
+        d.student_type == student.student_type) {
       same_kind.push_back({std::abs(d.limb_scale - student.limb_scale), i});
     }
   }
   if (same_kind.empty()) {
-    throw InvalidArgument(fmt::format("ground-truth selection: no student of type {} ({}) in the history",
-                                      student.student_type, student.variant));
+    throw InvalidArgument(
+        fmt::format("ground-truth selection: no student of type {} ({}) in the history",
+                    student.student_type, student.variant));
   }
   // Shuffle first so that equal distances (all of them in the toy env) are broken at random.
-  for (std::size_t i = 0; i + 1 < same_kind.size(); ++i) std::swap(same_kind[i], same_kind[i + rng.below(same_kind.size() - i)]);
-  std::stable_sort(same_kind.begin(), same_kind.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t i = 0; i + 1 < same_kind.size(); ++i)
+    std::swap(same_kind[i], same_kind[i + rng.below(same_kind.size() - i)]);
+  std::stable_sort(same_kind.begin(), same_kind.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   SelectionOutcome outcome;
-  for (int i = 0; i < std::min<int>(k, static_cast<int>(same_kind.size())); ++i) outcome.neighbours.push_back(same_kind[i].second);
+  for (int i = 0; i < std::min<int>(k, static_cast<int>(same_kind.size())); ++i)
+    outcome.neighbours.push_back(same_kind[i].second);
   outcome.chosen = best_score_among(outcome.neighbours);
   return outcome;
 }

@@ -24,8 +24,8 @@ PriorSelection parse_prior_selection(const std::string& text);  // "kc", "random
 std::string to_string(PriorSelection selection);
 
 struct SelectionOutcome {
-  int chosen = -1;             // index into History::trajectories()
-  std::vector<int> neighbours; // the k candidates considered (kc, ground truth)
+  int chosen = -1;              // index into History::trajectories()
+  std::vector<int> neighbours;  // the k candidates considered (kc, ground truth)
 };
 
 // Trajectories are shared, immutable: copies and subsets of a History are cheap.
@@ -43,12 +43,14 @@ class History {
   // A seeded random subset with round(portion · size) trajectories (at least 1), in order.
   History subset(double portion, std::uint64_t seed) const;
 
-  SelectionOutcome select_by_competence(const CompetenceVector& kc, long long pretest_steps, int k) const;
+  SelectionOutcome select_by_competence(const CompetenceVector& kc, long long pretest_steps,
+                                        int k) const;
   SelectionOutcome select_random(Rng& rng) const;
   SelectionOutcome select_ground_truth(const StudentDescriptor& student, int k, Rng& rng) const;
 
  private:
-  explicit History(std::vector<std::shared_ptr<const Trajectory>> trajectories) : trajectories_(std::move(trajectories)) {}
+  explicit History(std::vector<std::shared_ptr<const Trajectory>> trajectories)
+      : trajectories_(std::move(trajectories)) {}
   int best_score_among(const std::vector<int>& candidates) const;
   std::vector<std::shared_ptr<const Trajectory>> trajectories_;
 };

@@ -1,6 +1,6 @@
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/meta/history.hpp"
@@ -44,7 +44,8 @@ TEST(TrajectoryTest, RewardMeansUseTheLastFiftyTasksOfKeptGaussians) {
   EXPECT_DOUBLE_EQ(means[1], 2.0);
 }
 
-Trajectory make_trajectory(int id, int type, double score, std::vector<AlpGmmFit> fits, double kc_value) {
+Trajectory make_trajectory(int id, int type, double score, std::vector<AlpGmmFit> fits,
+                           double kc_value) {
   Trajectory t;
   t.id = id;
   t.descriptor = {"toy", "v1", type, 1.0, static_cast<std::uint64_t>(id)};
@@ -58,8 +59,9 @@ Trajectory make_trajectory(int id, int type, double score, std::vector<AlpGmmFit
 }
 
 TEST(PriorsTest, KeepsGaussiansAboveTheThresholdAndDropsEmptyGmms) {
-  Trajectory t = make_trajectory(0, 0, 10, {make_fit(250, {0.1, 0.05}), make_fit(500, {0.25, 0.2, 0.7}),
-                                            make_fit(750, {0.21})}, 0);
+  Trajectory t = make_trajectory(
+      0, 0, 10,
+      {make_fit(250, {0.1, 0.05}), make_fit(500, {0.25, 0.2, 0.7}), make_fit(750, {0.21})}, 0);
   t.fit_reward_means = {0.1, 0.4, 0.8};
   const CurriculumPriors priors = extract_priors(t, 0.2);
   ASSERT_EQ(priors.steps.size(), 2u);  // the first GMM has nothing above 0.2
@@ -82,7 +84,8 @@ TEST(HistoryTest, KnnPicksTheBestScoreAmongTheNearest) {
   EXPECT_EQ(outcome.chosen, 1);
   // With k = 4 the far student with the best score wins.
   EXPECT_EQ(history.select_by_competence(CompetenceVector::Constant(4, 1.2), 20000, 4).chosen, 3);
-  EXPECT_THROW(history.select_by_competence(CompetenceVector::Constant(4, 1.2), 10000, 3), InvalidArgument);
+  EXPECT_THROW(history.select_by_competence(CompetenceVector::Constant(4, 1.2), 10000, 3),
+               InvalidArgument);
 }
 
 TEST(HistoryTest, GroundTruthKeepsTheSameType) {
@@ -111,7 +114,8 @@ TEST(HistoryTest, SubsetIsSeededAndSized) {
   std::vector<Trajectory> all;
   for (int i = 0; i < 40; ++i) all.push_back(make_trajectory(i, 0, i, {}, 0));
   const History history(all);
-  const History a = history.subset(0.25, 3), b = history.subset(0.25, 3), c = history.subset(0.25, 4);
+  const History a = history.subset(0.25, 3), b = history.subset(0.25, 3),
+                c = history.subset(0.25, 4);
   ASSERT_EQ(a.size(), 10u);
   std::vector<int> ids_a, ids_b, ids_c;
   for (std::size_t i = 0; i < a.size(); ++i) ids_a.push_back(a.at(i).id);

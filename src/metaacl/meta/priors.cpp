@@ -8,7 +8,8 @@ CurriculumPriors extract_priors(const Trajectory& trajectory, double lp_threshol
     const auto& fit = trajectory.fits[t];
     CurriculumStep step;
     step.episode = fit.episode;
-    step.reward_threshold = t < trajectory.fit_reward_means.size() ? trajectory.fit_reward_means[t] : 0.0;
+    step.reward_threshold =
+        t < trajectory.fit_reward_means.size() ? trajectory.fit_reward_means[t] : 0.0;
     for (int c = 0; c < fit.gmm.size(); ++c) {
       if (fit.mean_alp(c) > lp_threshold) {
         const auto& component = fit.gmm.component(c);

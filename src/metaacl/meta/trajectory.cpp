@@ -11,9 +11,10 @@ const CompetenceVector* Trajectory::kc_at(long long steps) const {
   return nullptr;
 }
 
-std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits, const std::vector<int>& origins,
-                                             const std::vector<double>& rewards, double lp_threshold,
-                                             int last_tasks) {
+std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
+                                             const std::vector<int>& origins,
+                                             const std::vector<double>& rewards,
+                                             double lp_threshold, int last_tasks) {
   std::vector<double> means;
   const long long total = static_cast<long long>(std::min(origins.size(), rewards.size()));
   for (std::size_t t = 0; t < fits.size(); ++t) {
@@ -26,7 +27,8 @@ std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
     for (long long e = end - 1; e >= begin; --e) {
       window_sum += rewards[e];
       const int origin = origins[e];
-      if (count < last_tasks && origin >= 0 && origin < static_cast<int>(kept.size()) && kept[origin]) {
+      if (count < last_tasks && origin >= 0 && origin < static_cast<int>(kept.size()) &&
+          kept[origin]) {
         sum += rewards[e];
         ++count;
       }

@@ -23,13 +23,13 @@ struct StudentDescriptor {
 struct Trajectory {
   int id = 0;  // the classroom index
   StudentDescriptor descriptor;
-  std::vector<AlpGmmFit> fits;          // C_raw
-  std::vector<double> fit_reward_means; // R_raw, one per fit (see compute_fit_reward_means)
-  double reward_lp_threshold = 0.2;     // the δ_LP R_raw was computed with
-  std::vector<long long> kc_steps;      // when each KC vector was taken
-  std::vector<CompetenceVector> kc;     // the KC vectors
-  double score = 0.0;                   // j_s: the sum of the final KC vector
-  std::vector<double> curve_scores;     // the environment's score at each evaluation
+  std::vector<AlpGmmFit> fits;           // C_raw
+  std::vector<double> fit_reward_means;  // R_raw, one per fit (see compute_fit_reward_means)
+  double reward_lp_threshold = 0.2;      // the δ_LP R_raw was computed with
+  std::vector<long long> kc_steps;       // when each KC vector was taken
+  std::vector<CompetenceVector> kc;      // the KC vectors
+  double score = 0.0;                    // j_s: the sum of the final KC vector
+  std::vector<double> curve_scores;      // the environment's score at each evaluation
 
   // The KC vector taken at `steps` (the pre-test), or nullptr.
   const CompetenceVector* kc_at(long long steps) const;
@@ -39,8 +39,9 @@ struct Trajectory {
 // tasks of episodes [e_t, e_{t+1}) that were drawn from one of its Gaussians with mean ALP
 // > lp_threshold. When no task of the window qualifies, the mean reward of the whole window
 // (the published code's mean of nothing is NaN, a threshold no student can reach).
-std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits, const std::vector<int>& origins,
-                                             const std::vector<double>& rewards, double lp_threshold,
-                                             int last_tasks = 50);
+std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
+                                             const std::vector<int>& origins,
+                                             const std::vector<double>& rewards,
+                                             double lp_threshold, int last_tasks = 50);
 
 }  // namespace metaacl

@@ -1,12 +1,12 @@
 #include "metaacl/plot/figure.hpp"
 
+#include <cairo.h>
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <cairo.h>
-#include <fmt/format.h>
 
 namespace metaacl::plot {
 
@@ -31,7 +31,11 @@ struct Figure::Series {
 };
 
 Figure::Figure(int width, int height, std::string title, std::string x_label, std::string y_label)
-    : width_(width), height_(height), title_(std::move(title)), x_label_(std::move(x_label)), y_label_(std::move(y_label)) {}
+    : width_(width),
+      height_(height),
+      title_(std::move(title)),
+      x_label_(std::move(x_label)),
+      y_label_(std::move(y_label)) {}
 Figure::~Figure() = default;
 Figure::Figure(Figure&&) noexcept = default;
 
@@ -50,22 +54,26 @@ void Figure::x_categories(std::vector<std::string> names) {
   x_range(-0.6, static_cast<double>(categories_.size()) - 0.4);
 }
 
-void Figure::line(const std::vector<double>& x, const std::vector<double>& y, Color color, const std::string& label,
-                  double width, bool dashed) {
+void Figure::line(const std::vector<double>& x, const std::vector<double>& y, Color color,
+                  const std::string& label, double width, bool dashed) {
   series_.push_back({Series::Kind::kLine, x, y, {}, color, {}, label, width, dashed});
 }
-void Figure::band(const std::vector<double>& x, const std::vector<double>& low, const std::vector<double>& high, Color color) {
+void Figure::band(const std::vector<double>& x, const std::vector<double>& low,
+                  const std::vector<double>& high, Color color) {
   series_.push_back({Series::Kind::kBand, x, low, high, color, {}, "", 0, false});
 }
-void Figure::points(const std::vector<double>& x, const std::vector<double>& y, Color color, double radius,
-                    const std::string& label, Marker marker, Color edge, double edge_width) {
+void Figure::points(const std::vector<double>& x, const std::vector<double>& y, Color color,
+                    double radius, const std::string& label, Marker marker, Color edge,
+                    double edge_width) {
   Series s{Series::Kind::kPoints, x, y, {}, color, edge, label, radius, false};
   s.marker = marker;
   s.edge_width = edge_width;
   series_.push_back(std::move(s));
 }
-void Figure::error_bar(double x, double center, double low, double high, Color color, double half_width) {
-  series_.push_back({Series::Kind::kErrorBar, {x, half_width}, {center, low}, {high}, color, {}, "", 2.0, false});
+void Figure::error_bar(double x, double center, double low, double high, Color color,
+                       double half_width) {
+  series_.push_back(
+      {Series::Kind::kErrorBar, {x, half_width}, {center, low}, {high}, color, {}, "", 2.0, false});
 }
 void Figure::vertical_line(double x, Color color, const std::string& label, bool dashed) {
   series_.push_back({Series::Kind::kVertical, {x}, {}, {}, color, {}, label, 1.5, dashed});
@@ -87,7 +95,8 @@ std::vector<double> nice_ticks(double low, double high) {
     }
   }
   std::vector<double> ticks;
-  for (double t = std::ceil(low / step) * step; t <= high + 1e-9 * span; t += step) ticks.push_back(std::abs(t) < 1e-12 * span ? 0.0 : t);
+  for (double t = std::ceil(low / step) * step; t <= high + 1e-9 * span; t += step)
+    ticks.push_back(std::abs(t) < 1e-12 * span ? 0.0 : t);
   return ticks;
 }
 
@@ -101,8 +110,13 @@ void set_color(cairo_t* cr, const Color& c) { cairo_set_source_rgba(cr, c.r, c.g
 
 void draw_marker(cairo_t* cr, Marker marker, double x, double y, double r) {
   switch (marker) {
-    case Marker::kCircle: cairo_new_sub_path(cr); cairo_arc(cr, x, y, r, 0, 2 * M_PI); break;
-    case Marker::kSquare: cairo_rectangle(cr, x - r, y - r, 2 * r, 2 * r); break;
+    case Marker::kCircle:
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, x, y, r, 0, 2 * M_PI);
+      break;
+    case Marker::kSquare:
+      cairo_rectangle(cr, x - r, y - r, 2 * r, 2 * r);
+      break;
     case Marker::kTriangle:
       cairo_move_to(cr, x, y - 1.2 * r);
       cairo_line_to(cr, x + 1.1 * r, y + 0.8 * r);
@@ -119,8 +133,8 @@ void draw_marker(cairo_t* cr, Marker marker, double x, double y, double r) {
 }
 
 // A marker filled with `fill` (crosses are stroked), with an edge when edge_width > 0.
-void paint_marker(cairo_t* cr, Marker marker, double x, double y, double r, const Color& fill, const Color& edge,
-                  double edge_width) {
+void paint_marker(cairo_t* cr, Marker marker, double x, double y, double r, const Color& fill,
+                  const Color& edge, double edge_width) {
   draw_marker(cr, marker, x, y, r);
   set_color(cr, fill);
   if (marker == Marker::kCross) {
@@ -145,19 +159,29 @@ void Figure::save_png(const std::filesystem::path& path) const {
     double ax = std::numeric_limits<double>::infinity(), bx = -ax, ay = ax, by = -ax;
     for (const auto& s : series_) {
       if (s.kind == Series::Kind::kErrorBar) {
-        ax = std::min(ax, s.x[0]); bx = std::max(bx, s.x[0]);
-        ay = std::min(ay, s.y[1]); by = std::max(by, s.y2[0]);
+        ax = std::min(ax, s.x[0]);
+        bx = std::max(bx, s.x[0]);
+        ay = std::min(ay, s.y[1]);
+        by = std::max(by, s.y2[0]);
         continue;
       }
-      for (double v : s.x) { ax = std::min(ax, v); bx = std::max(bx, v); }
+      for (double v : s.x) {
+        ax = std::min(ax, v);
+        bx = std::max(bx, v);
+      }
       for (const auto* ys : {&s.y, &s.y2}) {
         for (double v : *ys) {
-          if (std::isfinite(v)) { ay = std::min(ay, v); by = std::max(by, v); }
+          if (std::isfinite(v)) {
+            ay = std::min(ay, v);
+            by = std::max(by, v);
+          }
         }
       }
     }
     if (!has_x_range_ && std::isfinite(ax)) {
-      const bool scatter = std::any_of(series_.begin(), series_.end(), [](const Series& s) { return s.kind == Series::Kind::kPoints; });
+      const bool scatter = std::any_of(series_.begin(), series_.end(), [](const Series& s) {
+        return s.kind == Series::Kind::kPoints;
+      });
       const double pad = scatter ? (bx > ax ? 0.05 * (bx - ax) : 1.0) : 0.0;  // room for markers
       xl = ax - pad;
       xh = bx > ax ? bx + pad : ax + 1;
@@ -247,19 +271,22 @@ void Figure::save_png(const std::filesystem::path& path) const {
     cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
     switch (s.kind) {
       case Series::Kind::kBand:
-        for (std::size_t i = 0; i < s.x.size(); ++i) (i == 0 ? cairo_move_to : cairo_line_to)(cr, px(s.x[i]), py(s.y2[i]));
+        for (std::size_t i = 0; i < s.x.size(); ++i)
+          (i == 0 ? cairo_move_to : cairo_line_to)(cr, px(s.x[i]), py(s.y2[i]));
         for (std::size_t i = s.x.size(); i-- > 0;) cairo_line_to(cr, px(s.x[i]), py(s.y[i]));
         cairo_close_path(cr);
         cairo_fill(cr);
         break;
       case Series::Kind::kLine:
         cairo_set_line_width(cr, s.width);
-        for (std::size_t i = 0; i < s.x.size(); ++i) (i == 0 ? cairo_move_to : cairo_line_to)(cr, px(s.x[i]), py(s.y[i]));
+        for (std::size_t i = 0; i < s.x.size(); ++i)
+          (i == 0 ? cairo_move_to : cairo_line_to)(cr, px(s.x[i]), py(s.y[i]));
         cairo_stroke(cr);
         break;
       case Series::Kind::kPoints:
         for (std::size_t i = 0; i < s.x.size(); ++i) {
-          paint_marker(cr, s.marker, px(s.x[i]), py(s.y[i]), s.width, s.color, s.edge, s.edge_width);
+          paint_marker(cr, s.marker, px(s.x[i]), py(s.y[i]), s.width, s.color, s.edge,
+                       s.edge_width);
         }
         break;
       case Series::Kind::kErrorBar: {
@@ -323,7 +350,8 @@ void Figure::save_png(const std::filesystem::path& path) const {
   const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS) {
-    throw std::runtime_error(fmt::format("cannot write {}: {}", path.string(), cairo_status_to_string(status)));
+    throw std::runtime_error(
+        fmt::format("cannot write {}: {}", path.string(), cairo_status_to_string(status)));
   }
 }
 

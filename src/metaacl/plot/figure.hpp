@@ -28,13 +28,15 @@ class Figure {
   // Category names on the x axis at x = 0, 1, ...
   void x_categories(std::vector<std::string> names);
 
-  void line(const std::vector<double>& x, const std::vector<double>& y, Color color, const std::string& label = "",
-            double width = 2.0, bool dashed = false);
-  void band(const std::vector<double>& x, const std::vector<double>& low, const std::vector<double>& high, Color color);
-  void points(const std::vector<double>& x, const std::vector<double>& y, Color color, double radius = 3.0,
-              const std::string& label = "", Marker marker = Marker::kCircle, Color edge = {0, 0, 0, 0},
-              double edge_width = 0.0);
-  void error_bar(double x, double center, double low, double high, Color color, double half_width = 0.25);
+  void line(const std::vector<double>& x, const std::vector<double>& y, Color color,
+            const std::string& label = "", double width = 2.0, bool dashed = false);
+  void band(const std::vector<double>& x, const std::vector<double>& low,
+            const std::vector<double>& high, Color color);
+  void points(const std::vector<double>& x, const std::vector<double>& y, Color color,
+              double radius = 3.0, const std::string& label = "", Marker marker = Marker::kCircle,
+              Color edge = {0, 0, 0, 0}, double edge_width = 0.0);
+  void error_bar(double x, double center, double low, double high, Color color,
+                 double half_width = 0.25);
   void vertical_line(double x, Color color, const std::string& label = "", bool dashed = true);
 
   // Throws std::runtime_error naming the path when the PNG cannot be written.

@@ -1,9 +1,8 @@
 // Descriptive statistics and Welch's t-test, as the paper reports its tables.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 namespace metaacl::stats {
 
@@ -24,7 +23,9 @@ WelchResult welch_t_test(const std::vector<double>& a, const std::vector<double>
 struct Pca {
   Eigen::RowVectorXd mean;
   Eigen::MatrixXd axes;  // D × components, the principal axes by decreasing variance
-  Eigen::MatrixXd project(const Eigen::MatrixXd& rows) const { return (rows.rowwise() - mean) * axes; }
+  Eigen::MatrixXd project(const Eigen::MatrixXd& rows) const {
+    return (rows.rowwise() - mean) * axes;
+  }
 };
 Pca fit_pca(const Eigen::MatrixXd& data, int components);
 

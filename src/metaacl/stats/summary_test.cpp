@@ -13,9 +13,12 @@ TEST(StatsTest, MeanStdSem) {
 }
 
 TEST(StatsTest, WelchMatchesScipy) {
-  // scipy 1.10: ttest_ind(a, b, equal_var=False) gives t = -3.6007094407700695, p = 0.0012904331306382985.
-  const std::vector<double> a = {19.7, 20.6, 21.2, 20.1, 20.9, 18.6, 20.4, 20.3, 21.7, 19.8, 20.5, 19.2, 20.0, 21.1, 20.8};
-  const std::vector<double> b = {21.4, 20.1, 22.7, 21.8, 20.9, 23.2, 21.3, 22.0, 20.2, 22.5, 21.6, 19.8, 22.9, 21.0, 21.7};
+  // scipy 1.10: ttest_ind(a, b, equal_var=False) gives t = -3.6007094407700695, p =
+  // 0.0012904331306382985.
+  const std::vector<double> a = {19.7, 20.6, 21.2, 20.1, 20.9, 18.6, 20.4, 20.3,
+                                 21.7, 19.8, 20.5, 19.2, 20.0, 21.1, 20.8};
+  const std::vector<double> b = {21.4, 20.1, 22.7, 21.8, 20.9, 23.2, 21.3, 22.0,
+                                 20.2, 22.5, 21.6, 19.8, 22.9, 21.0, 21.7};
   const WelchResult result = welch_t_test(a, b);
   EXPECT_NEAR(result.t, -3.6007094407700695, 1e-10);
   EXPECT_NEAR(result.p_two_sided, 0.0012904331306382985, 1e-10);

@@ -29,7 +29,8 @@ void Writer::put_matrix(const Eigen::MatrixXd& matrix) {
 
 void Reader::need(std::size_t bytes) const {
   if (position_ + bytes > data_.size()) {
-    throw StoreError(fmt::format("corrupted blob: needs {} more bytes at offset {} of {}", bytes, position_, data_.size()));
+    throw StoreError(fmt::format("corrupted blob: needs {} more bytes at offset {} of {}", bytes,
+                                 position_, data_.size()));
   }
 }
 
@@ -52,7 +53,8 @@ Eigen::VectorXd Reader::get_vector() {
 Eigen::MatrixXd Reader::get_matrix() {
   const auto rows = get<std::uint32_t>();
   const auto cols = get<std::uint32_t>();
-  if (static_cast<std::uint64_t>(rows) * cols > kMaxCount) throw StoreError("corrupted blob: matrix too large");
+  if (static_cast<std::uint64_t>(rows) * cols > kMaxCount)
+    throw StoreError("corrupted blob: matrix too large");
   Eigen::MatrixXd matrix(rows, cols);
   for (Eigen::Index i = 0; i < matrix.size(); ++i) matrix.data()[i] = get<double>();
   return matrix;
@@ -94,9 +96,11 @@ std::vector<std::uint8_t> encode_trajectory(const Trajectory& t) {
 
 Trajectory decode_trajectory(const std::vector<std::uint8_t>& blob) {
   Reader r(blob);
-  if (r.get<std::uint32_t>() != kTrajectoryMagic) throw StoreError("corrupted blob: not a trajectory");
+  if (r.get<std::uint32_t>() != kTrajectoryMagic)
+    throw StoreError("corrupted blob: not a trajectory");
   const auto version = r.get<std::uint32_t>();
-  if (version != kTrajectoryVersion) throw StoreError(fmt::format("trajectory format version {} is unknown", version));
+  if (version != kTrajectoryVersion)
+    throw StoreError(fmt::format("trajectory format version {} is unknown", version));
   Trajectory t;
   t.id = r.get<std::int32_t>();
   t.descriptor.env = r.get_string();
@@ -109,7 +113,8 @@ Trajectory decode_trajectory(const std::vector<std::uint8_t>& blob) {
   for (std::uint32_t f = 0; f < fits; ++f) {
     const auto episode = r.get<std::int64_t>();
     const auto components = r.get<std::uint32_t>();
-    if (components == 0 || components > 10000) throw StoreError("corrupted blob: bad component count");
+    if (components == 0 || components > 10000)
+      throw StoreError("corrupted blob: bad component count");
     std::vector<double> weights;
     std::vector<Eigen::VectorXd> means;
     std::vector<Eigen::MatrixXd> covariances;

@@ -2,12 +2,11 @@
 // little-endian fixed-width values, counts before arrays, a magic tag and version in front.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <cstring>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "metaacl/meta/trajectory.hpp"
 

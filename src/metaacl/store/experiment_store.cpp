@@ -1,8 +1,8 @@
 #include "metaacl/store/experiment_store.hpp"
 
-#include <cstring>
-
 #include <fmt/format.h>
+
+#include <cstring>
 
 #include "metaacl/store/codec.hpp"
 
@@ -54,12 +54,14 @@ std::vector<int> split_ints(const std::string& text) {
 
 }  // namespace
 
-ExperimentStore::ExperimentStore(const std::filesystem::path& db_path, Database::Mode mode) : db_(db_path, mode) {
+ExperimentStore::ExperimentStore(const std::filesystem::path& db_path, Database::Mode mode)
+    : db_(db_path, mode) {
   if (mode == Database::Mode::kReadWrite) create_schema();
   // A file that is SQLite but not ours is rejected by name.
   auto check = db_.prepare("SELECT count(*) FROM sqlite_master WHERE type='table' AND name='runs'");
   check.step();
-  if (check.column_int(0) == 0) throw StoreError(fmt::format("{} is not a metaacl experiment database", db_path.string()));
+  if (check.column_int(0) == 0)
+    throw StoreError(fmt::format("{} is not a metaacl experiment database", db_path.string()));
 }
 
 void ExperimentStore::create_schema() {
@@ -91,7 +93,9 @@ std::optional<std::string> ExperimentStore::config_json() {
 
 void ExperimentStore::save_config_json(const std::string& json) {
   std::lock_guard lock(mutex_);
-  db_.prepare("INSERT OR REPLACE INTO config (key, value) VALUES ('resolved', ?)").bind(1, json).run();
+  db_.prepare("INSERT OR REPLACE INTO config (key, value) VALUES ('resolved', ?)")
+      .bind(1, json)
+      .run();
 }
 
 std::set<RunKey> ExperimentStore::finished() {
@@ -99,7 +103,8 @@ std::set<RunKey> ExperimentStore::finished() {
   std::set<RunKey> keys;
   auto statement = db_.prepare("SELECT phase, condition, student FROM runs");
   while (statement.step()) {
-    keys.insert({statement.column_text(0), statement.column_text(1), static_cast<int>(statement.column_int(2))});
+    keys.insert({statement.column_text(0), statement.column_text(1),
+                 static_cast<int>(statement.column_int(2))});
   }
   return keys;
 }
@@ -109,17 +114,22 @@ void ExperimentStore::save(const RunRecord& r) {
   Transaction transaction(db_);
   {
     auto insert = db_.prepare(
-        "INSERT OR REPLACE INTO runs (phase, condition, student, student_type, seed, final_score, episodes, "
+        "INSERT OR REPLACE INTO runs (phase, condition, student, student_type, seed, final_score, "
+        "episodes, "
         "wall_time_s, selected, neighbours, pretest_kc) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     insert.bind(1, r.key.phase).bind(2, r.key.condition).bind(3, std::int64_t{r.key.student});
     insert.bind(4, std::int64_t{r.student_type}).bind(5, static_cast<std::int64_t>(r.seed));
-    insert.bind(6, r.final_score).bind(7, static_cast<std::int64_t>(r.episodes)).bind(8, r.wall_time_s);
+    insert.bind(6, r.final_score)
+        .bind(7, static_cast<std::int64_t>(r.episodes))
+        .bind(8, r.wall_time_s);
     if (r.selected >= 0) insert.bind(9, std::int64_t{r.selected});
     if (!r.neighbours.empty()) insert.bind(10, join_ints(r.neighbours));
     if (r.pretest_kc) insert.bind_blob(11, encode_vector(*r.pretest_kc));
     insert.run();
   }
-  auto curve = db_.prepare("INSERT OR REPLACE INTO curves (phase, condition, student, step, score) VALUES (?, ?, ?, ?, ?)");
+  auto curve = db_.prepare(
+      "INSERT OR REPLACE INTO curves (phase, condition, student, step, score) VALUES (?, ?, ?, ?, "
+      "?)");
   for (const auto& [step, score] : r.curve) {
     curve.reset();
     curve.bind(1, r.key.phase).bind(2, r.key.condition).bind(3, std::int64_t{r.key.student});
@@ -133,7 +143,8 @@ void ExperimentStore::save(const RunRecord& r) {
         .run();
   }
   if (!r.samples.empty()) {
-    db_.prepare("INSERT OR REPLACE INTO samples (phase, condition, student, data) VALUES (?, ?, ?, ?)")
+    db_.prepare(
+           "INSERT OR REPLACE INTO samples (phase, condition, student, data) VALUES (?, ?, ?, ?)")
         .bind(1, r.key.phase)
         .bind(2, r.key.condition)
         .bind(3, std::int64_t{r.key.student})
@@ -147,7 +158,8 @@ std::vector<RunRecord> ExperimentStore::runs(const std::string& phase) {
   std::lock_guard lock(mutex_);
   std::vector<RunRecord> records;
   auto statement = db_.prepare(
-      "SELECT condition, student, student_type, seed, final_score, episodes, wall_time_s, selected, neighbours, "
+      "SELECT condition, student, student_type, seed, final_score, episodes, wall_time_s, "
+      "selected, neighbours, "
       "pretest_kc FROM runs WHERE phase = ? ORDER BY condition, student");
   statement.bind(1, phase);
   while (statement.step()) {
@@ -163,13 +175,16 @@ std::vector<RunRecord> ExperimentStore::runs(const std::string& phase) {
     if (!statement.column_is_null(9)) r.pretest_kc = decode_vector(statement.column_blob(9));
     records.push_back(std::move(r));
   }
-  auto curve = db_.prepare("SELECT condition, student, step, score FROM curves WHERE phase = ? ORDER BY condition, student, step");
+  auto curve = db_.prepare(
+      "SELECT condition, student, step, score FROM curves WHERE phase = ? ORDER BY condition, "
+      "student, step");
   curve.bind(1, phase);
   std::size_t at = 0;
   while (curve.step()) {
     const RunKey key{phase, curve.column_text(0), static_cast<int>(curve.column_int(1))};
     while (at < records.size() && records[at].key < key) ++at;
-    if (at < records.size() && records[at].key == key) records[at].curve.push_back({curve.column_int(2), curve.column_double(3)});
+    if (at < records.size() && records[at].key == key)
+      records[at].curve.push_back({curve.column_int(2), curve.column_double(3)});
   }
   return records;
 }
@@ -182,8 +197,8 @@ std::vector<Trajectory> ExperimentStore::trajectories() {
     try {
       trajectories.push_back(decode_trajectory(statement.column_blob(1)));
     } catch (const StoreError& error) {
-      throw StoreError(fmt::format("{}: trajectory of classroom student {}: {}", db_.path().string(),
-                                   statement.column_int(0), error.what()));
+      throw StoreError(fmt::format("{}: trajectory of classroom student {}: {}",
+                                   db_.path().string(), statement.column_int(0), error.what()));
     }
   }
   return trajectories;
@@ -191,7 +206,8 @@ std::vector<Trajectory> ExperimentStore::trajectories() {
 
 std::vector<SampledTask> ExperimentStore::samples(const RunKey& key) {
   std::lock_guard lock(mutex_);
-  auto statement = db_.prepare("SELECT data FROM samples WHERE phase = ? AND condition = ? AND student = ?");
+  auto statement =
+      db_.prepare("SELECT data FROM samples WHERE phase = ? AND condition = ? AND student = ?");
   statement.bind(1, key.phase).bind(2, key.condition).bind(3, std::int64_t{key.student});
   if (!statement.step()) return {};
   return decode_samples(statement.column_blob(0));
@@ -200,8 +216,11 @@ std::vector<SampledTask> ExperimentStore::samples(const RunKey& key) {
 std::vector<RunKey> ExperimentStore::sampled_runs() {
   std::lock_guard lock(mutex_);
   std::vector<RunKey> keys;
-  auto statement = db_.prepare("SELECT phase, condition, student FROM samples ORDER BY phase, condition, student");
-  while (statement.step()) keys.push_back({statement.column_text(0), statement.column_text(1), static_cast<int>(statement.column_int(2))});
+  auto statement = db_.prepare(
+      "SELECT phase, condition, student FROM samples ORDER BY phase, condition, student");
+  while (statement.step())
+    keys.push_back({statement.column_text(0), statement.column_text(1),
+                    static_cast<int>(statement.column_int(2))});
   return keys;
 }
 

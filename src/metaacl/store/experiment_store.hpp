@@ -40,8 +40,8 @@ struct RunRecord {
   double wall_time_s = 0.0;
   std::vector<std::pair<long long, double>> curve;  // (steps, score)
   // Test runs of conditions that select priors.
-  int selected = -1;                      // the classroom id chosen
-  std::vector<int> neighbours;            // the candidates considered
+  int selected = -1;            // the classroom id chosen
+  std::vector<int> neighbours;  // the candidates considered
   std::optional<Eigen::VectorXd> pretest_kc;
   // Classroom runs.
   std::optional<Trajectory> trajectory;

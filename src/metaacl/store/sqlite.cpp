@@ -1,13 +1,13 @@
 #include "metaacl/store/sqlite.hpp"
 
-#include <sqlite3.h>
-
 #include <fmt/format.h>
+#include <sqlite3.h>
 
 namespace metaacl::store {
 
 Statement::Statement(sqlite3* db, std::string_view sql) : db_(db), sql_(sql) {
-  if (sqlite3_prepare_v2(db_, sql_.c_str(), static_cast<int>(sql_.size()), &statement_, nullptr) != SQLITE_OK) {
+  if (sqlite3_prepare_v2(db_, sql_.c_str(), static_cast<int>(sql_.size()), &statement_, nullptr) !=
+      SQLITE_OK) {
     throw StoreError(fmt::format("SQL error in '{}': {}", sql_, sqlite3_errmsg(db_)));
   }
 }
@@ -23,11 +23,13 @@ Statement& Statement::bind(int index, double value) {
   return *this;
 }
 Statement& Statement::bind(int index, std::string_view value) {
-  sqlite3_bind_text(statement_, index, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT);
+  sqlite3_bind_text(statement_, index, value.data(), static_cast<int>(value.size()),
+                    SQLITE_TRANSIENT);
   return *this;
 }
 Statement& Statement::bind_blob(int index, const std::vector<std::uint8_t>& value) {
-  sqlite3_bind_blob(statement_, index, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT);
+  sqlite3_bind_blob(statement_, index, value.data(), static_cast<int>(value.size()),
+                    SQLITE_TRANSIENT);
   return *this;
 }
 
@@ -48,8 +50,12 @@ void Statement::reset() {
   sqlite3_clear_bindings(statement_);
 }
 
-std::int64_t Statement::column_int(int index) const { return sqlite3_column_int64(statement_, index); }
-double Statement::column_double(int index) const { return sqlite3_column_double(statement_, index); }
+std::int64_t Statement::column_int(int index) const {
+  return sqlite3_column_int64(statement_, index);
+}
+double Statement::column_double(int index) const {
+  return sqlite3_column_double(statement_, index);
+}
 std::string Statement::column_text(int index) const {
   const auto* text = sqlite3_column_text(statement_, index);
   return text ? std::string(reinterpret_cast<const char*>(text)) : std::string();
@@ -59,10 +65,13 @@ std::vector<std::uint8_t> Statement::column_blob(int index) const {
   const int size = sqlite3_column_bytes(statement_, index);
   return data ? std::vector<std::uint8_t>(data, data + size) : std::vector<std::uint8_t>();
 }
-bool Statement::column_is_null(int index) const { return sqlite3_column_type(statement_, index) == SQLITE_NULL; }
+bool Statement::column_is_null(int index) const {
+  return sqlite3_column_type(statement_, index) == SQLITE_NULL;
+}
 
 Database::Database(const std::filesystem::path& path, Mode mode) : path_(path) {
-  const int flags = mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  const int flags =
+      mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   if (sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
@@ -80,7 +89,8 @@ Database::Database(const std::filesystem::path& path, Mode mode) : path_(path) {
   } catch (const StoreError& error) {
     sqlite3_close(db_);
     db_ = nullptr;
-    throw StoreError(fmt::format("{} is not a readable metaacl database: {}", path.string(), error.what()));
+    throw StoreError(
+        fmt::format("{} is not a readable metaacl database: {}", path.string(), error.what()));
   }
 }
 
@@ -92,7 +102,8 @@ void Database::execute(std::string_view sql) {
   if (sqlite3_exec(db_, statement.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
     const std::string message = error ? error : "unknown error";
     sqlite3_free(error);
-    throw StoreError(fmt::format("SQL error in '{}' on {}: {}", statement, path_.string(), message));
+    throw StoreError(
+        fmt::format("SQL error in '{}' on {}: {}", statement, path_.string(), message));
   }
 }
 

@@ -8,7 +8,8 @@ namespace metaacl {
 
 class ToyStudent : public Student {
  public:
-  ToyStudent(ToyVariant variant, int student_type) : env_(variant, student_type), space_(ToyEnv::task_space()) {}
+  ToyStudent(ToyVariant variant, int student_type)
+      : env_(variant, student_type), space_(ToyEnv::task_space()) {}
 
   double train_episode(const Task& task) override {
     ++episodes_;

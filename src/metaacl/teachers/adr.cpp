@@ -1,9 +1,9 @@
 #include "metaacl/teachers/adr.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <numeric>
-
-#include <fmt/format.h>
 
 #include "metaacl/core/error.hpp"
 
@@ -15,9 +15,11 @@ AdrTeacher::AdrTeacher(TaskSpace space, AdrOptions options, std::uint64_t seed)
   // The box starts inside the task space (the published Parkour code could start outside it).
   space_.check_contains(options_.initial_task);
   if (static_cast<int>(options_.step_sizes.size()) != dims) {
-    throw InvalidArgument(fmt::format("ADR: {} step sizes for {} dimensions", options_.step_sizes.size(), dims));
+    throw InvalidArgument(
+        fmt::format("ADR: {} step sizes for {} dimensions", options_.step_sizes.size(), dims));
   }
-  if (options_.queue_length < 1) throw InvalidArgument(fmt::format("ADR: queue length {} < 1", options_.queue_length));
+  if (options_.queue_length < 1)
+    throw InvalidArgument(fmt::format("ADR: queue length {} < 1", options_.queue_length));
   low_ = high_ = options_.initial_task;
   low_queues_.resize(dims);
   high_queues_.resize(dims);
@@ -41,7 +43,8 @@ Task AdrTeacher::sample() {
   return task;
 }
 
-void AdrTeacher::feed(std::deque<double>& queue, double reward, double& bound, double step, double limit) {
+void AdrTeacher::feed(std::deque<double>& queue, double reward, double& bound, double step,
+                      double limit) {
   queue.push_back(reward);
   if (static_cast<int>(queue.size()) > options_.queue_length) queue.pop_front();
   if (static_cast<int>(queue.size()) < options_.queue_length) return;
@@ -55,8 +58,10 @@ void AdrTeacher::update(const Task& task, double reward) {
   check_teacher_update(space_, task, reward);
   for (int d = 0; d < space_.size(); ++d) {
     // A task on a degenerate side feeds both queues.
-    if (task[d] == low_[d]) feed(low_queues_[d], reward, low_[d], -options_.step_sizes[d], space_.lows()[d]);
-    if (task[d] == high_[d]) feed(high_queues_[d], reward, high_[d], options_.step_sizes[d], space_.highs()[d]);
+    if (task[d] == low_[d])
+      feed(low_queues_[d], reward, low_[d], -options_.step_sizes[d], space_.lows()[d]);
+    if (task[d] == high_[d])
+      feed(high_queues_[d], reward, high_[d], options_.step_sizes[d], space_.highs()[d]);
   }
 }
 

@@ -8,7 +8,8 @@
 
 namespace metaacl {
 
-AgainTeacher::AgainTeacher(TaskSpace space, AgainOptions options, PriorsProvider provider, std::uint64_t seed)
+AgainTeacher::AgainTeacher(TaskSpace space, AgainOptions options, PriorsProvider provider,
+                           std::uint64_t seed)
     : space_(space),
       options_(options),
       provider_(std::move(provider)),
@@ -16,11 +17,13 @@ AgainTeacher::AgainTeacher(TaskSpace space, AgainOptions options, PriorsProvider
       alp_gmm_(space, options.alp_gmm, Rng(seed).split("alp-gmm").seed()) {
   if (!provider_) throw InvalidArgument("AGAIN: KC-based selection needs a priors provider");
   if (!(options_.random_ratio_low >= 0.0 && options_.random_ratio_low <= 1.0)) {
-    throw InvalidArgument(fmt::format("AGAIN: random_ratio_low = {} is not in [0, 1]", options_.random_ratio_low));
+    throw InvalidArgument(
+        fmt::format("AGAIN: random_ratio_low = {} is not in [0, 1]", options_.random_ratio_low));
   }
 }
 
-AgainTeacher::AgainTeacher(TaskSpace space, AgainOptions options, CurriculumPriors priors, std::uint64_t seed)
+AgainTeacher::AgainTeacher(TaskSpace space, AgainOptions options, CurriculumPriors priors,
+                           std::uint64_t seed)
     : space_(space),
       options_(options),
       rng_(Rng(seed).split("again")),
@@ -29,7 +32,8 @@ AgainTeacher::AgainTeacher(TaskSpace space, AgainOptions options, CurriculumPrio
 }
 
 std::string AgainTeacher::name() const {
-  return fmt::format("{}-{}", options_.use_alp_gmm ? "again" : "in", mode_letter(options_.curriculum.mode));
+  return fmt::format("{}-{}", options_.use_alp_gmm ? "again" : "in",
+                     mode_letter(options_.curriculum.mode));
 }
 
 void AgainTeacher::start_curriculum(CurriculumPriors priors) {
@@ -45,7 +49,8 @@ Task AgainTeacher::sample() {
   last_niche_ = -1;
   if (pretraining()) {
     const Task task = alp_gmm_.sample();
-    origins_.push_back(alp_gmm_.origins().back() == kRandomOrigin ? TaskOriginKind::kRandom : TaskOriginKind::kAlpGmm);
+    origins_.push_back(alp_gmm_.origins().back() == kRandomOrigin ? TaskOriginKind::kRandom
+                                                                  : TaskOriginKind::kAlpGmm);
     return task;
   }
   if (options_.use_alp_gmm && rng_.uniform() < options_.random_ratio_low) {

@@ -26,7 +26,7 @@
 namespace metaacl {
 
 struct AgainOptions {
-  bool use_alp_gmm = true;      // false: IN alone
+  bool use_alp_gmm = true;  // false: IN alone
   NicheCurriculumOptions curriculum;
   double random_ratio_low = 0.02;  // ρ_low after selection (toy 2%, Parkour 0%)
   AlpGmmOptions alp_gmm;           // its random_ratio is ρ_high, used while pre-training

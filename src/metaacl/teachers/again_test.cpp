@@ -20,14 +20,15 @@ Niche niche_at(double x, double y, double lp) {
 // Three GMMs with one niche each, at x = 0.1, 0.5, 0.9, thresholds 0.3, 0.6, 0.9.
 CurriculumPriors three_steps() {
   CurriculumPriors priors;
-  for (int i = 0; i < 3; ++i) priors.steps.push_back({250LL * (i + 1), {niche_at(0.1 + 0.4 * i, 0.5, 0.5)}, 0.3 * (i + 1)});
+  for (int i = 0; i < 3; ++i)
+    priors.steps.push_back({250LL * (i + 1), {niche_at(0.1 + 0.4 * i, 0.5, 0.5)}, 0.3 * (i + 1)});
   return priors;
 }
 
 TEST(NicheCurriculumTest, RewardModeStepsOnlyWhenTheWindowMeanReachesTheThreshold) {
   NicheCurriculum curriculum(three_steps(), {CurriculumMode::kReward, 250, 10, 1.0});
   for (int i = 0; i < 9; ++i) curriculum.record(1.0, true);
-  EXPECT_EQ(curriculum.index(), 0);  // the window is not full yet
+  EXPECT_EQ(curriculum.index(), 0);                            // the window is not full yet
   for (int i = 0; i < 20; ++i) curriculum.record(1.0, false);  // tasks from elsewhere do not count
   EXPECT_EQ(curriculum.index(), 0);
   curriculum.record(0.0, true);  // full: mean 0.9 >= 0.3
@@ -102,10 +103,13 @@ TEST(AgainTest, InAloneSamplesOnlyItsCurrentNiche) {
 TEST(AgainTest, PretrainsWithAlpGmmUntilThePretestThenSelects) {
   AgainOptions options;
   CompetenceVector seen;
-  AgainTeacher again(unit_square(), options, [&](const CompetenceVector& kc) {
-    seen = kc;
-    return three_steps();
-  }, 5);
+  AgainTeacher again(
+      unit_square(), options,
+      [&](const CompetenceVector& kc) {
+        seen = kc;
+        return three_steps();
+      },
+      5);
   for (int i = 0; i < 300; ++i) {
     const Task t = again.sample();
     again.update(t, t[0] < 0.2 ? 0.5 * (i % 2) : 0.0);
@@ -120,9 +124,15 @@ TEST(AgainTest, PretrainsWithAlpGmmUntilThePretestThenSelects) {
   for (int i = 0; i < 4000; ++i) {
     const Task t = again.sample();
     switch (again.origins().back()) {
-      case TaskOriginKind::kNiche: ++niche; break;
-      case TaskOriginKind::kAlpGmm: ++alp_gmm; break;
-      case TaskOriginKind::kRandom: ++random; break;
+      case TaskOriginKind::kNiche:
+        ++niche;
+        break;
+      case TaskOriginKind::kAlpGmm:
+        ++alp_gmm;
+        break;
+      case TaskOriginKind::kRandom:
+        ++random;
+        break;
     }
     again.update(t, 0.0);
   }

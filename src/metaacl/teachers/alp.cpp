@@ -1,8 +1,8 @@
 #include "metaacl/teachers/alp.hpp"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "metaacl/core/error.hpp"
 
@@ -10,7 +10,8 @@ namespace metaacl {
 
 AlpComputer::AlpComputer(int task_dim, int min_history)
     : task_dim_(task_dim), min_history_(min_history), distinct_tasks_(std::max(task_dim, 1)) {
-  if (task_dim < 1) throw InvalidArgument(fmt::format("ALP: task dimension {} must be >= 1", task_dim));
+  if (task_dim < 1)
+    throw InvalidArgument(fmt::format("ALP: task dimension {} must be >= 1", task_dim));
 }
 
 long long AlpComputer::nearest(const Task& task) const {
@@ -21,9 +22,11 @@ long long AlpComputer::nearest(const Task& task) const {
 
 double AlpComputer::add(const Task& task, double reward) {
   if (task.size() != task_dim_) {
-    throw InvalidArgument(fmt::format("ALP: task has {} dimensions, expected {}", task.size(), task_dim_));
+    throw InvalidArgument(
+        fmt::format("ALP: task has {} dimensions, expected {}", task.size(), task_dim_));
   }
-  if (!std::isfinite(reward)) throw InvalidArgument(fmt::format("ALP: reward {} is not finite", reward));
+  if (!std::isfinite(reward))
+    throw InvalidArgument(fmt::format("ALP: reward {} is not finite", reward));
   if (!task.allFinite()) throw InvalidArgument("ALP: task has a non-finite coordinate");
   double alp = 0.0;
   bool repeat = false;

@@ -15,12 +15,14 @@ AlpGmmTeacher::AlpGmmTeacher(TaskSpace space, AlpGmmOptions options, std::uint64
       sampling_rng_(Rng(seed).split("sampling")),
       alp_(space_.size(), options.alp_min_history) {
   if (options_.fit_rate < options_.selection.k_min) {
-    throw InvalidArgument(fmt::format("alp-gmm: fit_rate = {} must be at least k_min = {}", options_.fit_rate,
-                                      options_.selection.k_min));
+    throw InvalidArgument(fmt::format("alp-gmm: fit_rate = {} must be at least k_min = {}",
+                                      options_.fit_rate, options_.selection.k_min));
   }
-  if (options_.bootstrap < 0) throw InvalidArgument(fmt::format("alp-gmm: bootstrap = {} < 0", options_.bootstrap));
+  if (options_.bootstrap < 0)
+    throw InvalidArgument(fmt::format("alp-gmm: bootstrap = {} < 0", options_.bootstrap));
   if (!(options_.random_ratio >= 0.0 && options_.random_ratio <= 1.0)) {
-    throw InvalidArgument(fmt::format("alp-gmm: random_ratio = {} is not in [0, 1]", options_.random_ratio));
+    throw InvalidArgument(
+        fmt::format("alp-gmm: random_ratio = {} is not in [0, 1]", options_.random_ratio));
   }
 }
 

@@ -16,10 +16,10 @@
 namespace metaacl {
 
 struct AlpGmmOptions {
-  int fit_rate = 250;          // N: a fit at episodes N, 2N, ... on the last N (task, ALP) points
-  int bootstrap = 250;         // random tasks before the first fit (the reference's nb_random)
-  double random_ratio = 0.1;   // ρ_rnd: probability of a uniform task once GMMs exist
-  int alp_min_history = 6;     // ALP is 0 until the history holds this many tasks
+  int fit_rate = 250;         // N: a fit at episodes N, 2N, ... on the last N (task, ALP) points
+  int bootstrap = 250;        // random tasks before the first fit (the reference's nb_random)
+  double random_ratio = 0.1;  // ρ_rnd: probability of a uniform task once GMMs exist
+  int alp_min_history = 6;    // ALP is 0 until the history holds this many tasks
   gmm::SelectionOptions selection;  // k = 2..10, AIC, sklearn's EM settings
 };
 
@@ -27,7 +27,9 @@ struct AlpGmmOptions {
 struct AlpGmmFit {
   long long episode = 0;     // number of updates when it was fitted (250, 500, ...)
   gmm::GaussianMixture gmm;  // over [task, ALP]; component i's mean ALP is mean[i][D]
-  double mean_alp(int component) const { return gmm.component(component).mean(gmm.dimension() - 1); }
+  double mean_alp(int component) const {
+    return gmm.component(component).mean(gmm.dimension() - 1);
+  }
 };
 
 // Where a sampled task came from.

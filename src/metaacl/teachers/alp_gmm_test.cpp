@@ -11,7 +11,9 @@ namespace {
 TaskSpace parkour_like_space() { return TaskSpace({{"gate_y", 2.5, 7.5}, {"spacing", 0.0, 6.0}}); }
 
 // A student with learning progress only in one corner: noisy rewards there, 0 elsewhere.
-double corner_reward(const Task& task, Rng& rng) { return (task[0] < 3.5 && task[1] < 1.2) ? rng.uniform() : 0.0; }
+double corner_reward(const Task& task, Rng& rng) {
+  return (task[0] < 3.5 && task[1] < 1.2) ? rng.uniform() : 0.0;
+}
 
 TEST(AlpGmmTest, BootstrapsWithRandomTasksThenFitsEveryWindow) {
   AlpGmmTeacher teacher(parkour_like_space(), AlpGmmOptions{}, 3);

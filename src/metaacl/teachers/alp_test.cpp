@@ -1,8 +1,8 @@
 #include "metaacl/teachers/alp.hpp"
 
-#include <vector>
-
 #include <gtest/gtest.h>
+
+#include <vector>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/core/rng.hpp"
@@ -80,7 +80,8 @@ TEST(GrowingKdTreeTest, MatchesBruteForceOnClusteredPoints) {
     double best_dist = 1e300;
     for (std::size_t i = 0; i < priority.size(); ++i) {
       double dist = 0.0;
-      for (int d = 0; d < 3; ++d) dist += (query[d] - coordinates[i * 3 + d]) * (query[d] - coordinates[i * 3 + d]);
+      for (int d = 0; d < 3; ++d)
+        dist += (query[d] - coordinates[i * 3 + d]) * (query[d] - coordinates[i * 3 + d]);
       if (dist < best_dist || (dist == best_dist && priority[i] > priority[best])) {
         best = i;
         best_dist = dist;

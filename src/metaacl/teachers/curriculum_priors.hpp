@@ -3,9 +3,8 @@
 // LP_ti exceeded δ_LP, and R's reward threshold μ_r^t for IN-R.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 namespace metaacl {
 

@@ -19,6 +19,7 @@ struct TeacherSettings {
 const std::vector<std::string>& teacher_names();
 
 // Throws InvalidArgument naming the teacher when it is unknown.
-std::unique_ptr<Teacher> make_teacher(const TeacherSettings& settings, const TaskSpace& space, std::uint64_t seed);
+std::unique_ptr<Teacher> make_teacher(const TeacherSettings& settings, const TaskSpace& space,
+                                      std::uint64_t seed);
 
 }  // namespace metaacl

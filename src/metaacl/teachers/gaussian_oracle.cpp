@@ -1,15 +1,16 @@
 #include "metaacl/teachers/gaussian_oracle.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <numeric>
-
-#include <fmt/format.h>
 
 #include "metaacl/core/error.hpp"
 
 namespace metaacl {
 
-GaussianOracleTeacher::GaussianOracleTeacher(TaskSpace space, GaussianOracleOptions options, std::uint64_t seed)
+GaussianOracleTeacher::GaussianOracleTeacher(TaskSpace space, GaussianOracleOptions options,
+                                             std::uint64_t seed)
     : space_(std::move(space)), options_(std::move(options)), rng_(Rng(seed).split("oracle")) {
   if (options_.start.size() != space_.size() || options_.end.size() != space_.size()) {
     throw InvalidArgument("oracle: start and end must have the task space's dimensions");

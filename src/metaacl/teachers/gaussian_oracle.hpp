@@ -13,12 +13,12 @@
 namespace metaacl {
 
 struct GaussianOracleOptions {
-  Task start;                       // the easiest task (BipedalWalker: [0, 6])
-  Task end;                         // the hardest task ([3, 0])
+  Task start;  // the easiest task (BipedalWalker: [0, 6])
+  Task end;    // the hardest task ([3, 0])
   int steps = 50;
   double variance = 0.05;
   int window = 50;
-  double reward_threshold = 0.76;   // 230 mapped from [-150, 350] to [0, 1]
+  double reward_threshold = 0.76;  // 230 mapped from [-150, 350] to [0, 1]
 };
 
 class GaussianOracleTeacher : public Teacher {

@@ -4,8 +4,8 @@
 
 namespace metaacl {
 
-Task sample_gaussian_task(const Eigen::VectorXd& mean, const Eigen::MatrixXd& covariance, const TaskSpace& space,
-                          Rng& rng) {
+Task sample_gaussian_task(const Eigen::VectorXd& mean, const Eigen::MatrixXd& covariance,
+                          const TaskSpace& space, Rng& rng) {
   const int dims = space.size();
   const Eigen::MatrixXd factor = gmm::robust_cholesky(covariance.topLeftCorner(dims, dims));
   Eigen::VectorXd z(dims);

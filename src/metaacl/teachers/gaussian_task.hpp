@@ -10,7 +10,7 @@
 
 namespace metaacl {
 
-Task sample_gaussian_task(const Eigen::VectorXd& mean, const Eigen::MatrixXd& covariance, const TaskSpace& space,
-                          Rng& rng);
+Task sample_gaussian_task(const Eigen::VectorXd& mean, const Eigen::MatrixXd& covariance,
+                          const TaskSpace& space, Rng& rng);
 
 }  // namespace metaacl

@@ -1,17 +1,19 @@
 #include "metaacl/teachers/growing_kd_tree.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <limits>
-
-#include <fmt/format.h>
 
 #include "metaacl/core/error.hpp"
 
 namespace metaacl {
 
-GrowingKdTree::GrowingKdTree(int dim, int bucket_size) : dim_(dim), bucket_size_(static_cast<std::size_t>(bucket_size)) {
+GrowingKdTree::GrowingKdTree(int dim, int bucket_size)
+    : dim_(dim), bucket_size_(static_cast<std::size_t>(bucket_size)) {
   if (dim < 1 || bucket_size < 2) {
-    throw InvalidArgument(fmt::format("kd-tree: dim = {} and bucket size = {} must be >= 1 and >= 2", dim, bucket_size));
+    throw InvalidArgument(fmt::format(
+        "kd-tree: dim = {} and bucket size = {} must be >= 1 and >= 2", dim, bucket_size));
   }
   nodes_.emplace_back();  // the root starts as an empty leaf
 }
@@ -28,7 +30,8 @@ std::uint32_t GrowingKdTree::insert(const double* point) {
     ++n.size;
     if (n.split_dim < 0) break;
     const int next = point[n.split_dim] < n.split_value ? n.below : n.above;
-    if (scapegoat < 0 && n.size > 2 * bucket_size_ && 10 * (nodes_[next].size + 1) > 9 * n.size) scapegoat = node;
+    if (scapegoat < 0 && n.size > 2 * bucket_size_ && 10 * (nodes_[next].size + 1) > 9 * n.size)
+      scapegoat = node;
     node = next;
   }
   nodes_[node].points.push_back(id);
@@ -128,13 +131,14 @@ double GrowingKdTree::squared_distance(const double* query, std::uint32_t id) co
   return sum;
 }
 
-void GrowingKdTree::search(int node, const double* query, const std::vector<std::size_t>& priority, Neighbour& best,
-                           bool& found) const {
+void GrowingKdTree::search(int node, const double* query, const std::vector<std::size_t>& priority,
+                           Neighbour& best, bool& found) const {
   const Node& n = nodes_[node];
   if (n.split_dim < 0) {
     for (auto id : n.points) {
       const double dist = squared_distance(query, id);
-      if (!found || dist < best.squared_distance || (dist == best.squared_distance && priority[id] > priority[best.id])) {
+      if (!found || dist < best.squared_distance ||
+          (dist == best.squared_distance && priority[id] > priority[best.id])) {
         best = {id, dist};
         found = true;
       }
@@ -149,7 +153,8 @@ void GrowingKdTree::search(int node, const double* query, const std::vector<std:
   if (!found || offset * offset <= best.squared_distance) search(far, query, priority, best, found);
 }
 
-GrowingKdTree::Neighbour GrowingKdTree::nearest(const double* query, const std::vector<std::size_t>& priority) const {
+GrowingKdTree::Neighbour GrowingKdTree::nearest(const double* query,
+                                                const std::vector<std::size_t>& priority) const {
   if (size() == 0) throw InvalidArgument("kd-tree: nearest() on an empty tree");
   Neighbour best;
   bool found = false;

@@ -28,15 +28,17 @@ class GrowingKdTree {
 
   std::size_t size() const { return coordinates_.size() / dim_; }
   int dim() const { return dim_; }
-  const double* point(std::uint32_t id) const { return coordinates_.data() + static_cast<std::size_t>(id) * dim_; }
+  const double* point(std::uint32_t id) const {
+    return coordinates_.data() + static_cast<std::size_t>(id) * dim_;
+  }
   int depth() const;
 
  private:
   struct Node {
     int split_dim = -1;  // -1: a leaf
     double split_value = 0.0;
-    int below = -1;      // child with coordinate < split_value
-    int above = -1;      // child with coordinate >= split_value
+    int below = -1;                     // child with coordinate < split_value
+    int above = -1;                     // child with coordinate >= split_value
     std::size_t size = 0;               // points in the subtree
     std::vector<std::uint32_t> points;  // a leaf's points
   };
@@ -45,8 +47,8 @@ class GrowingKdTree {
   void build(int node, std::vector<std::uint32_t> ids);
   void collect(int node, std::vector<std::uint32_t>& ids);
   int new_node();
-  void search(int node, const double* query, const std::vector<std::size_t>& priority, Neighbour& best,
-              bool& found) const;
+  void search(int node, const double* query, const std::vector<std::size_t>& priority,
+              Neighbour& best, bool& found) const;
   double squared_distance(const double* query, std::uint32_t id) const;
 
   int dim_;

@@ -1,8 +1,8 @@
 #include "metaacl/teachers/niche_curriculum.hpp"
 
-#include <algorithm>
-
 #include <fmt/format.h>
+
+#include <algorithm>
 
 #include "metaacl/core/error.hpp"
 
@@ -17,24 +17,30 @@ CurriculumMode parse_curriculum_mode(const std::string& text) {
 
 std::string to_string(CurriculumMode mode) {
   switch (mode) {
-    case CurriculumMode::kTime: return "time";
-    case CurriculumMode::kPool: return "pool";
-    case CurriculumMode::kReward: return "reward";
+    case CurriculumMode::kTime:
+      return "time";
+    case CurriculumMode::kPool:
+      return "pool";
+    case CurriculumMode::kReward:
+      return "reward";
   }
   return "reward";
 }
 
-char mode_letter(CurriculumMode mode) { return mode == CurriculumMode::kTime ? 'T' : mode == CurriculumMode::kPool ? 'P' : 'R'; }
+char mode_letter(CurriculumMode mode) {
+  return mode == CurriculumMode::kTime ? 'T' : mode == CurriculumMode::kPool ? 'P' : 'R';
+}
 
 NicheCurriculum::NicheCurriculum(CurriculumPriors priors, NicheCurriculumOptions options)
     : priors_(std::move(priors)), options_(options) {
   if (priors_.empty()) throw InvalidArgument("IN: the curriculum priors are empty (no GMM kept)");
   if (options_.period < 1 || options_.reward_window < 1) {
-    throw InvalidArgument(fmt::format("IN: period {} and reward window {} must be >= 1", options_.period,
-                                      options_.reward_window));
+    throw InvalidArgument(fmt::format("IN: period {} and reward window {} must be >= 1",
+                                      options_.period, options_.reward_window));
   }
   if (options_.mode == CurriculumMode::kPool) {
-    for (const auto& step : priors_.steps) current_.insert(current_.end(), step.niches.begin(), step.niches.end());
+    for (const auto& step : priors_.steps)
+      current_.insert(current_.end(), step.niches.begin(), step.niches.end());
   } else {
     set_index(0);
   }
@@ -51,7 +57,8 @@ bool NicheCurriculum::record(double reward, bool from_niche) {
     case CurriculumMode::kPool:
       return false;
     case CurriculumMode::kTime: {
-      const int target = static_cast<int>(std::min<long long>(episodes_ / options_.period, last_index()));
+      const int target =
+          static_cast<int>(std::min<long long>(episodes_ / options_.period, last_index()));
       if (target == index_) return false;
       set_index(target);
       return true;

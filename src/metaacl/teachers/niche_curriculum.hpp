@@ -22,8 +22,8 @@ char mode_letter(CurriculumMode mode);  // T, P, R
 
 struct NicheCurriculumOptions {
   CurriculumMode mode = CurriculumMode::kReward;
-  int period = 250;            // IN-T: episodes per GMM (ALP-GMM's fit rate)
-  int reward_window = 10;      // IN-R: rewards averaged (the published code's -rlen default)
+  int period = 250;              // IN-T: episodes per GMM (ALP-GMM's fit rate)
+  int reward_window = 10;        // IN-R: rewards averaged (the published code's -rlen default)
   double tolerance_ratio = 1.0;  // IN-R: step when mean >= tolerance_ratio · μ_r
 };
 

@@ -10,10 +10,13 @@ namespace metaacl {
 
 class RandomTeacher : public Teacher {
  public:
-  RandomTeacher(TaskSpace space, std::uint64_t seed) : space_(std::move(space)), rng_(Rng(seed).split("uniform")) {}
+  RandomTeacher(TaskSpace space, std::uint64_t seed)
+      : space_(std::move(space)), rng_(Rng(seed).split("uniform")) {}
 
   Task sample() override { return space_.sample_uniform(rng_); }
-  void update(const Task& task, double reward) override { check_teacher_update(space_, task, reward); }
+  void update(const Task& task, double reward) override {
+    check_teacher_update(space_, task, reward);
+  }
   const TaskSpace& task_space() const override { return space_; }
   std::string name() const override { return "random"; }
 

@@ -1,8 +1,8 @@
 #include "metaacl/teachers/teacher.hpp"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "metaacl/core/error.hpp"
 
@@ -10,7 +10,8 @@ namespace metaacl {
 
 void check_teacher_update(const TaskSpace& space, const Task& task, double reward) {
   space.check_contains(task);
-  if (!std::isfinite(reward)) throw InvalidArgument(fmt::format("teacher update: reward {} is not finite", reward));
+  if (!std::isfinite(reward))
+    throw InvalidArgument(fmt::format("teacher update: reward {} is not finite", reward));
 }
 
 }  // namespace metaacl

@@ -1,8 +1,8 @@
 #include "metaacl/envs/toy/toy_env.hpp"
 
-#include <algorithm>
-
 #include <fmt/format.h>
+
+#include <algorithm>
 
 #include "metaacl/core/error.hpp"
 
@@ -26,10 +26,20 @@ int bin_of(double value) {
 std::array<double, 2> rotate(double x, double y, int rotation) {
   double rx = x, ry = y;
   switch (rotation) {
-    case 1: rx = 1.0 - y; ry = x; break;
-    case 2: rx = 1.0 - x; ry = 1.0 - y; break;
-    case 3: rx = y; ry = 1.0 - x; break;
-    default: break;
+    case 1:
+      rx = 1.0 - y;
+      ry = x;
+      break;
+    case 2:
+      rx = 1.0 - x;
+      ry = 1.0 - y;
+      break;
+    case 3:
+      rx = y;
+      ry = 1.0 - x;
+      break;
+    default:
+      break;
   }
   return {static_cast<double>(static_cast<float>(rx)), static_cast<double>(static_cast<float>(ry))};
 }
@@ -50,13 +60,16 @@ ToyVariant parse_toy_variant(const std::string& text) {
 
 std::string to_string(ToyVariant variant) { return variant == ToyVariant::kV1 ? "v1" : "v2"; }
 
-ToyEnv::ToyEnv(ToyVariant variant, int student_type) : variant_(variant), student_type_(student_type) {
+ToyEnv::ToyEnv(ToyVariant variant, int student_type)
+    : variant_(variant), student_type_(student_type) {
   if (student_type < 0 || student_type >= student_types(variant)) {
-    throw InvalidArgument(fmt::format("toy {}: student type {} is not in [0, {})", to_string(variant), student_type,
-                                      student_types(variant)));
+    throw InvalidArgument(fmt::format("toy {}: student type {} is not in [0, {})",
+                                      to_string(variant), student_type, student_types(variant)));
   }
   // v2's start cell (t mod 20, t div 20); v1 starts at (0, 0) of its rotated frame.
-  start_cell_ = variant == ToyVariant::kV1 ? 0 : (student_type % kCellsPerSide) * kCellsPerSide + student_type / kCellsPerSide;
+  start_cell_ = variant == ToyVariant::kV1
+                    ? 0
+                    : (student_type % kCellsPerSide) * kCellsPerSide + student_type / kCellsPerSide;
   for (int a = 0; a < kCellsPerSide; ++a) {
     for (int b = 0; b < kCellsPerSide; ++b) {
       Task centre(2);
@@ -93,7 +106,8 @@ bool ToyEnv::unlocked(int cell) const {
     const int neighbour = ni * kCellsPerSide + nj;
     return neighbour != cell && counts_[neighbour] >= kUnlockCount;
   };
-  if (variant_ == ToyVariant::kV1) return unlocks(i - 1, j) || unlocks(i, j - 1) || unlocks(i - 1, j - 1);
+  if (variant_ == ToyVariant::kV1)
+    return unlocks(i - 1, j) || unlocks(i, j - 1) || unlocks(i - 1, j - 1);
   return unlocks(i - 1, j) || unlocks(i + 1, j) || unlocks(i, j - 1) || unlocks(i, j + 1);
 }
 
@@ -103,10 +117,13 @@ double ToyEnv::train(const Task& task) {
   return static_cast<double>(counts_[cell]) / kMaxCount;
 }
 
-double ToyEnv::test(const Task& task) const { return static_cast<double>(counts_[cell_of(task)]) / kMaxCount; }
+double ToyEnv::test(const Task& task) const {
+  return static_cast<double>(counts_[cell_of(task)]) / kMaxCount;
+}
 
 double ToyEnv::score() const {
-  const auto mastered = std::count_if(counts_.begin(), counts_.end(), [](int c) { return c > kMasteredCount; });
+  const auto mastered =
+      std::count_if(counts_.begin(), counts_.end(), [](int c) { return c > kMasteredCount; });
   return 100.0 * static_cast<double>(mastered) / kCells;
 }
 

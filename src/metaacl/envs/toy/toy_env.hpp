@@ -43,7 +43,8 @@ class ToyEnv {
 
   // % of the 400 cells with |C| > 75.
   double score() const;
-  // The KC vector: the raw counts of the 400 cells in parameter-space order, index x_bin·20 + y_bin.
+  // The KC vector: the raw counts of the 400 cells in parameter-space order, index x_bin·20 +
+  // y_bin.
   CompetenceVector competence() const;
 
   // The cell of a task in the student's own frame (after the v1 rotation): i·20 + j.
