@@ -12,13 +12,10 @@
 namespace metaacl {
 namespace {
 
-// The parts of the config that decide results (`jobs` does not).
-nlohmann::json result_defining(const ExperimentConfig& config) { return to_json(config); }
-
 void check_same_config(store::ExperimentStore& store, const ExperimentConfig& config,
                        const std::filesystem::path& dir) {
   const auto saved = store.config_json();
-  const nlohmann::json current = result_defining(config);
+  const nlohmann::json current = to_json(config);  // everything that decides results (not `jobs`)
   if (!saved) {
     store.save_config_json(current.dump());
     return;

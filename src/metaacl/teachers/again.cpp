@@ -7,25 +7,36 @@
 #include "metaacl/teachers/proportional_choice.hpp"
 
 namespace metaacl {
+namespace {
+
+const AgainOptions& checked(const AgainOptions& options) {
+  if (!(options.random_ratio_low >= 0.0 && options.random_ratio_low <= 1.0)) {
+    throw InvalidArgument(
+        fmt::format("AGAIN: random_ratio_low = {} is not in [0, 1]", options.random_ratio_low));
+  }
+  if (options.lp_refresh_every < 1 || options.lp_window < 1) {
+    throw InvalidArgument(fmt::format("AGAIN: lp_refresh_every = {} and lp_window = {} must be >= 1",
+                                      options.lp_refresh_every, options.lp_window));
+  }
+  return options;
+}
+
+}  // namespace
 
 AgainTeacher::AgainTeacher(TaskSpace space, AgainOptions options, PriorsProvider provider,
                            std::uint64_t seed)
     : space_(space),
-      options_(options),
+      options_(checked(options)),
       provider_(std::move(provider)),
       rng_(Rng(seed).split("again")),
       alp_gmm_(space, options.alp_gmm, Rng(seed).split("alp-gmm").seed()) {
   if (!provider_) throw InvalidArgument("AGAIN: KC-based selection needs a priors provider");
-  if (!(options_.random_ratio_low >= 0.0 && options_.random_ratio_low <= 1.0)) {
-    throw InvalidArgument(
-        fmt::format("AGAIN: random_ratio_low = {} is not in [0, 1]", options_.random_ratio_low));
-  }
 }
 
 AgainTeacher::AgainTeacher(TaskSpace space, AgainOptions options, CurriculumPriors priors,
                            std::uint64_t seed)
     : space_(space),
-      options_(options),
+      options_(checked(options)),
       rng_(Rng(seed).split("again")),
       alp_gmm_(space, options.alp_gmm, Rng(seed).split("alp-gmm").seed()) {
   start_curriculum(std::move(priors));

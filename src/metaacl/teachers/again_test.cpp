@@ -86,6 +86,16 @@ TEST(NicheCurriculumTest, EmptyPriorsAreRejected) {
   EXPECT_THROW(NicheCurriculum(CurriculumPriors{}, {}), InvalidArgument);
 }
 
+TEST(AgainTest, RejectsBadOptionsWhicheverTheSelection) {
+  AgainOptions options;
+  options.random_ratio_low = -0.1;
+  EXPECT_THROW(AgainTeacher(unit_square(), options, three_steps(), 1), InvalidArgument);
+  EXPECT_THROW(AgainTeacher(unit_square(), options, [](const CompetenceVector&) { return three_steps(); }, 1),
+               InvalidArgument);
+  options.random_ratio_low = 0.02;
+  EXPECT_THROW(AgainTeacher(unit_square(), options, PriorsProvider{}, 1), InvalidArgument);
+}
+
 TEST(AgainTest, InAloneSamplesOnlyItsCurrentNiche) {
   AgainOptions options;
   options.use_alp_gmm = false;
