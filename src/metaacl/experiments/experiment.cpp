@@ -55,6 +55,11 @@ History load_history(const ExperimentConfig& config, store::ExperimentStore& own
 
 ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::filesystem::path& dir,
                                  const ExperimentOptions& options) {
+  const bool needs_history = std::any_of(config.conditions.begin(), config.conditions.end(),
+                                         [](const ConditionConfig& c) { return c.uses_history(); });
+  if (needs_history && config.history != "classroom" && !std::filesystem::exists(config.history)) {
+    throw InvalidArgument(fmt::format("history: {} does not exist", config.history));  // before writing anything
+  }
   std::filesystem::create_directories(dir);
   store::ExperimentStore store(dir / "experiment.db");
   check_same_config(store, config, dir);
@@ -113,8 +118,6 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
   }
 
   // Test phase: every condition on the same students (type and teacher seed).
-  const bool needs_history = std::any_of(config.conditions.begin(), config.conditions.end(),
-                                         [](const ConditionConfig& c) { return c.uses_history(); });
   const History history = needs_history ? load_history(config, store) : History();
   if (needs_history && history.size() == 0) {
     throw InvalidArgument(

@@ -64,6 +64,30 @@ TEST(ExperimentTest, InterruptedThenResumedGivesTheSameTable) {
   std::filesystem::remove_all(parts);
 }
 
+TEST(ExperimentTest, HistoryFromAnotherExperimentsDatabase) {
+  const auto source = fresh_dir("history_source");
+  const auto reuse = fresh_dir("history_reuse");
+  ExperimentConfig config = parse_experiment_config(kSmallExperiment, "small.yaml", {"test.students=2"});
+  run_experiment(config, source);
+  config = parse_experiment_config(kSmallExperiment, "small.yaml",
+                                   {"test.students=2", "classroom.students=0",
+                                    "history=" + (source / "experiment.db").string()});
+  const ExperimentOutcome outcome = run_experiment(config, reuse);
+  EXPECT_TRUE(outcome.complete);
+  EXPECT_EQ(outcome.runs_done, 4 * 2);  // no classroom phase of its own
+  store::ExperimentStore store(reuse / "experiment.db", store::Database::Mode::kReadOnly);
+  EXPECT_TRUE(store.trajectories().empty());
+  int with_selection = 0;
+  for (const auto& run : store.runs("test")) with_selection += run.selected >= 0;
+  EXPECT_EQ(with_selection, 2 * 2);  // AGAIN-R and IN-T_GT chose from the other classroom
+  config.history = (source / "missing.db").string();
+  const auto refused = fresh_dir("history_missing");
+  EXPECT_THROW(run_experiment(config, refused), InvalidArgument);
+  EXPECT_FALSE(std::filesystem::exists(refused));  // refused before writing anything
+  std::filesystem::remove_all(source);
+  std::filesystem::remove_all(reuse);
+}
+
 TEST(ExperimentTest, ResumingWithADifferentConfigIsRefused) {
   const auto dir = fresh_dir("changed");
   ExperimentOptions options;
