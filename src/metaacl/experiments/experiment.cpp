@@ -58,7 +58,8 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
   const bool needs_history = std::any_of(config.conditions.begin(), config.conditions.end(),
                                          [](const ConditionConfig& c) { return c.uses_history(); });
   if (needs_history && config.history != "classroom" && !std::filesystem::exists(config.history)) {
-    throw InvalidArgument(fmt::format("history: {} does not exist", config.history));  // before writing anything
+    throw InvalidArgument(
+        fmt::format("history: {} does not exist", config.history));  // before writing anything
   }
   std::filesystem::create_directories(dir);
   store::ExperimentStore store(dir / "experiment.db");

@@ -67,7 +67,8 @@ TEST(ExperimentTest, InterruptedThenResumedGivesTheSameTable) {
 TEST(ExperimentTest, HistoryFromAnotherExperimentsDatabase) {
   const auto source = fresh_dir("history_source");
   const auto reuse = fresh_dir("history_reuse");
-  ExperimentConfig config = parse_experiment_config(kSmallExperiment, "small.yaml", {"test.students=2"});
+  ExperimentConfig config =
+      parse_experiment_config(kSmallExperiment, "small.yaml", {"test.students=2"});
   run_experiment(config, source);
   config = parse_experiment_config(kSmallExperiment, "small.yaml",
                                    {"test.students=2", "classroom.students=0",

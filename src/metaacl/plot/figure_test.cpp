@@ -1,17 +1,20 @@
 #include "metaacl/plot/figure.hpp"
 
+#include <cairo.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 namespace metaacl::plot {
 namespace {
 
 std::uint32_t big_endian(const unsigned char* bytes) {
-  return (std::uint32_t{bytes[0]} << 24) | (std::uint32_t{bytes[1]} << 16) | (std::uint32_t{bytes[2]} << 8) | bytes[3];
+  return (std::uint32_t{bytes[0]} << 24) | (std::uint32_t{bytes[1]} << 16) |
+         (std::uint32_t{bytes[2]} << 8) | bytes[3];
 }
 
 TEST(FigureTest, WritesAPngOfTheRequestedSize) {
@@ -31,7 +34,23 @@ TEST(FigureTest, WritesAPngOfTheRequestedSize) {
   EXPECT_EQ(std::string(header.begin() + 12, header.begin() + 16), "IHDR");
   EXPECT_EQ(big_endian(&header[16]), 640u);
   EXPECT_EQ(big_endian(&header[20]), 480u);
-  EXPECT_GT(std::filesystem::file_size(path), 2000u);  // not a blank image
+  // Read it back: the line's colour appears, so something was drawn.
+  cairo_surface_t* image = cairo_image_surface_create_from_png(path.c_str());
+  ASSERT_EQ(cairo_surface_status(image), CAIRO_STATUS_SUCCESS);
+  const int stride = cairo_image_surface_get_stride(image);
+  const unsigned char* data = cairo_image_surface_get_data(image);
+  int line_pixels = 0;
+  for (int y = 0; y < 480; ++y) {
+    for (int x = 0; x < 640; ++x) {
+      const unsigned char* px = data + y * stride + 4 * x;  // B, G, R, A
+      const Color c = palette(0);
+      if (std::abs(px[2] - c.r * 255) < 3 && std::abs(px[1] - c.g * 255) < 3 &&
+          std::abs(px[0] - c.b * 255) < 3)
+        ++line_pixels;
+    }
+  }
+  cairo_surface_destroy(image);
+  EXPECT_GT(line_pixels, 100);
   std::filesystem::remove(path);
 }
 

@@ -15,8 +15,9 @@ const AgainOptions& checked(const AgainOptions& options) {
         fmt::format("AGAIN: random_ratio_low = {} is not in [0, 1]", options.random_ratio_low));
   }
   if (options.lp_refresh_every < 1 || options.lp_window < 1) {
-    throw InvalidArgument(fmt::format("AGAIN: lp_refresh_every = {} and lp_window = {} must be >= 1",
-                                      options.lp_refresh_every, options.lp_window));
+    throw InvalidArgument(
+        fmt::format("AGAIN: lp_refresh_every = {} and lp_window = {} must be >= 1",
+                    options.lp_refresh_every, options.lp_window));
   }
   return options;
 }

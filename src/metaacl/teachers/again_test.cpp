@@ -90,8 +90,10 @@ TEST(AgainTest, RejectsBadOptionsWhicheverTheSelection) {
   AgainOptions options;
   options.random_ratio_low = -0.1;
   EXPECT_THROW(AgainTeacher(unit_square(), options, three_steps(), 1), InvalidArgument);
-  EXPECT_THROW(AgainTeacher(unit_square(), options, [](const CompetenceVector&) { return three_steps(); }, 1),
-               InvalidArgument);
+  EXPECT_THROW(
+      AgainTeacher(
+          unit_square(), options, [](const CompetenceVector&) { return three_steps(); }, 1),
+      InvalidArgument);
   options.random_ratio_low = 0.02;
   EXPECT_THROW(AgainTeacher(unit_square(), options, PriorsProvider{}, 1), InvalidArgument);
 }
