@@ -31,7 +31,28 @@ struct BuiltTeacher {
   std::unique_ptr<Teacher> teacher;
   AgainTeacher* again = nullptr;
   AlpGmmTeacher* alp_gmm = nullptr;
+
+  // Where the task just sampled came from, as a TaskOriginKind.
+  std::int8_t last_origin() const {
+    if (again) return static_cast<std::int8_t>(again->origins().back());
+    if (alp_gmm && alp_gmm->origins().back() != kRandomOrigin)
+      return static_cast<std::int8_t>(TaskOriginKind::kAlpGmm);
+    return static_cast<std::int8_t>(TaskOriginKind::kRandom);
+  }
 };
+
+StudentDescriptor describe_student(const ExperimentConfig& config, const RunSpec& spec) {
+  return {config.env, to_string(config.toy_variant), spec.student_type, 1.0, spec.seed};
+}
+
+// Records which classroom student was chosen (and the candidates) and returns its priors.
+CurriculumPriors chosen_priors(const ExperimentConfig& config, const History& history,
+                               const SelectionOutcome& outcome, store::RunRecord& record) {
+  const Trajectory& trajectory = history.at(outcome.chosen);
+  record.selected = trajectory.id;
+  for (int n : outcome.neighbours) record.neighbours.push_back(history.at(n).id);
+  return extract_priors(trajectory, config.lp_threshold);
+}
 
 BuiltTeacher build_teacher(const ExperimentConfig& config, const RunSpec& spec,
                            const TaskSpace& space, const History& history,
@@ -68,28 +89,21 @@ BuiltTeacher build_teacher(const ExperimentConfig& config, const RunSpec& spec,
     std::unique_ptr<AgainTeacher> teacher;
     if (c.selection == PriorSelection::kKnowledgeComponents) {
       auto provider = [chosen_from, &config, &record](const CompetenceVector& kc) {
-        const SelectionOutcome outcome =
-            chosen_from.select_by_competence(kc, config.pretest_at, config.knn);
-        const Trajectory& trajectory = chosen_from.at(outcome.chosen);
-        record.selected = trajectory.id;
-        for (int n : outcome.neighbours) record.neighbours.push_back(chosen_from.at(n).id);
         record.pretest_kc = kc;
-        return extract_priors(trajectory, config.lp_threshold);
+        return chosen_priors(config, chosen_from,
+                             chosen_from.select_by_competence(kc, config.pretest_at, config.knn),
+                             record);
       };
       teacher = std::make_unique<AgainTeacher>(space, options, provider, spec.seed);
     } else {
       Rng selection_rng = Rng(spec.seed).split("selection");
-      const StudentDescriptor student{config.env, to_string(config.toy_variant), spec.student_type,
-                                      1.0, spec.seed};
       const SelectionOutcome outcome =
           c.selection == PriorSelection::kRandom
               ? chosen_from.select_random(selection_rng)
-              : chosen_from.select_ground_truth(student, config.knn, selection_rng);
-      const Trajectory& trajectory = chosen_from.at(outcome.chosen);
-      record.selected = trajectory.id;
-      for (int n : outcome.neighbours) record.neighbours.push_back(chosen_from.at(n).id);
+              : chosen_from.select_ground_truth(describe_student(config, spec), config.knn,
+                                                selection_rng);
       teacher = std::make_unique<AgainTeacher>(
-          space, options, extract_priors(trajectory, config.lp_threshold), spec.seed);
+          space, options, chosen_priors(config, chosen_from, outcome, record), spec.seed);
     }
     built.again = teacher.get();
     built.teacher = std::move(teacher);
@@ -142,14 +156,8 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
   hooks.on_update = [&](const Task& task, double reward) {
     if (spec.record_trajectory) rewards.push_back(reward);
     if (spec.keep_samples && episode % 10 == 0) {
-      const std::int8_t origin =
-          built.again
-              ? static_cast<std::int8_t>(built.again->origins().back())
-              : (built.alp_gmm ? static_cast<std::int8_t>(
-                                     built.alp_gmm->origins().back() == kRandomOrigin ? 0 : 1)
-                               : 0);
-      record.samples.push_back({static_cast<float>(task[0]), static_cast<float>(task[1]), origin,
-                                static_cast<std::int32_t>(episode)});
+      record.samples.push_back({static_cast<float>(task[0]), static_cast<float>(task[1]),
+                                built.last_origin(), static_cast<std::int32_t>(episode)});
     }
     ++episode;
   };
@@ -162,8 +170,7 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
   if (spec.record_trajectory) {
     if (!built.alp_gmm) throw InvalidArgument("the classroom must be trained with ALP-GMM");
     trajectory.id = spec.key.student;
-    trajectory.descriptor = {config.env, to_string(config.toy_variant), spec.student_type, 1.0,
-                             spec.seed};
+    trajectory.descriptor = describe_student(config, spec);
     trajectory.fits = built.alp_gmm->fits();
     trajectory.reward_lp_threshold = config.lp_threshold;
     trajectory.fit_reward_means = compute_fit_reward_means(
