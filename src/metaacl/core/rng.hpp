@@ -5,6 +5,8 @@
 
 #include <cstdint>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace metaacl {
 
@@ -32,6 +34,14 @@ class Rng {
   double spare_normal_ = 0.0;
   bool has_spare_normal_ = false;
 };
+
+// Fisher-Yates shuffle with this library's generator (std::shuffle's order is not portable).
+template <class T>
+void shuffle(std::vector<T>& values, Rng& rng) {
+  for (std::size_t i = 0; i + 1 < values.size(); ++i) {
+    std::swap(values[i], values[i + rng.below(values.size() - i)]);
+  }
+}
 
 // splitmix64 finaliser: a good 64-bit mix, used to derive seeds.
 std::uint64_t mix64(std::uint64_t x);

@@ -54,8 +54,7 @@ History History::subset(double portion, std::uint64_t seed) const {
   std::vector<std::size_t> order(size());
   std::iota(order.begin(), order.end(), 0);
   Rng rng(seed);
-  for (std::size_t i = 0; i + 1 < order.size(); ++i)
-    std::swap(order[i], order[i + rng.below(order.size() - i)]);
+  shuffle(order, rng);
   order.resize(std::min(count, order.size()));
   std::sort(order.begin(), order.end());
   std::vector<std::shared_ptr<const Trajectory>> chosen;
@@ -120,8 +119,7 @@ SelectionOutcome History::select_ground_truth(const StudentDescriptor& student, 
                     student.student_type, student.variant));
   }
   // Shuffle first so that equal distances (all of them in the toy env) are broken at random.
-  for (std::size_t i = 0; i + 1 < same_kind.size(); ++i)
-    std::swap(same_kind[i], same_kind[i + rng.below(same_kind.size() - i)]);
+  shuffle(same_kind, rng);
   std::stable_sort(same_kind.begin(), same_kind.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   SelectionOutcome outcome;

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <numeric>
 
 #include "metaacl/core/error.hpp"
 
@@ -21,8 +20,8 @@ AdrTeacher::AdrTeacher(TaskSpace space, AdrOptions options, std::uint64_t seed)
   if (options_.queue_length < 1)
     throw InvalidArgument(fmt::format("ADR: queue length {} < 1", options_.queue_length));
   low_ = high_ = options_.initial_task;
-  low_queues_.resize(dims);
-  high_queues_.resize(dims);
+  low_queues_.assign(dims, RewardWindow(options_.queue_length));
+  high_queues_.assign(dims, RewardWindow(options_.queue_length));
 }
 
 Task AdrTeacher::sample() {
@@ -43,13 +42,10 @@ Task AdrTeacher::sample() {
   return task;
 }
 
-void AdrTeacher::feed(std::deque<double>& queue, double reward, double& bound, double step,
+void AdrTeacher::feed(RewardWindow& queue, double reward, double& bound, double step,
                       double limit) {
-  queue.push_back(reward);
-  if (static_cast<int>(queue.size()) > options_.queue_length) queue.pop_front();
-  if (static_cast<int>(queue.size()) < options_.queue_length) return;
-  const double mean = std::accumulate(queue.begin(), queue.end(), 0.0) / options_.queue_length;
-  if (mean < options_.reward_threshold) return;
+  queue.push(reward);
+  if (!queue.reached(options_.reward_threshold)) return;
   bound = step < 0 ? std::max(bound + step, limit) : std::min(bound + step, limit);
   queue.clear();
 }

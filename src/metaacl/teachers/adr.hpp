@@ -6,10 +6,10 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
 #include <vector>
 
 #include "metaacl/core/rng.hpp"
+#include "metaacl/teachers/reward_window.hpp"
 #include "metaacl/teachers/teacher.hpp"
 
 namespace metaacl {
@@ -35,13 +35,13 @@ class AdrTeacher : public Teacher {
   const Eigen::VectorXd& highs() const { return high_; }
 
  private:
-  void feed(std::deque<double>& queue, double reward, double& bound, double step, double limit);
+  void feed(RewardWindow& queue, double reward, double& bound, double step, double limit);
 
   TaskSpace space_;
   AdrOptions options_;
   Rng rng_;
   Eigen::VectorXd low_, high_;
-  std::vector<std::deque<double>> low_queues_, high_queues_;
+  std::vector<RewardWindow> low_queues_, high_queues_;
 };
 
 }  // namespace metaacl

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <numeric>
 
 #include "metaacl/core/error.hpp"
 
@@ -11,7 +10,10 @@ namespace metaacl {
 
 GaussianOracleTeacher::GaussianOracleTeacher(TaskSpace space, GaussianOracleOptions options,
                                              std::uint64_t seed)
-    : space_(std::move(space)), options_(std::move(options)), rng_(Rng(seed).split("oracle")) {
+    : space_(std::move(space)),
+      options_(std::move(options)),
+      rng_(Rng(seed).split("oracle")),
+      window_(options_.window) {
   if (options_.start.size() != space_.size() || options_.end.size() != space_.size()) {
     throw InvalidArgument("oracle: start and end must have the task space's dimensions");
   }
@@ -34,11 +36,8 @@ Task GaussianOracleTeacher::sample() {
 
 void GaussianOracleTeacher::update(const Task& task, double reward) {
   check_teacher_update(space_, task, reward);
-  window_.push_back(reward);
-  if (static_cast<int>(window_.size()) > options_.window) window_.pop_front();
-  if (static_cast<int>(window_.size()) < options_.window) return;
-  const double mean = std::accumulate(window_.begin(), window_.end(), 0.0) / options_.window;
-  if (mean < options_.reward_threshold) return;
+  window_.push(reward);
+  if (!window_.reached(options_.reward_threshold)) return;
   index_ = std::min(index_ + 1, options_.steps - 1);
   window_.clear();
 }

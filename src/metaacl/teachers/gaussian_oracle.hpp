@@ -5,9 +5,9 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
 
 #include "metaacl/core/rng.hpp"
+#include "metaacl/teachers/reward_window.hpp"
 #include "metaacl/teachers/teacher.hpp"
 
 namespace metaacl {
@@ -38,7 +38,7 @@ class GaussianOracleTeacher : public Teacher {
   GaussianOracleOptions options_;
   Rng rng_;
   int index_ = 0;
-  std::deque<double> window_;
+  RewardWindow window_;
 };
 
 }  // namespace metaacl

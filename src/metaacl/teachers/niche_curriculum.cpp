@@ -32,7 +32,7 @@ char mode_letter(CurriculumMode mode) {
 }
 
 NicheCurriculum::NicheCurriculum(CurriculumPriors priors, NicheCurriculumOptions options)
-    : priors_(std::move(priors)), options_(options) {
+    : priors_(std::move(priors)), options_(options), window_(options.reward_window) {
   if (priors_.empty()) throw InvalidArgument("IN: the curriculum priors are empty (no GMM kept)");
   if (options_.period < 1 || options_.reward_window < 1) {
     throw InvalidArgument(fmt::format("IN: period {} and reward window {} must be >= 1",
@@ -65,15 +65,10 @@ bool NicheCurriculum::record(double reward, bool from_niche) {
     }
     case CurriculumMode::kReward: {
       if (!from_niche) return false;
-      window_.push_back(reward);
-      if (static_cast<int>(window_.size()) > options_.reward_window) window_.pop_front();
-      if (static_cast<int>(window_.size()) < options_.reward_window) return false;
-      // Summed afresh: a running sum drifts by rounding, and ten rewards of 1.0 must reach a
-      // threshold of exactly 1.0.
-      double sum = 0.0;
-      for (double r : window_) sum += r;
-      const double mean = sum / options_.reward_window;
-      if (mean < priors_.steps[index_].reward_threshold * options_.tolerance_ratio) return false;
+      window_.push(reward);
+      if (!window_.reached(priors_.steps[index_].reward_threshold * options_.tolerance_ratio)) {
+        return false;
+      }
       window_.clear();
       if (index_ == last_index()) return false;
       set_index(index_ + 1);

@@ -6,11 +6,11 @@
 //                  reaches the current GMM's threshold μ_r (>=), then empty the window.
 #pragma once
 
-#include <deque>
 #include <string>
 #include <vector>
 
 #include "metaacl/teachers/curriculum_priors.hpp"
+#include "metaacl/teachers/reward_window.hpp"
 
 namespace metaacl {
 
@@ -50,7 +50,7 @@ class NicheCurriculum {
   NicheCurriculumOptions options_;
   int index_ = 0;
   long long episodes_ = 0;
-  std::deque<double> window_;
+  RewardWindow window_;
   std::vector<Niche> current_;
 };
 
