@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "env_commands.hpp"
 #include "experiment_commands.hpp"
 #include "metaacl/core/error.hpp"
 #include "train_command.hpp"
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "metaacl 0.1.0");
   metaacl::cli::register_train_command(app);
   metaacl::cli::register_experiment_commands(app);
+  metaacl::cli::register_env_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

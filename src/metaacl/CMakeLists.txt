@@ -12,7 +12,7 @@ set_source_files_properties(gmm/point_block.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-trapping-math;-fno-signed-zeros;-fassociative-math")
 target_include_directories(metaacl PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(metaacl PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
-                      SQLite::SQLite3 yaml-cpp Boost::headers PkgConfig::CAIRO)
+                      SQLite::SQLite3 yaml-cpp Boost::headers PkgConfig::CAIRO box2d::box2d)
 
 if(METAACL_BUILD_TESTS)
   add_executable(metaacl_tests ${metaacl_tests})
