@@ -28,6 +28,7 @@ bench: build
 	scripts/install-deps --bench
 	$(BUILD)/bench/gmm_select
 	$(BUILD)/bench/toy_run --seeds 5 --threads 2
+	$(BUILD)/bench/box2d_step
 
 clean:
 	rm -rf $(BUILD)

@@ -61,4 +61,22 @@ grep -q '"Random"' "$work/report.json" || fail "report --json lacks a condition"
 # Running again finds everything done.
 "$metaacl" run "$work/tiny.yaml" --out "$work/tiny" --no-plots 2> "$work/err" > /dev/null
 grep -q "0 runs computed, 10 found finished" "$work/err" || fail "resume did not skip finished runs: $(cat "$work/err")"
+
+# Box2D envs: info, rollout (deterministic for a seed), render, and clear errors.
+"$metaacl" env info --env parkour --body climber > "$work/info.json"
+grep -q '"obs_dim": 34' "$work/info.json" || fail "climber obs_dim"
+grep -q '"action_dim": 8' "$work/info.json" || fail "climber action_dim"
+grep -q '"gate_y"' "$work/info.json" || fail "env info lacks the task dimensions"
+"$metaacl" env rollout --env bipedal-walker --body short-walker --task 1,2 --episodes 2 --seed 4 > "$work/r1.json"
+"$metaacl" env rollout --env bipedal-walker --body short-walker --task 1,2 --episodes 2 --seed 4 > "$work/r2.json"
+grep -v steps_per_second "$work/r1.json" > "$work/r1"; grep -v steps_per_second "$work/r2.json" > "$work/r2"
+cmp "$work/r1" "$work/r2" || fail "same seed, different rollout"
+grep -q '"outcome"' "$work/r1.json" || fail "rollout lacks outcomes"
+if "$metaacl" env rollout --env parkour --task 9,1 2> "$work/err"; then fail "gate_y 9 accepted"; fi
+grep -q "gate_y" "$work/err" || fail "error does not name gate_y: $(cat "$work/err")"
+if "$metaacl" env info --env parkour --body short-walker 2> "$work/err"; then fail "short-walker in parkour accepted"; fi
+"$metaacl" render --env parkour --body climber --task 6,2 --steps 5 --lidar --out "$work/c.png" > /dev/null
+"$metaacl" render --env bipedal-walker --sheet --count 4 --columns 2 --out "$work/s.png" > /dev/null
+[ "$(head -c 4 "$work/c.png" | od -An -c | tr -d ' ')" = "211PNG" ] || fail "render did not write a PNG"
+[ -s "$work/s.png" ] || fail "render --sheet wrote nothing"
 echo "cli tests passed"

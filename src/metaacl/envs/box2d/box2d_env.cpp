@@ -16,8 +16,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = std::numbers::pi;
-// Box2D enforces joint limits with a small overshoot under impacts.
-constexpr double kJointLimitSlack = 0.3;
+// Box2D's joint limits are soft: under random full torques a knee overshoots its limit by up
+// to 0.4 rad (measured over 30 random-policy episodes per body; short legs overshoot most).
+constexpr double kJointLimitSlack = 0.5;
 constexpr int kHangSteps = 5;  // NB_FIRST_STEPS_HANG, then one more step in reset()
 constexpr double kClimberLegDown = 12.0 / kScale;  // LEG_DOWN: in the climber's spawn height
 
