@@ -80,8 +80,8 @@ void play(box2d::Box2dEnv& env, SimplePolicy policy, int steps, Rng& rng) {
 std::string describe(const box2d::Box2dEnv& env, const Task& task) {
   const auto& dims = env.task_space().dimensions();
   std::string text = env.body().body;
-  if (env.spec().world == box2d::WorldKind::kParkour) text += fmt::format(" x{:.2f}", env.body().leg_scale);
-  for (int i = 0; i < task.size(); ++i) text += fmt::format(", {} {:.2f}", dims[i].name, task[i]);
+  if (env.spec().world == box2d::WorldKind::kParkour) text += fmt::format(" leg_s={:.2f}", env.body().leg_scale);
+  for (int i = 0; i < task.size(); ++i) text += fmt::format("  {}={:.2f}", dims[i].name, task[i]);
   return text;
 }
 

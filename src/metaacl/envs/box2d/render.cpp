@@ -153,7 +153,7 @@ void save_scene_sheet_png(const std::vector<SheetCell>& cells, int columns, doub
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 12);
+  cairo_set_font_size(cr, 10);
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const double left = margin + static_cast<double>(i % columns) * (cell_width + margin);
     const double top =
