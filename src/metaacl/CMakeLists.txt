@@ -11,8 +11,11 @@ set_source_files_properties(gmm/vector_exp.cpp PROPERTIES COMPILE_OPTIONS -fno-t
 set_source_files_properties(gmm/point_block.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-trapping-math;-fno-signed-zeros;-fassociative-math")
 target_include_directories(metaacl PUBLIC ${PROJECT_SOURCE_DIR}/src)
+# libtorch's headers are not warning-clean: include them as system headers.
+target_include_directories(metaacl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 target_link_libraries(metaacl PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
-                      SQLite::SQLite3 yaml-cpp Boost::headers PkgConfig::CAIRO box2d::box2d)
+                      SQLite::SQLite3 yaml-cpp Boost::headers PkgConfig::CAIRO box2d::box2d
+                      ${TORCH_LIBRARIES})
 
 if(METAACL_BUILD_TESTS)
   add_executable(metaacl_tests ${metaacl_tests})

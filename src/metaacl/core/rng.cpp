@@ -1,5 +1,7 @@
 #include "metaacl/core/rng.hpp"
 
+#include <cstring>
+
 #include <cmath>
 
 namespace metaacl {
@@ -83,6 +85,20 @@ std::uint64_t Rng::below(std::uint64_t n) {
     }
   }
   return static_cast<std::uint64_t>(product >> 64);
+}
+
+std::array<std::uint64_t, 7> Rng::save_state() const {
+  std::uint64_t spare = 0;
+  std::memcpy(&spare, &spare_normal_, sizeof(spare));
+  return {seed_, state_[0], state_[1], state_[2], state_[3], spare,
+          has_spare_normal_ ? 1ULL : 0ULL};
+}
+
+void Rng::restore_state(const std::array<std::uint64_t, 7>& words) {
+  seed_ = words[0];
+  for (int i = 0; i < 4; ++i) state_[i] = words[1 + i];
+  std::memcpy(&spare_normal_, &words[5], sizeof(spare_normal_));
+  has_spare_normal_ = words[6] != 0;
 }
 
 }  // namespace metaacl

@@ -3,6 +3,7 @@
 // the same numbers with every compiler and standard library.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string_view>
 #include <utility>
@@ -27,6 +28,11 @@ class Rng {
   bool bernoulli(double p) { return uniform() < p; }
 
   std::uint64_t seed() const { return seed_; }
+
+  // The whole generator state as 7 words (seed, xoshiro state, spare normal), for checkpoints:
+  // restoring it continues the exact same stream.
+  std::array<std::uint64_t, 7> save_state() const;
+  void restore_state(const std::array<std::uint64_t, 7>& words);
 
  private:
   std::uint64_t seed_;

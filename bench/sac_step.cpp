@@ -1,0 +1,102 @@
+// sac_step: the cost of SAC training on the BipedalWalker (default walker), one process.
+//   - training steps per second: a DrlStudent trains for --steps env steps with the policy
+//     acting from the first step (start_steps 0), ceil(len/10) gradient steps after each episode
+//     (batch 1000, (400, 300) networks): env, action and gradient steps all included;
+//   - ms per gradient step and µs per action, measured alone;
+//   - where python3-torch is installed, bench/reference/sac_step.py measures the same network
+//     sizes and update in PyTorch in the same run, and the ratios are printed.
+//   build/bench/sac_step [--steps 20000] [--threads 1]
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+
+#include "metaacl/envs/box2d/box2d_env.hpp"
+#include "metaacl/students/drl_student.hpp"
+#include "metaacl/students/drl_test_sets.hpp"
+#include "timing.hpp"
+
+using namespace metaacl;
+
+int main(int argc, char** argv) {
+  long long steps = 20000;
+  int threads = 1;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (std::strcmp(argv[i], "--steps") == 0) steps = std::atoll(argv[i + 1]);
+    if (std::strcmp(argv[i], "--threads") == 0) threads = std::atoi(argv[i + 1]);
+  }
+  const box2d::Box2dEnvSpec spec{box2d::WorldKind::kBipedalWalker, box2d::BodyChoice::kWalker, 1.0};
+  DrlStudentConfig config;
+  config.sac.start_steps = 0;
+  config.sac.threads = threads;
+  auto train_env = std::make_unique<box2d::Box2dEnv>(spec);
+  config.test_tasks = bipedal_walker_test_set(train_env->task_space());
+  DrlStudent student(std::move(train_env), std::make_unique<box2d::Box2dEnv>(spec), config, 1);
+
+  Rng rng(3);
+  // Warm-up: fill the buffer past one batch.
+  while (student.steps() < 2000) student.train_episode(student.task_space().sample_uniform(rng));
+  const long long start_steps = student.steps(), start_updates = student.gradient_steps();
+  auto start = std::chrono::steady_clock::now();
+  while (student.steps() - start_steps < steps) {
+    student.train_episode(student.task_space().sample_uniform(rng));
+  }
+  const double train_seconds = bench::seconds_since(start);
+  const long long trained = student.steps() - start_steps;
+  const long long updates = student.gradient_steps() - start_updates;
+
+  // The two SAC costs alone.
+  SacAgent agent(24, 4, config.sac, 5);
+  ReplayBuffer replay(24, 4, 10000);
+  std::vector<float> obs(24), act(4);
+  for (int i = 0; i < 5000; ++i) {
+    for (float& o : obs) o = static_cast<float>(rng.normal());
+    agent.act(obs, false, act);
+    replay.add(obs, act, static_cast<float>(rng.normal()), obs, false);
+  }
+  TransitionBatch batch;
+  for (int i = 0; i < 3; ++i) {  // warm-up
+    replay.sample(config.sac.batch_size, rng, batch);
+    agent.update(batch);
+  }
+  const int update_count = 30;
+  start = std::chrono::steady_clock::now();
+  for (int i = 0; i < update_count; ++i) {
+    replay.sample(config.sac.batch_size, rng, batch);
+    agent.update(batch);
+  }
+  const double update_ms = bench::seconds_since(start) * 1000 / update_count;
+  const int act_count = 20000;
+  start = std::chrono::steady_clock::now();
+  for (int i = 0; i < act_count; ++i) agent.act(obs, false, act);
+  const double act_us = bench::seconds_since(start) * 1e6 / act_count;
+
+  fmt::print("sac_step: BipedalWalker default walker, (400, 300) networks, batch 1000, {} torch "
+             "thread(s)\n", threads);
+  fmt::print("metaacl_train_steps_per_s={:.0f}  ({} env steps, {} gradient steps, {:.1f} s; "
+             "peak RSS {:.0f} MiB)\n",
+             trained / train_seconds, trained, updates, train_seconds, bench::peak_rss_mib());
+  fmt::print("metaacl_update_ms={:.2f}\nmetaacl_act_us={:.1f}\n", update_ms, act_us);
+  const double schedule = 1.0 / (act_us * 1e-6 + update_ms * 1e-3 / config.sac.train_frequency);
+  fmt::print("metaacl_sac_only_steps_per_s={:.0f}  (1 / (act + update / 10), no env)\n", schedule);
+
+  const auto output = bench::run_command(fmt::format(
+      "/usr/bin/python3 {}/bench/reference/sac_step.py --threads {} 2>/dev/null", METAACL_SOURCE_DIR, threads));
+  if (!output) {
+    fmt::print("(python3-torch not available: no side-by-side; scripts/install-deps --bench)\n");
+    return 0;
+  }
+  fmt::print("{}", *output);
+  const auto py_update = bench::parse_value(*output, "pytorch_update_ms");
+  const auto py_act = bench::parse_value(*output, "pytorch_act_us");
+  const auto py_schedule = bench::parse_value(*output, "pytorch_sac_only_steps_per_s");
+  if (py_update && py_act && py_schedule) {
+    fmt::print("ratio_update={:.2f}x  ratio_act={:.1f}x  ratio_sac_only_steps={:.2f}x  "
+               "ratio_train_steps_vs_pytorch_sac_only={:.2f}x\n",
+               *py_update / update_ms, *py_act / act_us, schedule / *py_schedule,
+               (trained / train_seconds) / *py_schedule);
+  }
+  return 0;
+}

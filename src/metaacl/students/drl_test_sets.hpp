@@ -1,0 +1,22 @@
+// The fixed task sets of the DRL experiments (reference §5.7, §5.8):
+//   - the uniform 15 × 15 Parkour grid (gate_y = linspace(2.5, 7.5, 15) varying fastest,
+//     spacing = linspace(0, 6, 15)): the KC / pre-test set and the climbers' test set;
+//   - the Parkour walkers' test set: gate_y = linspace(2.5, 3.6, 10) × spacing linspace(0, 6, 10);
+//   - the BipedalWalker test set: 100 tasks drawn uniformly from a fixed seeded stream.
+#pragma once
+
+#include <vector>
+
+#include "metaacl/core/task.hpp"
+#include "metaacl/core/task_space.hpp"
+
+namespace metaacl {
+
+// A grid over [low_0, high_0] × [low_1, high_1], the first dimension varying fastest.
+std::vector<Task> task_grid(double low0, double high0, int count0, double low1, double high1,
+                            int count1);
+std::vector<Task> parkour_grid_225();
+std::vector<Task> parkour_walker_test_set();
+std::vector<Task> bipedal_walker_test_set(const TaskSpace& space);
+
+}  // namespace metaacl

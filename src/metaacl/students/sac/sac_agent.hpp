@@ -1,0 +1,53 @@
+// SacAgent: Soft Actor-Critic with a state-value network, as SpinningUp v0.1 (TF1) runs it
+// for the paper's students (reference §6), on libtorch (CPU).
+//   π: tanh-squashed Gaussian, log σ = −20 + 11·(tanh(·) + 1) ∈ [−20, 2];
+//   losses on a batch (s, a, r, s', d):
+//     q_backup = r + γ(1 − d)·V_targ(s'),  v_backup = min(Q1, Q2)(s, ã) − α·log π(ã|s),
+//     L_π = mean(α·log π(ã|s) − Q1(s, ã)),
+//     L_V = ½·mean((q_backup − Q1(s,a))²) + ½·mean((q_backup − Q2(s,a))²) + ½·mean((v_backup − V(s))²);
+//   one Adam step on π, one on (Q1, Q2, V), both from the same forward pass, then
+//   V_targ ← ρ·V_targ + (1 − ρ)·V.
+// Weights start Glorot-uniform with zero biases (TF's dense-layer default); V_targ = V.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+
+#include "metaacl/students/sac/replay_buffer.hpp"
+#include "metaacl/students/sac/sac_config.hpp"
+
+namespace metaacl {
+
+struct SacLosses {
+  double policy = 0, q1 = 0, q2 = 0, value = 0;
+  double mean_q1 = 0, mean_log_prob = 0;
+};
+
+class SacAgent {
+ public:
+  SacAgent(int observation_size, int action_size, const SacConfig& config, std::uint64_t seed);
+  ~SacAgent();
+  SacAgent(SacAgent&&) noexcept;
+  SacAgent& operator=(SacAgent&&) noexcept;
+
+  // a = tanh(μ(s)) when deterministic, else tanh(μ + σ·ξ), ξ ~ N(0, I); in [−1, 1].
+  void act(std::span<const float> observation, bool deterministic, std::span<float> action);
+  // One gradient step of π, Q1, Q2 and V, then the target update.
+  SacLosses update(const TransitionBatch& batch);
+  long long updates() const;
+
+  // Networks and optimiser states to one file; load() checks the shapes and names the file.
+  void save(const std::filesystem::path& path) const;
+  void load(const std::filesystem::path& path);
+
+  int observation_size() const;
+  int action_size() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace metaacl
