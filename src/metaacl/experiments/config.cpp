@@ -108,16 +108,59 @@ void apply_override(YAML::Node root, const std::string& assignment, const std::s
   set_path(root, parts, 0, value, key, source);
 }
 
+// `scale` divides the budgets and the student counts (at least 2 students remain).
+void apply_scale(ExperimentConfig& c) {
+  if (c.scale <= 1.0) return;
+  auto divide = [&](long long& value) {
+    if (value > 0) value = std::max(1LL, static_cast<long long>(std::llround(value / c.scale)));
+  };
+  divide(c.budget);
+  divide(c.eval_every);
+  divide(c.pretest_at);
+  divide(c.classroom_budget);
+  for (auto& condition : c.conditions) divide(condition.budget);
+  auto shrink = [&](int& count) {
+    if (count > 0) count = std::max(2, static_cast<int>(std::ceil(count / c.scale)));
+  };
+  shrink(c.classroom_students);
+  shrink(c.test_students);
+}
+
+// What a condition asks of the environment and of the classroom.
+void validate_conditions(const ExperimentConfig& c, const MapReader& r) {
+  for (std::size_t i = 0; i < c.conditions.size(); ++i) {
+    const ConditionConfig& condition = c.conditions[i];
+    const std::string at = fmt::format("conditions[{}]", i);
+    if (condition.teacher == "oracle" && c.env != "bipedal-walker")
+      r.fail(at + ".teacher", "= oracle is defined for bipedal-walker only");
+    if (condition.fine_tune && (!c.box2d() || !c.classroom_paired))
+      r.fail(at + ".fine_tune", "needs a Box2D env and classroom.paired: true");
+    if (condition.uses_history() && condition.selection == PriorSelection::kSelf &&
+        !c.classroom_paired)
+      r.fail(at + ".selection", "= self needs classroom.paired: true");
+    if (condition.uses_history() && condition.selection == PriorSelection::kKnowledgeComponents &&
+        c.pretest_at % c.eval_every != 0) {
+      r.fail("pretest_at", fmt::format("= {} must be a multiple of eval_every = {} (the classroom's "
+                                       "KC vectors are taken at evaluations)",
+                                       c.pretest_at, c.eval_every));
+    }
+    if (c.condition_budget(condition) <= c.pretest_at && condition.uses_history() &&
+        condition.selection == PriorSelection::kKnowledgeComponents) {
+      r.fail(at + ".budget", "must be above pretest_at");
+    }
+  }
+}
+
 ConditionConfig read_condition(YAML::Node node, const std::string& source,
                                const std::string& path) {
   MapReader r(node, source, path);
   ConditionConfig c;
   r.read("name", c.name);
   if (c.name.empty()) r.fail(r.key_path("name"), "is required");
-  const std::set<std::string> teachers = {"random", "alp-gmm", "adr", "again", "in"};
+  const std::set<std::string> teachers = {"random", "alp-gmm", "adr", "oracle", "again", "in"};
   r.read<std::string>(
       "teacher", c.teacher, [&](const std::string& v) { return teachers.count(v) > 0; },
-      "one of random, alp-gmm, adr, again, in");
+      "one of random, alp-gmm, adr, oracle, again, in");
   std::string curriculum = to_string(c.curriculum), selection = to_string(c.selection);
   r.read<std::string>(
       "curriculum", curriculum,
@@ -125,8 +168,10 @@ ConditionConfig read_condition(YAML::Node node, const std::string& source,
       "one of reward, time, pool");
   r.read<std::string>(
       "selection", selection,
-      [](const std::string& v) { return v == "kc" || v == "random" || v == "ground-truth"; },
-      "one of kc, random, ground-truth");
+      [](const std::string& v) {
+        return v == "kc" || v == "random" || v == "ground-truth" || v == "self";
+      },
+      "one of kc, random, ground-truth, self");
   c.curriculum = parse_curriculum_mode(curriculum);
   c.selection = parse_prior_selection(selection);
   r.read("random_ratio", c.random_ratio, probability(), "in [0, 1]");
@@ -139,6 +184,10 @@ ConditionConfig read_condition(YAML::Node node, const std::string& source,
                  "in [0, 1] (a normalised reward)");
   r.read("adr_queue", c.adr_queue, at_least(1), ">= 1");
   r.read("adr_boundary_probability", c.adr_boundary_probability, probability(), "in [0, 1]");
+  r.read<double>("oracle_threshold", c.oracle_threshold, probability(),
+                 "in [0, 1] (a normalised reward)");
+  r.read<long long>("budget", c.budget, at_least(0LL), ">= 0 (0: the experiment's budget)");
+  r.read("fine_tune", c.fine_tune);
   r.finish();
   return c;
 }
@@ -167,14 +216,58 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   if (YAML::Node env = r.child("env")) {
     MapReader e(env, source, "env");
     e.read<std::string>(
-        "name", c.env, [](const std::string& v) { return v == "toy"; }, "toy (Box2D comes later)");
+        "name", c.env,
+        [](const std::string& v) { return v == "toy" || v == "parkour" || v == "bipedal-walker"; },
+        "toy, parkour or bipedal-walker");
     std::string variant = to_string(c.toy_variant);
     e.read<std::string>(
         "variant", variant, [](const std::string& v) { return v == "v1" || v == "v2"; },
         "v1 or v2");
     c.toy_variant = parse_toy_variant(variant);
+    e.read("bodies", c.bodies);
+    std::string leg_scale = "1";
+    if (YAML::Node node = e.child("leg_scale")) leg_scale = node.as<std::string>();
+    if (leg_scale == "random") {
+      c.leg_scale = -1.0;
+    } else {
+      e.read<double>("leg_scale", c.leg_scale,
+                     [](const double& v) { return v >= 0.5 && v <= 1.0; }, "random or in [0.5, 1]");
+    }
     e.finish();
   }
+  if (c.bodies.empty() && c.env == "parkour") c.bodies = {"walker", "climber"};
+  if (c.bodies.empty() && c.env == "bipedal-walker") c.bodies = {"walker"};
+  for (std::size_t i = 0; i < c.bodies.size(); ++i) {
+    const std::string& body = c.bodies[i];
+    const bool ok = c.env == "parkour" ? (body == "walker" || body == "climber")
+                                       : (body == "walker" || body == "short-walker");
+    if (!ok || c.env == "toy") {
+      r.fail(fmt::format("env.bodies[{}]", i),
+             fmt::format("= {} is not a body of {}", body, c.env));
+    }
+  }
+  if (c.env == "bipedal-walker" && c.leg_scale != 1.0)
+    r.fail("env.leg_scale", "must be 1 for bipedal-walker (its bodies are fixed)");
+  if (YAML::Node sac = r.child("sac")) {
+    MapReader m(sac, source, "sac");
+    SacConfig& s = c.sac;
+    m.read("hidden_sizes", s.hidden_sizes);
+    m.read<double>("learning_rate", s.learning_rate, [](const double& v) { return v > 0; }, "> 0");
+    m.read("batch_size", s.batch_size, at_least(1), ">= 1");
+    m.read("entropy_coefficient", s.entropy_coefficient, at_least(0.0), ">= 0");
+    m.read("discount", s.discount, probability(), "in [0, 1]");
+    m.read("polyak", s.polyak, probability(), "in [0, 1]");
+    m.read<long long>("replay_capacity", s.replay_capacity, at_least(1LL), ">= 1");
+    m.read<long long>("start_steps", s.start_steps, at_least(0LL), ">= 0");
+    m.read("train_frequency", s.train_frequency, at_least(1), ">= 1");
+    m.read("threads", s.threads, at_least(1), ">= 1");
+    m.finish();
+    for (int size : s.hidden_sizes) {
+      if (size < 1) r.fail("sac.hidden_sizes", "must hold positive layer sizes");
+    }
+    if (s.hidden_sizes.empty()) r.fail("sac.hidden_sizes", "must not be empty");
+  }
+  r.read<double>("scale", c.scale, [](const double& v) { return v >= 1.0; }, ">= 1");
   if (YAML::Node meta = r.child("meta")) {
     MapReader m(meta, source, "meta");
     m.read("lp_threshold", c.lp_threshold, probability(), "in [0, 1]");
@@ -190,11 +283,16 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
         "types", c.classroom_types,
         [](const std::string& v) { return v == "random" || v == "each"; }, "random or each");
     m.read("random_ratio", c.classroom_random_ratio, probability(), "in [0, 1]");
+    m.read<long long>("budget", c.classroom_budget, at_least(0LL), ">= 0 (0: the experiment's budget)");
+    m.read("paired", c.classroom_paired);
     m.finish();
   }
   if (YAML::Node test = r.child("test")) {
     MapReader m(test, source, "test");
     m.read("students", c.test_students, at_least(1), ">= 1");
+    m.read<std::string>(
+        "types", c.test_types, [](const std::string& v) { return v == "random" || v == "each"; },
+        "random or each");
     m.finish();
   }
   if (YAML::Node report = r.child("report")) {
@@ -219,6 +317,9 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
     c.conditions.push_back(std::move(condition));
   }
   r.finish();
+  apply_scale(c);
+  if (c.classroom_paired) c.classroom_students = c.test_students;
+  validate_conditions(c, r);
 
   if (c.pretest_at >= c.budget)
     r.fail("pretest_at", fmt::format("= {} must be below budget = {}", c.pretest_at, c.budget));
@@ -260,11 +361,29 @@ nlohmann::json to_json(const ExperimentConfig& c) {
                           {"adr_steps", d.adr_steps},
                           {"adr_threshold", d.adr_threshold},
                           {"adr_queue", d.adr_queue},
-                          {"adr_boundary_probability", d.adr_boundary_probability}});
+                          {"adr_boundary_probability", d.adr_boundary_probability},
+                          {"oracle_threshold", d.oracle_threshold},
+                          {"budget", d.budget},
+                          {"fine_tune", d.fine_tune}});
   }
   return {{"name", c.name},
           {"seed", c.seed},
-          {"env", {{"name", c.env}, {"variant", to_string(c.toy_variant)}}},
+          {"env",
+           {{"name", c.env},
+            {"variant", to_string(c.toy_variant)},
+            {"bodies", c.bodies},
+            {"leg_scale", c.leg_scale < 0 ? nlohmann::json("random") : nlohmann::json(c.leg_scale)}}},
+          {"sac",
+           {{"hidden_sizes", c.sac.hidden_sizes},
+            {"learning_rate", c.sac.learning_rate},
+            {"batch_size", c.sac.batch_size},
+            {"entropy_coefficient", c.sac.entropy_coefficient},
+            {"discount", c.sac.discount},
+            {"polyak", c.sac.polyak},
+            {"replay_capacity", c.sac.replay_capacity},
+            {"start_steps", c.sac.start_steps},
+            {"train_frequency", c.sac.train_frequency},
+            {"threads", c.sac.threads}}},
           {"budget", c.budget},
           {"eval_every", c.eval_every},
           {"pretest_at", c.pretest_at},
@@ -276,9 +395,11 @@ nlohmann::json to_json(const ExperimentConfig& c) {
           {"classroom",
            {{"students", c.classroom_students},
             {"types", c.classroom_types},
-            {"random_ratio", c.classroom_random_ratio}}},
+            {"random_ratio", c.classroom_random_ratio},
+            {"budget", c.classroom_budget},
+            {"paired", c.classroom_paired}}},
           {"history", c.history},
-          {"test", {{"students", c.test_students}}},
+          {"test", {{"students", c.test_students}, {"types", c.test_types}}},
           {"report", {{"baseline", c.baseline}}},
           {"conditions", conditions}};
 }

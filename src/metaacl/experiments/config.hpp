@@ -12,13 +12,14 @@
 
 #include "metaacl/envs/toy/toy_env.hpp"
 #include "metaacl/meta/history.hpp"
+#include "metaacl/students/sac/sac_config.hpp"
 #include "metaacl/teachers/niche_curriculum.hpp"
 
 namespace metaacl {
 
 struct ConditionConfig {
   std::string name;                                     // as shown in reports, e.g. "AGAIN-R"
-  std::string teacher = "alp-gmm";                      // random | alp-gmm | adr | again | in
+  std::string teacher = "alp-gmm";  // random | alp-gmm | adr | oracle | again | in
   CurriculumMode curriculum = CurriculumMode::kReward;  // again, in
   PriorSelection selection = PriorSelection::kKnowledgeComponents;  // again, in
   double random_ratio = 0.1;       // alp-gmm ρ_rnd; again/in ρ_high while pre-training
@@ -28,14 +29,25 @@ struct ConditionConfig {
   double adr_threshold = 1.0;  // normalised reward
   int adr_queue = 10;
   double adr_boundary_probability = 0.5;
+  double oracle_threshold = 0.76;  // normalised reward (230 in [-150, 350])
+  long long budget = 0;            // 0: the experiment's budget
+  bool fine_tune = false;          // DRL: start from the paired classroom student's networks
   bool uses_history() const { return teacher == "again" || teacher == "in"; }
 };
 
 struct ExperimentConfig {
   std::string name;
   std::uint64_t seed = 1;
-  std::string env = "toy";
+  std::string env = "toy";  // toy | parkour | bipedal-walker
   ToyVariant toy_variant = ToyVariant::kV1;
+  // Box2D envs: the bodies students are drawn from (parkour: walker, climber; bipedal-walker:
+  // walker, short-walker) and leg_s (< 0: drawn per student as round(U(0.5, 1), 2)).
+  std::vector<std::string> bodies;
+  double leg_scale = 1.0;
+  SacConfig sac;
+  // Divides every budget (budget, eval_every, pretest_at, classroom and condition budgets) and
+  // the student counts (at least 2 remain), for a reduced run of a large experiment.
+  double scale = 1.0;
   long long budget = 200000;
   long long eval_every = 10000;
   long long pretest_at = 20000;  // K_pre
@@ -48,12 +60,20 @@ struct ExperimentConfig {
   int classroom_students = 128;
   std::string classroom_types = "random";  // random | each (student i has type i mod types)
   double classroom_random_ratio = 0.1;
+  long long classroom_budget = 0;  // 0: the experiment's budget
+  // Trying AGAIN: one classroom run per test student, of the same student and seed as the
+  // test phase's runs; conditions with `selection: self` take their priors from it.
+  bool classroom_paired = false;
   std::string history = "classroom";  // "classroom" or another experiment's .db file
   // Test phase.
   int test_students = 48;
+  std::string test_types = "random";  // random | each
   std::vector<ConditionConfig> conditions;
   std::string baseline = "ALP-GMM";
   int jobs = 0;  // 0: all cores
+
+  bool box2d() const { return env == "parkour" || env == "bipedal-walker"; }
+  long long condition_budget(const ConditionConfig& c) const { return c.budget > 0 ? c.budget : budget; }
 };
 
 // Reads and validates a file; `overrides` are "dotted.key=value" pairs applied first

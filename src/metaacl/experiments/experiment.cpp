@@ -8,6 +8,7 @@
 #include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/experiments/executor.hpp"
 #include "metaacl/experiments/experiment_run.hpp"
+#include "metaacl/experiments/student_factory.hpp"
 
 namespace metaacl {
 namespace {
@@ -20,7 +21,14 @@ void check_same_config(store::ExperimentStore& store, const ExperimentConfig& co
     store.save_config_json(current.dump());
     return;
   }
-  const nlohmann::json previous = nlohmann::json::parse(*saved);
+  nlohmann::json previous = nlohmann::json::parse(*saved);
+  if (previous == current) return;
+  // A folder written by an earlier version lacks the keys added since: read its configuration
+  // back (JSON is YAML), so that they take their defaults, and compare again.
+  try {
+    previous = to_json(parse_experiment_config(*saved, (dir / "experiment.db").string()));
+  } catch (const InvalidArgument&) {
+  }
   if (previous == current) return;
   const nlohmann::json difference = nlohmann::json::diff(previous, current);
   throw InvalidArgument(fmt::format(
@@ -36,6 +44,11 @@ ConditionConfig classroom_condition(const ExperimentConfig& config) {
   c.teacher = "alp-gmm";
   c.random_ratio = config.classroom_random_ratio;
   return c;
+}
+
+// Where classroom student i's networks are kept for the runs that fine-tune them.
+std::filesystem::path classroom_networks(const std::filesystem::path& dir, int student) {
+  return dir / "networks" / fmt::format("classroom-{}.pt", student);
 }
 
 }  // namespace
@@ -104,15 +117,24 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
 
   // Classroom phase.
   const ConditionConfig classroom = classroom_condition(config);
+  const bool fine_tunes = std::any_of(config.conditions.begin(), config.conditions.end(),
+                                      [](const ConditionConfig& c) { return c.fine_tune; });
   if (config.history == "classroom" && config.classroom_students > 0) {
     std::vector<RunSpec> specs;
     for (int i = 0; i < config.classroom_students; ++i) {
-      specs.push_back({{"classroom", classroom.name, i},
-                       run_student_type(config, "classroom", i),
-                       run_seed(config.seed, "classroom", i),
-                       &classroom,
-                       true,
-                       false});
+      RunSpec spec;
+      spec.key = {"classroom", classroom.name, i};
+      // Paired (trying AGAIN): the same student and seed as test run i, so that the classroom
+      // run is the first part of that student's ALP-GMM run.
+      spec.student = config.classroom_paired
+                         ? draw_student(config, "test", i, config.test_types)
+                         : draw_student(config, "classroom", i, config.classroom_types);
+      spec.seed = run_seed(config.seed, config.classroom_paired ? "test" : "classroom", i);
+      spec.condition = &classroom;
+      spec.budget = config.classroom_budget > 0 ? config.classroom_budget : config.budget;
+      spec.record_trajectory = true;
+      if (fine_tunes) spec.save_networks_to = classroom_networks(dir, i);
+      specs.push_back(std::move(spec));
     }
     run_phase("classroom", std::move(specs), History());
     if (stop) return outcome;
@@ -120,19 +142,26 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
 
   // Test phase: every condition on the same students (type and teacher seed).
   const History history = needs_history ? load_history(config, store) : History();
-  if (needs_history && history.size() == 0) {
+  const bool shares_history =
+      std::any_of(config.conditions.begin(), config.conditions.end(), [](const ConditionConfig& c) {
+        return c.uses_history() && c.selection != PriorSelection::kSelf;
+      });
+  if (shares_history && history.size() == 0) {
     throw InvalidArgument(
         "the classroom produced no usable trajectory (no GMM with LP above meta.lp_threshold)");
   }
   std::vector<RunSpec> specs;
   for (const auto& condition : config.conditions) {
     for (int j = 0; j < config.test_students; ++j) {
-      specs.push_back({{"test", condition.name, j},
-                       run_student_type(config, "test", j),
-                       run_seed(config.seed, "test", j),
-                       &condition,
-                       false,
-                       j == 0});
+      RunSpec spec;
+      spec.key = {"test", condition.name, j};
+      spec.student = draw_student(config, "test", j, config.test_types);
+      spec.seed = run_seed(config.seed, "test", j);
+      spec.condition = &condition;
+      spec.budget = config.condition_budget(condition);
+      spec.keep_samples = j == 0;
+      if (condition.fine_tune) spec.load_networks_from = classroom_networks(dir, j);
+      specs.push_back(std::move(spec));
     }
   }
   run_phase("test", std::move(specs), history);

@@ -3,13 +3,16 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <optional>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/experiments/student_factory.hpp"
 #include "metaacl/experiments/training_loop.hpp"
 #include "metaacl/meta/priors.hpp"
-#include "metaacl/students/toy_student.hpp"
+#include "metaacl/students/drl_student.hpp"
 #include "metaacl/teachers/adr.hpp"
 #include "metaacl/teachers/again.hpp"
+#include "metaacl/teachers/gaussian_oracle.hpp"
 #include "metaacl/teachers/random_teacher.hpp"
 
 namespace metaacl {
@@ -41,8 +44,33 @@ struct BuiltTeacher {
   }
 };
 
-StudentDescriptor describe_student(const ExperimentConfig& config, const RunSpec& spec) {
-  return {config.env, to_string(config.toy_variant), spec.student_type, 1.0, spec.seed};
+StudentDescriptor describe_student(const RunSpec& spec) {
+  StudentDescriptor student = spec.student;
+  student.seed = spec.seed;
+  return student;
+}
+
+// Trying AGAIN: the priors of this student's own classroom run, or nothing when that run kept
+// no Gaussian (then the condition falls back to ALP-GMM, see docs/decisions.md).
+std::optional<CurriculumPriors> own_priors(const ExperimentConfig& config, const History& history,
+                                           const RunSpec& spec, store::RunRecord& record) {
+  for (std::size_t i = 0; i < history.size(); ++i) {
+    const Trajectory& trajectory = history.at(static_cast<int>(i));
+    if (trajectory.id != spec.key.student) continue;
+    record.selected = trajectory.id;
+    CurriculumPriors priors = extract_priors(trajectory, config.lp_threshold);
+    if (priors.steps.empty()) break;
+    return priors;
+  }
+  record.selected = -1;
+  return std::nullopt;
+}
+
+std::unique_ptr<AlpGmmTeacher> alp_gmm_teacher(const TaskSpace& space, double random_ratio,
+                                               std::uint64_t seed) {
+  AlpGmmOptions options;
+  options.random_ratio = random_ratio;
+  return std::make_unique<AlpGmmTeacher>(space, options, seed);
 }
 
 // Records which classroom student was chosen (and the candidates) and returns its priors.
@@ -62,11 +90,16 @@ BuiltTeacher build_teacher(const ExperimentConfig& config, const RunSpec& spec,
   if (c.teacher == "random") {
     built.teacher = std::make_unique<RandomTeacher>(space, spec.seed);
   } else if (c.teacher == "alp-gmm") {
-    AlpGmmOptions options;
-    options.random_ratio = c.random_ratio;
-    auto teacher = std::make_unique<AlpGmmTeacher>(space, options, spec.seed);
+    auto teacher = alp_gmm_teacher(space, c.random_ratio, spec.seed);
     built.alp_gmm = teacher.get();
     built.teacher = std::move(teacher);
+  } else if (c.teacher == "oracle") {
+    // BipedalWalker: from the easiest task (no stumps, widest spacing) to the hardest.
+    GaussianOracleOptions options;
+    options.start = Task{{space.lows()[0], space.highs()[1]}};
+    options.end = Task{{space.highs()[0], space.lows()[1]}};
+    options.reward_threshold = c.oracle_threshold;
+    built.teacher = std::make_unique<GaussianOracleTeacher>(space, options, spec.seed);
   } else if (c.teacher == "adr") {
     // The initial easy task: one of the corners of the space at random (the student's type is
     // unknown).
@@ -83,6 +116,19 @@ BuiltTeacher build_teacher(const ExperimentConfig& config, const RunSpec& spec,
     options.curriculum = {c.curriculum, config.time_period, config.reward_window, 1.0};
     options.random_ratio_low = c.random_ratio_low;
     options.alp_gmm.random_ratio = c.random_ratio;
+    if (c.selection == PriorSelection::kSelf) {
+      std::optional<CurriculumPriors> priors = own_priors(config, history, spec, record);
+      if (!priors) {
+        auto teacher = alp_gmm_teacher(space, c.random_ratio, spec.seed);
+        built.alp_gmm = teacher.get();
+        built.teacher = std::move(teacher);
+        return built;
+      }
+      auto teacher = std::make_unique<AgainTeacher>(space, options, std::move(*priors), spec.seed);
+      built.again = teacher.get();
+      built.teacher = std::move(teacher);
+      return built;
+    }
     const History chosen_from = condition_history(config, c, history);
     if (chosen_from.size() == 0)
       throw InvalidArgument(fmt::format("condition {}: the history H is empty", c.name));
@@ -100,7 +146,7 @@ BuiltTeacher build_teacher(const ExperimentConfig& config, const RunSpec& spec,
       const SelectionOutcome outcome =
           c.selection == PriorSelection::kRandom
               ? chosen_from.select_random(selection_rng)
-              : chosen_from.select_ground_truth(describe_student(config, spec), config.knn,
+              : chosen_from.select_ground_truth(describe_student(spec), config.knn,
                                                 selection_rng);
       teacher = std::make_unique<AgainTeacher>(
           space, options, chosen_priors(config, chosen_from, outcome, record), spec.seed);
@@ -119,27 +165,25 @@ std::uint64_t run_seed(std::uint64_t experiment_seed, const std::string& phase, 
   return Rng(experiment_seed).split(phase).split(static_cast<std::uint64_t>(student)).seed();
 }
 
-int run_student_type(const ExperimentConfig& config, const std::string& phase, int student) {
-  const int types = ToyEnv::student_types(config.toy_variant);
-  if (phase == "classroom" && config.classroom_types == "each") return student % types;
-  return static_cast<int>(Rng(config.seed)
-                              .split(phase + "-type")
-                              .split(static_cast<std::uint64_t>(student))
-                              .below(types));
-}
-
 store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec,
                              const History& history) {
   const auto start = std::chrono::steady_clock::now();
   store::RunRecord record;
   record.key = spec.key;
-  record.student_type = spec.student_type;
+  record.student_type = spec.student.student_type;
   record.seed = spec.seed;
 
-  ToyStudent student(config.toy_variant, spec.student_type);
+  const bool fine_tuned = !spec.load_networks_from.empty();
+  std::unique_ptr<Student> owned_student = make_student(config, spec.student, spec.seed, fine_tuned);
+  Student& student = *owned_student;
+  auto* drl_student = dynamic_cast<DrlStudent*>(owned_student.get());
+  if (fine_tuned) {
+    if (!drl_student) throw InvalidArgument("fine-tuning needs a DRL student");
+    drl_student->load_networks(spec.load_networks_from);
+  }
   BuiltTeacher built = build_teacher(config, spec, student.task_space(), history, record);
 
-  TrainingSchedule schedule{config.budget, config.eval_every, 0};
+  TrainingSchedule schedule{spec.budget, config.eval_every, 0};
   const bool selects_at_pretest = built.again && built.again->pretraining();
   if (selects_at_pretest) schedule.pretest_at = config.pretest_at;
 
@@ -148,7 +192,10 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
   long long episode = 0;
   TrainingHooks hooks;
   if (spec.record_trajectory) {
+    // A DRL KC vector costs a test episode per grid task: take it where it is used only,
+    // at K_pre (selection) and at the end (j_s).
     hooks.on_evaluation = [&](const EvaluationPoint& point) {
+      if (config.box2d() && point.steps != config.pretest_at && point.steps != spec.budget) return;
       trajectory.kc_steps.push_back(point.steps);
       trajectory.kc.push_back(student.competence());
     };
@@ -170,7 +217,7 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
   if (spec.record_trajectory) {
     if (!built.alp_gmm) throw InvalidArgument("the classroom must be trained with ALP-GMM");
     trajectory.id = spec.key.student;
-    trajectory.descriptor = describe_student(config, spec);
+    trajectory.descriptor = describe_student(spec);
     trajectory.fits = built.alp_gmm->fits();
     trajectory.reward_lp_threshold = config.lp_threshold;
     trajectory.fit_reward_means = compute_fit_reward_means(
@@ -178,6 +225,10 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
     trajectory.score = trajectory.kc.back().sum();
     for (const auto& point : result.curve) trajectory.curve_scores.push_back(point.score);
     record.trajectory = std::move(trajectory);
+  }
+  if (!spec.save_networks_to.empty()) {
+    if (!drl_student) throw InvalidArgument("only DRL students save networks");
+    drl_student->save_networks(spec.save_networks_to);
   }
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

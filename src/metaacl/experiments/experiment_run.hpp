@@ -1,8 +1,10 @@
-// One run of an experiment: a student (its type drawn from the run's seed) trained by one
-// condition's teacher, recorded as a store::RunRecord. A pure function of its inputs.
+// One run of an experiment: a student (drawn from the run's seed) trained by one condition's
+// teacher, recorded as a store::RunRecord. A pure function of its inputs (and, for fine-tuned
+// DRL runs, of the saved networks it starts from).
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 
 #include "metaacl/experiments/config.hpp"
 #include "metaacl/meta/history.hpp"
@@ -12,16 +14,18 @@ namespace metaacl {
 
 struct RunSpec {
   store::RunKey key;
-  int student_type = 0;
-  std::uint64_t seed = 0;  // the teacher's seed
+  StudentDescriptor student;
+  std::uint64_t seed = 0;  // the teacher's seed; the student's derives from it
   const ConditionConfig* condition = nullptr;
+  long long budget = 0;
   bool record_trajectory = false;  // classroom runs
   bool keep_samples = false;       // keep every 10th sampled task (for the plots)
+  std::filesystem::path save_networks_to;    // DRL classroom runs that a fine-tuning run reuses
+  std::filesystem::path load_networks_from;  // fine-tuning runs
 };
 
 // The seeded derivations: results never depend on the order or the number of threads.
 std::uint64_t run_seed(std::uint64_t experiment_seed, const std::string& phase, int student);
-int run_student_type(const ExperimentConfig& config, const std::string& phase, int student);
 
 // `history` is the eligible H (already filtered), used by again/in conditions.
 store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec,

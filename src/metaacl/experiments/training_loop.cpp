@@ -17,13 +17,16 @@ TrainingResult train_student(Student& student, Teacher& teacher, const TrainingS
   }
   const RewardRange range = student.reward_range();
   TrainingResult result;
-  auto evaluate = [&] {
-    const EvaluationPoint point{student.steps(), student.score()};
+  // A point is labelled with its scheduled mark (k·eval_every, or the budget), not with the
+  // step count the episode that crossed it ended at: DRL episodes overshoot the marks, and the
+  // classroom's KC vectors are looked up by mark (K_pre).
+  auto evaluate = [&](long long mark) {
+    const EvaluationPoint point{mark, student.score()};
     result.curve.push_back(point);
     if (hooks.on_evaluation) hooks.on_evaluation(point);
   };
 
-  evaluate();
+  evaluate(0);
   long long next_evaluation = schedule.eval_every;
   bool pretested = false;
   while (student.steps() < schedule.budget) {
@@ -50,12 +53,14 @@ TrainingResult train_student(Student& student, Teacher& teacher, const TrainingS
       teacher.observe_competence(competence);
       if (hooks.on_pretest) hooks.on_pretest(competence);
     }
-    if (student.steps() >= next_evaluation) {
-      evaluate();
-      while (next_evaluation <= student.steps()) next_evaluation += schedule.eval_every;
+    if (student.steps() >= next_evaluation && student.steps() < schedule.budget) {
+      long long mark = next_evaluation;
+      while (mark + schedule.eval_every <= student.steps()) mark += schedule.eval_every;
+      evaluate(mark);
+      next_evaluation = mark + schedule.eval_every;
     }
   }
-  if (result.curve.back().steps != student.steps()) evaluate();
+  evaluate(schedule.budget);
   result.final_score = result.curve.back().score;
   return result;
 }

@@ -15,7 +15,9 @@ PriorSelection parse_prior_selection(const std::string& text) {
   if (text == "kc") return PriorSelection::kKnowledgeComponents;
   if (text == "random") return PriorSelection::kRandom;
   if (text == "ground-truth") return PriorSelection::kGroundTruth;
-  throw InvalidArgument(fmt::format("selection '{}' is not one of kc, random, ground-truth", text));
+  if (text == "self") return PriorSelection::kSelf;
+  throw InvalidArgument(
+      fmt::format("selection '{}' is not one of kc, random, ground-truth, self", text));
 }
 
 std::string to_string(PriorSelection selection) {
@@ -26,6 +28,8 @@ std::string to_string(PriorSelection selection) {
       return "random";
     case PriorSelection::kGroundTruth:
       return "ground-truth";
+    case PriorSelection::kSelf:
+      return "self";
   }
   return "kc";
 }

@@ -18,9 +18,10 @@
 
 namespace metaacl {
 
-enum class PriorSelection { kKnowledgeComponents, kRandom, kGroundTruth };
+// kSelf: the trajectory of the same student's own earlier run (trying AGAIN, paper §4.3).
+enum class PriorSelection { kKnowledgeComponents, kRandom, kGroundTruth, kSelf };
 
-PriorSelection parse_prior_selection(const std::string& text);  // "kc", "random", "ground-truth"
+PriorSelection parse_prior_selection(const std::string& text);  // "kc", "random", "ground-truth", "self"
 std::string to_string(PriorSelection selection);
 
 struct SelectionOutcome {

@@ -116,6 +116,18 @@ void DrlStudent::save(const std::filesystem::path& dir) const {
   if (!counters) throw InvalidArgument(fmt::format("cannot write {}", (dir / "counters.txt").string()));
 }
 
+void DrlStudent::save_networks(const std::filesystem::path& path) const {
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  agent_.save(path);
+}
+
+void DrlStudent::load_networks(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) {
+    throw InvalidArgument(fmt::format("{} does not exist (the networks to fine-tune)", path.string()));
+  }
+  agent_.load(path);
+}
+
 void DrlStudent::load(const std::filesystem::path& dir) {
   std::ifstream counters(dir / "counters.txt");
   long long steps = 0, episodes = 0, test_episodes = 0;

@@ -50,6 +50,9 @@ class DrlStudent : public Student {
   // into a student of the same env, body and config (fine-tuning, trying AGAIN).
   void save(const std::filesystem::path& dir) const;
   void load(const std::filesystem::path& dir);
+  // Only the networks and optimiser states (one file): what a fine-tuning run starts from.
+  void save_networks(const std::filesystem::path& path) const;
+  void load_networks(const std::filesystem::path& path);
 
  private:
   double run_test(const Task& task, std::uint64_t seed);
