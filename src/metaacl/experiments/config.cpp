@@ -119,8 +119,10 @@ void apply_scale(ExperimentConfig& c) {
   divide(c.pretest_at);
   divide(c.classroom_budget);
   for (auto& condition : c.conditions) divide(condition.budget);
+  // Two students at least per body when the test students cycle through the bodies.
+  const int groups = c.test_types == "each" && c.box2d() ? static_cast<int>(c.bodies.size()) : 1;
   auto shrink = [&](int& count) {
-    if (count > 0) count = std::max(2, static_cast<int>(std::ceil(count / c.scale)));
+    if (count > 0) count = std::max(2 * groups, static_cast<int>(std::ceil(count / c.scale)));
   };
   shrink(c.classroom_students);
   shrink(c.test_students);

@@ -101,12 +101,18 @@ BuiltTeacher build_teacher(const ExperimentConfig& config, const RunSpec& spec,
     options.reward_threshold = c.oracle_threshold;
     built.teacher = std::make_unique<GaussianOracleTeacher>(space, options, spec.seed);
   } else if (c.teacher == "adr") {
-    // The initial easy task: one of the corners of the space at random (the student's type is
-    // unknown).
+    // The initial easy task, drawn from the run's seed (the student's type is unknown): toy,
+    // one of the corners of the space (the 4 possible starts); Box2D, uniform over the space,
+    // rounded to 0.01 as the reference (which could draw gate_y up to 10, outside the space).
     Rng start_rng = Rng(spec.seed).split("adr-start");
     Task start(space.size());
-    for (int d = 0; d < space.size(); ++d)
-      start[d] = start_rng.bernoulli(0.5) ? space.highs()[d] : space.lows()[d];
+    if (config.box2d()) {
+      start = (space.sample_uniform(start_rng) * 100).array().round() / 100;
+      start = space.clip(start);
+    } else {
+      for (int d = 0; d < space.size(); ++d)
+        start[d] = start_rng.bernoulli(0.5) ? space.highs()[d] : space.lows()[d];
+    }
     AdrOptions options{start, c.adr_steps, c.adr_threshold, c.adr_queue,
                        c.adr_boundary_probability};
     built.teacher = std::make_unique<AdrTeacher>(space, options, spec.seed);

@@ -180,7 +180,8 @@ TEST(ConfigTest, SetOverridesKeysAndConditions) {
 }
 
 TEST(ConfigTest, ShippedConfigsParse) {
-  for (const char* name : {"quickstart.yaml", "toy_table.yaml", "toy_classroom_size.yaml"}) {
+  for (const char* name : {"quickstart.yaml", "toy_table.yaml", "toy_classroom_size.yaml",
+                           "parkour.yaml", "bipedal_walker.yaml"}) {
     const auto config =
         load_experiment_config(std::filesystem::path(METAACL_SOURCE_DIR) / "configs" / name);
     EXPECT_FALSE(config.conditions.empty()) << name;

@@ -24,34 +24,50 @@ ExperimentReport build_report(const std::filesystem::path& dir, const std::strin
   ExperimentReport report;
   report.experiment = config.value("name", dir.filename().string());
   report.baseline = baseline.empty() ? config["report"].value("baseline", "ALP-GMM") : baseline;
-  report.expected_runs_per_condition = config["test"].value("students", 0);
-  std::map<std::string, std::vector<double>> scores;
-  for (const auto& record : store.runs("test"))
-    scores[record.key.condition].push_back(record.final_score);
-
+  // Per body when the test students cycle through several (the BipedalWalker design).
+  std::vector<std::string> groups = {""};
+  const auto bodies = config["env"].value("bodies", std::vector<std::string>{});
+  if (bodies.size() > 1 && config["test"].value("types", std::string("random")) == "each")
+    groups = bodies;
+  const long long students = config["test"].value("students", 0);
+  report.expected_runs_per_condition =
+      (students + static_cast<long long>(groups.size()) - 1) / static_cast<long long>(groups.size());
+  std::map<std::pair<std::string, std::string>, std::vector<double>> scores;
+  for (const auto& record : store.runs("test")) {
+    const std::string group = groups.size() > 1 ? groups.at(record.student_type) : "";
+    scores[{group, record.key.condition}].push_back(record.final_score);
+  }
   bool baseline_found = false;
-  for (const auto& condition : config["conditions"]) {
-    ConditionSummary summary;
-    summary.name = condition["name"].get<std::string>();
-    summary.final_scores = scores[summary.name];
-    summary.n = static_cast<int>(summary.final_scores.size());
-    summary.mean = stats::mean(summary.final_scores);
-    summary.std = stats::standard_deviation(summary.final_scores);
-    baseline_found = baseline_found || summary.name == report.baseline;
-    report.conditions.push_back(std::move(summary));
+  for (const std::string& group : groups) {
+    const std::size_t first = report.conditions.size();
+    for (const auto& condition : config["conditions"]) {
+      ConditionSummary summary;
+      const std::string name = condition["name"].get<std::string>();
+      summary.name = group.empty() ? name : fmt::format("{} [{}]", name, group);
+      summary.group = group;
+      summary.final_scores = scores[{group, name}];
+      summary.n = static_cast<int>(summary.final_scores.size());
+      summary.mean = stats::mean(summary.final_scores);
+      summary.std = stats::standard_deviation(summary.final_scores);
+      baseline_found = baseline_found || name == report.baseline;
+      report.conditions.push_back(std::move(summary));
+    }
+    const std::string base_name =
+        group.empty() ? report.baseline : fmt::format("{} [{}]", report.baseline, group);
+    const ConditionSummary* base = nullptr;
+    for (std::size_t i = first; i < report.conditions.size(); ++i) {
+      if (report.conditions[i].name == base_name) base = &report.conditions[i];
+    }
+    for (std::size_t i = first; base && i < report.conditions.size(); ++i) {
+      ConditionSummary& c = report.conditions[i];
+      if (&c != base && c.n >= 2 && base->n >= 2) {
+        c.p_vs_baseline = stats::welch_t_test(c.final_scores, base->final_scores).p_two_sided;
+      }
+    }
   }
   if (!baseline_found) {
     throw InvalidArgument(
         fmt::format("baseline '{}' is not a condition of {}", report.baseline, report.experiment));
-  }
-  const ConditionSummary* base = nullptr;
-  for (const auto& c : report.conditions) {
-    if (c.name == report.baseline) base = &c;
-  }
-  for (auto& c : report.conditions) {
-    if (c.name != report.baseline && c.n >= 2 && base->n >= 2) {
-      c.p_vs_baseline = stats::welch_t_test(c.final_scores, base->final_scores).p_two_sided;
-    }
   }
   return report;
 }
@@ -62,7 +78,9 @@ std::string to_markdown(const ExperimentReport& report) {
   out += fmt::format("| condition | mean ± std | n | p vs {} (Welch) |\n|---|---|---|---|\n",
                      report.baseline);
   for (const auto& c : report.conditions) {
-    std::string p = c.name == report.baseline ? "baseline" : "n/a";
+    const std::string base_name =
+        c.group.empty() ? report.baseline : fmt::format("{} [{}]", report.baseline, c.group);
+    std::string p = c.name == base_name ? "baseline" : "n/a";
     if (c.p_vs_baseline)
       p = *c.p_vs_baseline < 1e-4 ? fmt::format("{:.1e}", *c.p_vs_baseline)
                                   : fmt::format("{:.4f}", *c.p_vs_baseline);

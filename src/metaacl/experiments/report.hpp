@@ -13,7 +13,8 @@
 namespace metaacl {
 
 struct ConditionSummary {
-  std::string name;
+  std::string name;   // "AGAIN-R", or "AGAIN-R [short-walker]" in a per-body report
+  std::string group;  // the body in a per-body report, else empty
   std::vector<double> final_scores;
   double mean = 0.0, std = 0.0;
   int n = 0;
@@ -27,7 +28,8 @@ struct ExperimentReport {
   long long expected_runs_per_condition = 0;
 };
 
-// Reads DIR/experiment.db; `baseline` empty: the config's. Throws InvalidArgument when the
+// Reads DIR/experiment.db. An experiment whose test students cycle through several bodies
+// (test.types: each) is reported per body, each body with its own baseline row; `baseline` empty: the config's. Throws InvalidArgument when the
 // folder holds no experiment or the baseline is not a condition.
 ExperimentReport build_report(const std::filesystem::path& dir, const std::string& baseline = "");
 

@@ -1,0 +1,127 @@
+// A tiny trying-AGAIN experiment on the BipedalWalker, end to end: paired classroom runs,
+// self-selected priors, fine-tuning from saved networks, the Oracle, a per-body report.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "metaacl/core/error.hpp"
+#include "metaacl/experiments/experiment.hpp"
+#include "metaacl/experiments/report.hpp"
+#include "metaacl/store/experiment_store.hpp"
+
+namespace metaacl {
+namespace {
+
+const char* kTinyTryingAgain = R"yaml(
+name: tiny_bw
+seed: 2
+env: {name: bipedal-walker, bodies: [short-walker, walker]}
+budget: 1200
+eval_every: 600
+pretest_at: 600
+meta: {lp_threshold: 0.1}
+classroom: {paired: true, budget: 600}
+test: {students: 2, types: each}
+sac: {hidden_sizes: [8], batch_size: 16, start_steps: 100, replay_capacity: 5000}
+conditions:
+  - {name: AGAIN-R, teacher: again, curriculum: reward, selection: self, budget: 600}
+  - {name: IN-P(fine-tune), teacher: in, curriculum: pool, selection: self, budget: 600, fine_tune: true}
+  - {name: ALP-GMM, teacher: alp-gmm}
+  - {name: Oracle, teacher: oracle}
+)yaml";
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("metaacl_drl_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+TEST(DrlExperimentTest, TryingAgainRunsEndToEndAndResumes) {
+  const ExperimentConfig config = parse_experiment_config(kTinyTryingAgain, "tiny_bw.yaml");
+  EXPECT_EQ(config.classroom_students, 2);  // paired: one first run per test student
+  const auto dir = fresh_dir("whole");
+  ExperimentOptions options;
+  options.jobs = 2;
+  const ExperimentOutcome outcome = run_experiment(config, dir, options);
+  EXPECT_TRUE(outcome.complete);
+  EXPECT_EQ(outcome.runs_done, 2 + 4 * 2);
+  for (int i = 0; i < 2; ++i) {  // the fine-tuning runs' starting networks
+    EXPECT_TRUE(std::filesystem::exists(dir / "networks" / ("classroom-" + std::to_string(i) + ".pt")));
+  }
+  store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
+  for (const auto& record : store.runs("test")) {
+    const long long budget = record.key.condition == "ALP-GMM" || record.key.condition == "Oracle" ? 1200 : 600;
+    EXPECT_EQ(record.curve.back().first, budget) << record.key.condition;
+    EXPECT_EQ(record.student_type, record.key.student % 2);  // short walker, walker
+  }
+  // The paired classroom run is the first half of the same student's ALP-GMM run.
+  for (int i = 0; i < 2; ++i) {
+    const auto classroom = store.runs("classroom");
+    const auto tests = store.runs("test");
+    const auto first = std::find_if(classroom.begin(), classroom.end(),
+                                    [&](const auto& r) { return r.key.student == i; });
+    const auto alp = std::find_if(tests.begin(), tests.end(), [&](const auto& r) {
+      return r.key.student == i && r.key.condition == "ALP-GMM";
+    });
+    ASSERT_TRUE(first != classroom.end() && alp != tests.end());
+    EXPECT_EQ(first->curve[1].second, alp->curve[1].second);
+    EXPECT_EQ(first->seed, alp->seed);
+  }
+
+  const ExperimentReport report = build_report(dir);
+  ASSERT_EQ(report.conditions.size(), 8u);  // 4 conditions × 2 bodies
+  EXPECT_EQ(report.conditions[0].name, "AGAIN-R [short-walker]");
+  EXPECT_EQ(report.conditions[4].name, "AGAIN-R [walker]");
+  for (const auto& c : report.conditions) EXPECT_EQ(c.n, 1) << c.name;
+
+  // Nothing left to do on a second call; the table is unchanged.
+  const ExperimentOutcome again = run_experiment(config, dir, options);
+  EXPECT_EQ(again.runs_done, 0);
+  EXPECT_EQ(to_markdown(build_report(dir)), to_markdown(report));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DrlExperimentTest, ConfigRejectsWhatTheEnvCannotDo) {
+  auto expect_error = [](const std::string& yaml, const std::string& needle) {
+    try {
+      parse_experiment_config(yaml, "bad.yaml");
+      FAIL() << "accepted: " << needle;
+    } catch (const InvalidArgument& error) {
+      EXPECT_NE(std::string(error.what()).find(needle), std::string::npos) << error.what();
+    }
+  };
+  const std::string head = "budget: 1000\neval_every: 100\npretest_at: 200\n";
+  expect_error(head + "env: {name: parkour, bodies: [short-walker]}\nconditions: [{name: A, teacher: random}]\nreport: {baseline: A}\n",
+               "env.bodies[0]");
+  expect_error(head + "env: {name: parkour}\nconditions: [{name: O, teacher: oracle}]\nreport: {baseline: O}\n",
+               "oracle is defined for bipedal-walker");
+  expect_error(head + "env: {name: bipedal-walker}\nconditions: [{name: I, teacher: in, selection: self}]\nreport: {baseline: I}\n",
+               "classroom.paired");
+  expect_error(head + "env: {name: bipedal-walker}\nconditions: [{name: I, teacher: random, fine_tune: true}]\nreport: {baseline: I}\n",
+               "fine_tune");
+  expect_error(head + "env: {name: bipedal-walker, leg_scale: 0.7}\nconditions: [{name: A, teacher: random}]\nreport: {baseline: A}\n",
+               "env.leg_scale");
+  expect_error(head + "env: {name: parkour}\nsac: {batch_size: 0}\nconditions: [{name: A, teacher: random}]\nreport: {baseline: A}\n",
+               "sac.batch_size");
+}
+
+TEST(DrlExperimentTest, ScaleDividesBudgetsAndCounts) {
+  const ExperimentConfig config = load_experiment_config(
+      std::filesystem::path(METAACL_SOURCE_DIR) / "configs" / "parkour.yaml", {"scale=100"});
+  EXPECT_EQ(config.budget, 100000);
+  EXPECT_EQ(config.eval_every, 5000);
+  EXPECT_EQ(config.pretest_at, 20000);
+  EXPECT_EQ(config.classroom_students, 2);
+  EXPECT_EQ(config.test_students, 2);
+  EXPECT_EQ(config.conditions[4].budget, 105000);  // ALP-GMM's 10.5M
+  EXPECT_EQ(config.sac.batch_size, 1000);          // SAC settings are not scaled
+  const ExperimentConfig bw = load_experiment_config(
+      std::filesystem::path(METAACL_SOURCE_DIR) / "configs" / "bipedal_walker.yaml", {"scale=1000"});
+  EXPECT_EQ(bw.test_students, 4);  // two per body at least
+  EXPECT_EQ(bw.classroom_students, 4);
+}
+
+}  // namespace
+}  // namespace metaacl
