@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <torch/torch.h>
 
+#include <dlfcn.h>
 #include <malloc.h>
 
 #include <Eigen/Core>
@@ -81,6 +82,30 @@ void keep_large_buffers_in_heap() {
   });
 }
 
+// OpenBLAS (behind Debian's libtorch) starts its own thread pool, one thread per core, besides
+// libtorch's intra-op threads: with both, the 2-core machine ran 4 busy threads and an update
+// took 97 ms instead of 22. Give BLAS the same thread count as libtorch. Looked up at run time:
+// with another BLAS behind libblas.so.3 there is nothing to set.
+void set_blas_threads(int threads) {
+  using SetThreads = void (*)(int);
+  if (auto* set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) {
+    set(threads);
+  }
+}
+
+// log π(a|s) of a = tanh(u), u ~ N(μ, σ²), summed over action dimensions:
+// Σ log N(u; μ, σ) − Σ log(clip(1 − a², 0, 1) + 1e-6), the clip passing the gradient through.
+torch::Tensor squashed_log_prob(const torch::Tensor& mu, const torch::Tensor& log_std,
+                                const torch::Tensor& pre_squash) {
+  const torch::Tensor gaussian =
+      (-0.5 * (((pre_squash - mu) / (torch::exp(log_std) + kEpsilon)).pow(2) + 2 * log_std +
+               std::log(2 * std::numbers::pi)))
+          .sum(1);
+  const torch::Tensor one_minus = 1 - torch::tanh(pre_squash).pow(2);
+  const torch::Tensor clipped = one_minus + (one_minus.clamp(0, 1) - one_minus).detach();
+  return gaussian - torch::log(clipped + 1e-6).sum(1);
+}
+
 torch::Tensor rows(const std::vector<float>& data, int n, int width) {
   return torch::from_blob(const_cast<float*>(data.data()), {n, width}, torch::kFloat32);
 }
@@ -154,6 +179,12 @@ struct SacAgent::Impl {
     return named;
   }
 
+  torch::Tensor q_backup(const torch::Tensor& reward, const torch::Tensor& done,
+                         const torch::Tensor& next_obs) const {
+    torch::NoGradGuard no_grad;
+    return reward + config.discount * (1 - done) * v_target.forward(next_obs).squeeze(1);
+  }
+
   // ã ~ π(·|s) with its log-probability (tanh-corrected).
   std::pair<torch::Tensor, torch::Tensor> sample_actions(const torch::Tensor& obs) {
     const torch::Tensor features = trunk.forward(obs);
@@ -163,15 +194,8 @@ struct SacAgent::Impl {
     const torch::Tensor std = torch::exp(log_std);
     const torch::Tensor noise = torch::randn(mu.sizes(), generator, torch::kFloat32);
     const torch::Tensor pre_squash = mu + noise * std;
-    torch::Tensor log_prob =
-        (-0.5 * (((pre_squash - mu) / (std + kEpsilon)).pow(2) + 2 * log_std +
-                 std::log(2 * std::numbers::pi)))
-            .sum(1);
     const torch::Tensor action = torch::tanh(pre_squash);
-    // log(clip(1 − tanh², 0, 1) + 1e-6), the clip passing the gradient through.
-    const torch::Tensor one_minus = 1 - action.pow(2);
-    const torch::Tensor clipped = one_minus + (one_minus.clamp(0, 1) - one_minus).detach();
-    log_prob = log_prob - torch::log(clipped + 1e-6).sum(1);
+    const torch::Tensor log_prob = squashed_log_prob(mu, log_std, pre_squash);
     return {action, log_prob};
   }
 };
@@ -180,6 +204,7 @@ SacAgent::SacAgent(int observation_size, int action_size, const SacConfig& confi
                    std::uint64_t seed) {
   if (config.hidden_sizes.empty()) throw InvalidArgument("sac: hidden_sizes must not be empty");
   torch::set_num_threads(std::max(1, config.threads));
+  set_blas_threads(std::max(1, config.threads));
   keep_large_buffers_in_heap();
   impl_ = std::make_unique<Impl>(observation_size, action_size, config, seed);
 }
@@ -228,13 +253,8 @@ SacLosses SacAgent::update(const TransitionBatch& batch) {
   const torch::Tensor obs_pi = torch::cat({obs, pi_action}, 1);
   const torch::Tensor q1_pi = s.q1.forward(obs_pi, /*frozen=*/true).squeeze(1);
   const torch::Tensor q2_pi = s.q2.forward(obs_pi, /*frozen=*/true).squeeze(1);
-  torch::Tensor v_target;
-  {
-    torch::NoGradGuard no_grad;
-    v_target = s.v_target.forward(next_obs).squeeze(1);
-  }
   const double alpha = s.config.entropy_coefficient;
-  const torch::Tensor q_backup = (reward + s.config.discount * (1 - done) * v_target).detach();
+  const torch::Tensor q_backup = s.q_backup(reward, done, next_obs);
   const torch::Tensor v_backup = (torch::min(q1_pi, q2_pi) - alpha * log_prob).detach();
   const torch::Tensor policy_loss = (alpha * log_prob - q1_pi).mean();
   const torch::Tensor q1_loss = 0.5 * (q_backup - q1).pow(2).mean();
@@ -258,6 +278,46 @@ SacLosses SacAgent::update(const TransitionBatch& batch) {
   ++s.updates;
   return {policy_loss.item<double>(), q1_loss.item<double>(), q2_loss.item<double>(),
           v_loss.item<double>(),      q1.mean().item<double>(), log_prob.mean().item<double>()};
+}
+
+namespace {
+std::vector<float> to_vector(const torch::Tensor& tensor) {
+  const torch::Tensor flat = tensor.detach().contiguous().view({-1});
+  return std::vector<float>(flat.data_ptr<float>(), flat.data_ptr<float>() + flat.numel());
+}
+}  // namespace
+
+std::vector<float> SacAgent::squashed_gaussian_log_prob(std::span<const float> mu,
+                                                       std::span<const float> log_std,
+                                                       std::span<const float> pre_squash) {
+  auto column = [](std::span<const float> values) {
+    return torch::from_blob(const_cast<float*>(values.data()),
+                            {static_cast<long>(values.size()), 1}, torch::kFloat32);
+  };
+  torch::NoGradGuard no_grad;
+  return to_vector(squashed_log_prob(column(mu), column(log_std), column(pre_squash)));
+}
+
+SacAgent::PolicySample SacAgent::sample_policy(std::span<const float> observation, int count) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor one = torch::from_blob(const_cast<float*>(observation.data()),
+                                             {1, impl_->observation_size}, torch::kFloat32);
+  const auto [actions, log_probs] = impl_->sample_actions(one.expand({count, impl_->observation_size}));
+  return {to_vector(actions), to_vector(log_probs)};
+}
+
+std::vector<float> SacAgent::target_values(std::span<const float> observations, int count) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor obs = torch::from_blob(const_cast<float*>(observations.data()),
+                                             {count, impl_->observation_size}, torch::kFloat32);
+  return to_vector(impl_->v_target.forward(obs).squeeze(1));
+}
+
+std::vector<float> SacAgent::q_backups(const TransitionBatch& batch) {
+  const int n = batch.size;
+  return to_vector(impl_->q_backup(rows(batch.rewards, n, 1).squeeze(1),
+                                   rows(batch.dones, n, 1).squeeze(1),
+                                   rows(batch.next_observations, n, impl_->observation_size)));
 }
 
 void SacAgent::save(const std::filesystem::path& path) const {

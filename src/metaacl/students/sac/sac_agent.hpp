@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "metaacl/students/sac/replay_buffer.hpp"
 #include "metaacl/students/sac/sac_config.hpp"
@@ -34,6 +35,20 @@ class SacAgent {
 
   // a = tanh(μ(s)) when deterministic, else tanh(μ + σ·ξ), ξ ~ N(0, I); in [−1, 1].
   void act(std::span<const float> observation, bool deterministic, std::span<float> action);
+  // Checks of the training code path: ã ~ π(·|s) with log π(ã|s) (tanh-corrected) for `count`
+  // copies of one observation; V_targ(s) for `count` row-major observations; and the Q backups
+  // r + γ(1 − d)·V_targ(s') of a batch, as the update computes them.
+  struct PolicySample {
+    std::vector<float> actions, log_probs;
+  };
+  PolicySample sample_policy(std::span<const float> observation, int count);
+  // log π(tanh(u)) for one-dimensional actions u_i ~ N(μ_i, σ_i²): the formula the updates use.
+  static std::vector<float> squashed_gaussian_log_prob(std::span<const float> mu,
+                                                       std::span<const float> log_std,
+                                                       std::span<const float> pre_squash);
+  std::vector<float> target_values(std::span<const float> observations, int count);
+  std::vector<float> q_backups(const TransitionBatch& batch);
+
   // One gradient step of π, Q1, Q2 and V, then the target update.
   SacLosses update(const TransitionBatch& batch);
   long long updates() const;

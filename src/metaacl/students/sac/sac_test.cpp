@@ -90,6 +90,59 @@ TEST(SacAgent, ActionsAreSquashedAndDeterministicModeRepeats) {
   EXPECT_TRUE(differs);
 }
 
+// The squashed Gaussian's log-density against a histogram of its own samples: wrong tanh
+// corrections (sign, missing term) make the two disagree by far more than the tolerance.
+TEST(SacAgent, LogProbabilityMatchesTheSampledDensity) {
+  const int samples = 200000, bins = 20;
+  const float mu = 0.3f, log_std = std::log(0.6f);
+  Rng rng(8);
+  std::vector<float> mus(samples, mu), log_stds(samples, log_std), pre(samples);
+  for (float& u : pre) u = mu + 0.6f * static_cast<float>(rng.normal());
+  const std::vector<float> log_probs = SacAgent::squashed_gaussian_log_prob(mus, log_stds, pre);
+  // The model's density at each bin's centre a_c, evaluated at u = atanh(a_c).
+  std::vector<float> centre_mu(bins, mu), centre_log_std(bins, log_std), centre_pre(bins);
+  for (int b = 0; b < bins; ++b) centre_pre[b] = std::atanh(-1.0f + (b + 0.5f) * 2.0f / bins);
+  const std::vector<float> centre_log_probs =
+      SacAgent::squashed_gaussian_log_prob(centre_mu, centre_log_std, centre_pre);
+  std::vector<double> count(bins, 0.0);
+  for (int i = 0; i < samples; ++i) {
+    const double a = std::tanh(pre[i]);
+    count[std::min(bins - 1, static_cast<int>((a + 1.0) / 2.0 * bins))] += 1;
+  }
+  int checked = 0;
+  for (int b = 1; b + 1 < bins; ++b) {  // the end bins hold the steep 1/(1 − a²) factor
+    if (count[b] < 2000) continue;       // too few samples for a stable estimate
+    const double histogram = count[b] / (samples * (2.0 / bins));
+    EXPECT_NEAR(std::exp(centre_log_probs[b]) / histogram, 1.0, 0.05) << "bin " << b;
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+  // The training path draws from the same formula: an untrained policy is nearly deterministic
+  // (log σ ≈ −9, the middle of [−20, 2]), and its log-densities are finite.
+  SacAgent agent(2, 1, small_config(), 8);
+  const SacAgent::PolicySample sample = agent.sample_policy(std::vector<float>{0.4f, -0.3f}, 100);
+  for (float lp : sample.log_probs) EXPECT_TRUE(std::isfinite(lp));
+}
+
+// q_backup = r + γ(1 − d)·V_targ(s'); V_targ starts equal to V.
+TEST(SacAgent, QBackupsFollowTheBellmanTarget) {
+  SacConfig config = small_config();
+  SacAgent agent(2, 1, config, 9);
+  TransitionBatch batch;
+  batch.size = 2;
+  batch.observations = {0, 0, 1, 1};
+  batch.actions = {0.5f, -0.5f};
+  batch.rewards = {1.5f, -2.0f};
+  batch.next_observations = {0.3f, -0.7f, 2.0f, 1.0f};
+  batch.dones = {0.0f, 1.0f};
+  const std::vector<float> v_next = agent.target_values(batch.next_observations, 2);
+  const std::vector<float> backups = agent.q_backups(batch);
+  ASSERT_EQ(backups.size(), 2u);
+  EXPECT_NEAR(backups[0], 1.5 + 0.99 * v_next[0], 1e-5);
+  EXPECT_NEAR(backups[1], -2.0, 1e-6);  // terminal: no bootstrap
+  EXPECT_NE(v_next[0], 0.0f);
+}
+
 // A one-step problem: r = −(a − 0.5)², terminal. The policy gradient reaches π only through
 // Q1(s, ã); if it did not (or if L_π leaked into Q1), μ would not move to 0.5.
 TEST(SacAgent, LearnsTheBestActionOfAOneStepProblem) {
