@@ -3,7 +3,19 @@
 #include <algorithm>
 #include <cmath>
 
+#include "metaacl/envs/box2d/constants.hpp"
+
 namespace metaacl::box2d {
+
+b2FixtureDef agent_fixture(const b2Shape* shape, float density, unsigned short mask_bits) {
+  b2FixtureDef fixture;
+  fixture.shape = shape;
+  fixture.density = density;
+  fixture.restitution = 0.0f;
+  fixture.filter.categoryBits = kAgentCategory;
+  fixture.filter.maskBits = mask_bits;
+  return fixture;
+}
 
 int AgentBody::motor_state_size() const {
   int size = 0;

@@ -41,6 +41,9 @@ struct AgentBody {
   void append_sensor_state(std::vector<float>& state) const;
 };
 
+// A fixture of an agent's part: category 0x20, colliding with `mask_bits`, no restitution.
+b2FixtureDef agent_fixture(const b2Shape* shape, float density, unsigned short mask_bits);
+
 // The classic bipedal walker (reference §5.3 "old_classic_bipedal"; §5.8 for the
 // BipedalWalker): hull polygon, two legs of two boxes, 4 motors.
 struct WalkerShape {

@@ -20,13 +20,7 @@ constexpr float kSensorRadius = 0.05f;
 constexpr unsigned short kClimberMask = 0x0001;  // collides with the terrain only
 
 b2FixtureDef climber_fixture(const b2Shape* shape, float density) {
-  b2FixtureDef fixture;
-  fixture.shape = shape;
-  fixture.density = density;
-  fixture.restitution = 0.0f;
-  fixture.filter.categoryBits = kAgentCategory;
-  fixture.filter.maskBits = kClimberMask;
-  return fixture;
+  return agent_fixture(shape, density, kClimberMask);
 }
 
 b2Body* add_part(b2World& world, TagStore& tags, b2Vec2 position, const b2FixtureDef& fixture,

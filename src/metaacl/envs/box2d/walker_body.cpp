@@ -13,16 +13,6 @@ constexpr float kLegWidth = 8.0f / kScale;
 constexpr float kLegDown = -8.0f / kScale;  // hip anchor below the hull's centre
 constexpr float kHullPolygon[5][2] = {{-30, 9}, {6, 9}, {34, 1}, {34, -8}, {-30, -8}};  // px
 
-b2FixtureDef agent_fixture(const b2Shape* shape, float density, unsigned short mask) {
-  b2FixtureDef fixture;
-  fixture.shape = shape;
-  fixture.density = density;
-  fixture.restitution = 0.0f;
-  fixture.filter.categoryBits = kAgentCategory;
-  fixture.filter.maskBits = mask;
-  return fixture;
-}
-
 b2RevoluteJoint* add_motor_joint(b2World& world, b2Body* a, b2Body* b, b2Vec2 anchor_a,
                                  b2Vec2 anchor_b, float lower, float upper, float speed,
                                  float torque) {
