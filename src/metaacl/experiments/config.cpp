@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <set>
@@ -406,10 +407,27 @@ nlohmann::json to_json(const ExperimentConfig& c) {
           {"conditions", conditions}};
 }
 
+namespace {
+// Nodes parsed from JSON keep JSON's flow style; maps and long lists read better as blocks.
+void use_block_style(YAML::Node node) {
+  if (node.IsMap()) {
+    node.SetStyle(YAML::EmitterStyle::Block);
+    for (auto entry : node) use_block_style(entry.second);
+  } else if (node.IsSequence()) {
+    const bool scalars = std::all_of(node.begin(), node.end(),
+                                     [](const YAML::Node& item) { return item.IsScalar(); });
+    node.SetStyle(scalars ? YAML::EmitterStyle::Flow : YAML::EmitterStyle::Block);
+    for (auto item : node) use_block_style(item);
+  }
+}
+}  // namespace
+
 std::string to_yaml(const ExperimentConfig& config) {
-  // JSON is YAML; yaml-cpp re-emits it in block style.
+  // JSON is YAML: parse it, then emit maps and lists of maps as blocks.
+  YAML::Node root = YAML::Load(to_json(config).dump());
+  use_block_style(root);
   YAML::Emitter out;
-  out << YAML::Load(to_json(config).dump());
+  out << root;
   return std::string(out.c_str()) + "\n";
 }
 
