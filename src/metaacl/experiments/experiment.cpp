@@ -148,7 +148,11 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
       });
   if (shares_history && history.size() == 0) {
     throw InvalidArgument(
-        "the classroom produced no usable trajectory (no GMM with LP above meta.lp_threshold)");
+        fmt::format("the classroom produced no usable trajectory: none of its {} students had a "
+                    "GMM with a Gaussian of LP above meta.lp_threshold = {} (ALP-GMM saw no learning "
+                    "progress). The classroom runs are saved; give the students a larger budget "
+                    "(classroom.budget, or a smaller scale) in a new --out folder",
+                    config.classroom_students, config.lp_threshold));
   }
   std::vector<RunSpec> specs;
   for (const auto& condition : config.conditions) {
