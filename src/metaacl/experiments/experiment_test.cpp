@@ -179,6 +179,17 @@ TEST(ConfigTest, SetOverridesKeysAndConditions) {
                InvalidArgument);
 }
 
+// config.resolved.yaml (block style) reads back to the same configuration, scale already applied.
+TEST(ConfigTest, ResolvedYamlReadsBackToTheSameConfig) {
+  for (const char* name : {"toy_table.yaml", "parkour.yaml", "bipedal_walker.yaml"}) {
+    const auto config = load_experiment_config(
+        std::filesystem::path(METAACL_SOURCE_DIR) / "configs" / name, {"scale=10"});
+    const std::string yaml = to_yaml(config);
+    EXPECT_EQ(yaml.find("{budget"), std::string::npos) << "not block style: " << name;
+    EXPECT_EQ(to_json(parse_experiment_config(yaml, "resolved.yaml")), to_json(config)) << name;
+  }
+}
+
 TEST(ConfigTest, ShippedConfigsParse) {
   for (const char* name : {"quickstart.yaml", "toy_table.yaml", "toy_classroom_size.yaml",
                            "parkour.yaml", "bipedal_walker.yaml"}) {
