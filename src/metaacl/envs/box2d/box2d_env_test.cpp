@@ -29,6 +29,15 @@ double mean_of(const std::vector<Obstacle>& obstacles, double Obstacle::*field) 
   return sum / static_cast<double>(obstacles.size());
 }
 
+// Steps with a constant action until the episode ends; returns the last step.
+StepResult run_until_done(Box2dEnv& env, const std::vector<float>& action) {
+  StepResult result;
+  do {
+    result = env.step(action);
+  } while (!result.done);
+  return result;
+}
+
 TEST(Box2dEnv, DimensionsPerBody) {
   struct Case {
     Box2dEnvSpec spec;
@@ -138,10 +147,7 @@ TEST(Box2dEnv, ClimberThatLetsGoFallsAndEndsWithMinus100) {
   Box2dEnv env = parkour(BodyChoice::kClimber);
   env.reset(task(6.0, 2.0), 5);
   const std::vector<float> let_go(8, 0.0f);
-  StepResult result;
-  do {
-    result = env.step(let_go);
-  } while (!result.done);
+  const StepResult result = run_until_done(env, let_go);
   EXPECT_EQ(result.reward, -100.0);
   EXPECT_FALSE(result.truncated);
   EXPECT_TRUE(env.critical_contact());
@@ -170,10 +176,7 @@ TEST(Box2dEnv, BipedalWalkerHullContactIsAFall) {
   env.reset(task(0.0, 6.0), 2);
   env.agent().head->ApplyAngularImpulse(40.0f, true);
   const std::vector<float> limp(4, 0.0f);
-  StepResult result;
-  do {
-    result = env.step(limp);
-  } while (!result.done);
+  const StepResult result = run_until_done(env, limp);
   EXPECT_EQ(result.reward, -100.0);
   EXPECT_LT(env.episode_steps(), 300);
 }
@@ -201,10 +204,7 @@ TEST(Box2dEnv, EpisodeEndsAtTheTimeLimit) {
   Box2dEnv env = parkour(BodyChoice::kWalker);
   env.reset(task(3.0, 6.0), 1);
   const std::vector<float> limp(4, 0.0f);
-  StepResult result;
-  do {
-    result = env.step(limp);
-  } while (!result.done);
+  const StepResult result = run_until_done(env, limp);
   EXPECT_EQ(env.episode_steps(), 2000);
   EXPECT_TRUE(result.truncated);
   EXPECT_THROW(env.step(limp), std::logic_error);
