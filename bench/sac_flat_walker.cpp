@@ -2,12 +2,18 @@
 // flat tracks (stump height 0, spacing uniform in [0, 6]) with the paper's SAC settings; every
 // --eval-every env steps, the mean deterministic test return over 10 fixed flat tasks is
 // printed with the wall time. Stops once the mean exceeds --target (230) or at --budget.
+// With --checkpoint DIR the student (networks, optimisers, replay) and this loop's state are
+// saved there every --checkpoint-every steps, and a later call with the same DIR goes on from
+// the last save, so that a run of several hours survives an interrupted session.
 //   build/bench/sac_flat_walker [--budget 3000000] [--eval-every 50000] [--seed 1]
+//                               [--checkpoint DIR] [--checkpoint-every 250000]
 #include <fmt/format.h>
 
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include "metaacl/envs/box2d/box2d_env.hpp"
@@ -16,15 +22,55 @@
 
 using namespace metaacl;
 
+namespace {
+
+// What the training loop needs besides the student to go on where it stopped.
+struct LoopState {
+  long long episodes = 0, next_eval = 0, next_checkpoint = 0;
+  double wall_before = 0;  // seconds spent by earlier calls
+  std::string student_dir = "-";  // the checkpoint's student save, named by its step count
+  std::array<std::uint64_t, 7> task_rng{};
+};
+
+bool read_loop_state(const std::filesystem::path& file, LoopState& state) {
+  std::ifstream in(file);
+  if (!in) return false;
+  in >> state.episodes >> state.next_eval >> state.next_checkpoint >> state.wall_before >>
+      state.student_dir;
+  for (std::uint64_t& word : state.task_rng) in >> word;
+  if (!in) {
+    fmt::print(stderr, "{} is corrupted; remove the checkpoint folder to start over\n", file.string());
+    std::exit(2);
+  }
+  return true;
+}
+
+void write_loop_state(const std::filesystem::path& file, const LoopState& state) {
+  const std::filesystem::path partial = file.string() + ".partial";
+  {
+    std::ofstream out(partial, std::ios::trunc);
+    out << state.episodes << " " << state.next_eval << " " << state.next_checkpoint << " "
+        << fmt::format("{:.3f}", state.wall_before) << " " << state.student_dir;
+    for (const std::uint64_t word : state.task_rng) out << " " << word;
+    out << "\n";
+  }
+  std::filesystem::rename(partial, file);  // only now does the state name the new save
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  long long budget = 3000000, eval_every = 50000;
+  long long budget = 3000000, eval_every = 50000, checkpoint_every = 250000;
   std::uint64_t seed = 1;
   double target = 230.0;
+  std::filesystem::path checkpoint;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--budget") == 0) budget = std::atoll(argv[i + 1]);
     if (std::strcmp(argv[i], "--eval-every") == 0) eval_every = std::atoll(argv[i + 1]);
     if (std::strcmp(argv[i], "--seed") == 0) seed = std::strtoull(argv[i + 1], nullptr, 10);
     if (std::strcmp(argv[i], "--target") == 0) target = std::atof(argv[i + 1]);
+    if (std::strcmp(argv[i], "--checkpoint") == 0) checkpoint = argv[i + 1];
+    if (std::strcmp(argv[i], "--checkpoint-every") == 0) checkpoint_every = std::atoll(argv[i + 1]);
   }
   const box2d::Box2dEnvSpec spec{box2d::WorldKind::kBipedalWalker, box2d::BodyChoice::kWalker, 1.0};
   DrlStudentConfig config;  // the paper's SAC settings, one thread
@@ -34,11 +80,20 @@ int main(int argc, char** argv) {
   DrlStudent student(std::make_unique<box2d::Box2dEnv>(spec), std::make_unique<box2d::Box2dEnv>(spec),
                      config, seed);
   Rng rng(seed);
+  LoopState state;
+  state.next_checkpoint = checkpoint_every;
+  const std::filesystem::path state_file = checkpoint / "loop_state.txt";
+  if (!checkpoint.empty() && read_loop_state(state_file, state)) {
+    student.load(checkpoint / state.student_dir);
+    rng.restore_state(state.task_rng);
+    fmt::print(stderr, "resumed from {} at {} steps\n", checkpoint.string(), student.steps());
+  } else {
+    fmt::print("steps,mean_test_return,mastered_pct,train_episodes,wall_s\n");
+  }
   const auto start = std::chrono::steady_clock::now();
-  fmt::print("steps,mean_test_return,mastered_pct,train_episodes,wall_s\n");
-  long long episodes = 0, next_eval = 0;
+  auto wall = [&] { return state.wall_before + bench::seconds_since(start); };
   while (student.steps() < budget) {
-    if (student.steps() >= next_eval) {
+    if (student.steps() >= state.next_eval) {
       double total = 0;
       int mastered = 0;
       for (const Task& task : test_tasks) {
@@ -47,14 +102,25 @@ int main(int argc, char** argv) {
         mastered += ret > 230.0;
       }
       const double mean = total / static_cast<double>(test_tasks.size());
-      fmt::print("{},{:.1f},{:.0f},{},{:.0f}\n", student.steps(), mean, 10.0 * mastered, episodes,
-                 bench::seconds_since(start));
+      fmt::print("{},{:.1f},{:.0f},{},{:.0f}\n", student.steps(), mean, 10.0 * mastered,
+                 state.episodes, wall());
       std::fflush(stdout);
       if (mean > target) return 0;
-      next_eval += eval_every;
+      state.next_eval += eval_every;
+    }
+    if (!checkpoint.empty() && student.steps() >= state.next_checkpoint) {
+      const std::string previous = state.student_dir;
+      state.student_dir = fmt::format("student-{}", student.steps());
+      student.save(checkpoint / state.student_dir);
+      state.next_checkpoint += checkpoint_every;
+      state.task_rng = rng.save_state();
+      LoopState saved = state;
+      saved.wall_before = wall();
+      write_loop_state(state_file, saved);
+      if (previous != "-") std::filesystem::remove_all(checkpoint / previous);
     }
     student.train_episode(Task{{0.0, rng.uniform(0.0, 6.0)}});
-    ++episodes;
+    ++state.episodes;
   }
   return 0;
 }
