@@ -279,6 +279,12 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
     m.read("time_period", c.time_period, at_least(1), ">= 1");
     m.finish();
   }
+  if (YAML::Node alp_gmm = r.child("alp_gmm")) {
+    MapReader m(alp_gmm, source, "alp_gmm");
+    m.read("fit_rate", c.alp_gmm_fit_rate, at_least(2), ">= 2 (a GMM needs points)");
+    m.read("bootstrap", c.alp_gmm_bootstrap, at_least(1), ">= 1");
+    m.finish();
+  }
   if (YAML::Node classroom = r.child("classroom")) {
     MapReader m(classroom, source, "classroom");
     m.read("students", c.classroom_students, at_least(0), ">= 0");
@@ -395,6 +401,7 @@ nlohmann::json to_json(const ExperimentConfig& c) {
             {"knn", c.knn},
             {"reward_window", c.reward_window},
             {"time_period", c.time_period}}},
+          {"alp_gmm", {{"fit_rate", c.alp_gmm_fit_rate}, {"bootstrap", c.alp_gmm_bootstrap}}},
           {"classroom",
            {{"students", c.classroom_students},
             {"types", c.classroom_types},

@@ -56,6 +56,11 @@ struct ExperimentConfig {
   int knn = 5;                // k of the KC-based selection
   int reward_window = 10;     // IN-R window
   int time_period = 250;      // IN-T period
+  // ALP-GMM's schedule, in episodes, for every teacher that runs it (classroom, ALP-GMM,
+  // AGAIN): a fit every `fit_rate` episodes after `bootstrap` random ones (reference §1.2).
+  // Not scaled: a reduced Box2D run whose students play few episodes can lower them.
+  int alp_gmm_fit_rate = 250;
+  int alp_gmm_bootstrap = 250;
   // Classroom phase: ALP-GMM students whose trajectories make H.
   int classroom_students = 128;
   std::string classroom_types = "random";  // random | each (student i has type i mod types)

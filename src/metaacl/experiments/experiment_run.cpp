@@ -66,10 +66,18 @@ std::optional<CurriculumPriors> own_priors(const ExperimentConfig& config, const
   return std::nullopt;
 }
 
-std::unique_ptr<AlpGmmTeacher> alp_gmm_teacher(const TaskSpace& space, double random_ratio,
-                                               std::uint64_t seed) {
+AlpGmmOptions alp_gmm_options(const ExperimentConfig& config, double random_ratio) {
   AlpGmmOptions options;
+  options.fit_rate = config.alp_gmm_fit_rate;
+  options.bootstrap = config.alp_gmm_bootstrap;
   options.random_ratio = random_ratio;
+  return options;
+}
+
+std::unique_ptr<AlpGmmTeacher> alp_gmm_teacher(const ExperimentConfig& config,
+                                               const TaskSpace& space, double random_ratio,
+                                               std::uint64_t seed) {
+  const AlpGmmOptions options = alp_gmm_options(config, random_ratio);
   return std::make_unique<AlpGmmTeacher>(space, options, seed);
 }
 
@@ -90,7 +98,7 @@ BuiltTeacher build_teacher(const ExperimentConfig& config, const RunSpec& spec,
   if (c.teacher == "random") {
     built.teacher = std::make_unique<RandomTeacher>(space, spec.seed);
   } else if (c.teacher == "alp-gmm") {
-    auto teacher = alp_gmm_teacher(space, c.random_ratio, spec.seed);
+    auto teacher = alp_gmm_teacher(config, space, c.random_ratio, spec.seed);
     built.alp_gmm = teacher.get();
     built.teacher = std::move(teacher);
   } else if (c.teacher == "oracle") {
@@ -121,11 +129,11 @@ BuiltTeacher build_teacher(const ExperimentConfig& config, const RunSpec& spec,
     options.use_alp_gmm = c.teacher == "again";
     options.curriculum = {c.curriculum, config.time_period, config.reward_window, 1.0};
     options.random_ratio_low = c.random_ratio_low;
-    options.alp_gmm.random_ratio = c.random_ratio;
+    options.alp_gmm = alp_gmm_options(config, c.random_ratio);
     if (c.selection == PriorSelection::kSelf) {
       std::optional<CurriculumPriors> priors = own_priors(config, history, spec, record);
       if (!priors) {
-        auto teacher = alp_gmm_teacher(space, c.random_ratio, spec.seed);
+        auto teacher = alp_gmm_teacher(config, space, c.random_ratio, spec.seed);
         built.alp_gmm = teacher.get();
         built.teacher = std::move(teacher);
         return built;

@@ -89,6 +89,29 @@ TEST(ExperimentTest, HistoryFromAnotherExperimentsDatabase) {
   std::filesystem::remove_all(reuse);
 }
 
+// alp_gmm.fit_rate sets when the classroom's ALP-GMM fits (every N episodes), as recorded in H.
+TEST(ExperimentTest, AlpGmmScheduleComesFromTheConfig) {
+  for (const int fit_rate : {250, 100}) {
+    const auto dir = fresh_dir("fit_rate" + std::to_string(fit_rate));
+    std::vector<std::string> overrides = {"classroom.students=4", "test.students=2"};
+    if (fit_rate != 250) overrides.push_back("alp_gmm={fit_rate: 100, bootstrap: 100}");
+    const ExperimentConfig config = parse_experiment_config(kSmallExperiment, "small.yaml", overrides);
+    EXPECT_EQ(config.alp_gmm_fit_rate, fit_rate);
+    ASSERT_TRUE(run_experiment(config, dir).complete);
+    store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
+    const auto trajectories = store.trajectories();
+    ASSERT_EQ(trajectories.size(), 4u);
+    for (const Trajectory& trajectory : trajectories) {
+      ASSERT_GE(trajectory.fits.size(), 2u);
+      for (std::size_t i = 0; i < trajectory.fits.size(); ++i)
+        EXPECT_EQ(trajectory.fits[i].episode, static_cast<long long>(fit_rate * (i + 1)));
+    }
+    std::filesystem::remove_all(dir);
+  }
+  EXPECT_THROW(parse_experiment_config(kSmallExperiment, "small.yaml", {"alp_gmm.fit_rate=1"}),
+               InvalidArgument);
+}
+
 TEST(ExperimentTest, ResumingWithADifferentConfigIsRefused) {
   const auto dir = fresh_dir("changed");
   ExperimentOptions options;
