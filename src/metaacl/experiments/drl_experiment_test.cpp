@@ -9,6 +9,7 @@
 #include "metaacl/experiments/experiment.hpp"
 #include "metaacl/experiments/report.hpp"
 #include "metaacl/store/experiment_store.hpp"
+#include "metaacl/testing/scratch_path.hpp"
 
 namespace metaacl {
 namespace {
@@ -32,10 +33,7 @@ conditions:
 )yaml";
 
 std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("metaacl_drl_test_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  return dir;
+  return testing::scratch_path("drl_" + name);
 }
 
 TEST(DrlExperimentTest, TryingAgainRunsEndToEndAndResumes) {

@@ -7,6 +7,7 @@
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/report.hpp"
+#include "metaacl/testing/scratch_path.hpp"
 
 namespace metaacl {
 namespace {
@@ -28,12 +29,7 @@ conditions:
   - {name: ADR, teacher: adr}
 )yaml";
 
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("metaacl_test_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  return dir;
-}
+std::filesystem::path fresh_dir(const std::string& name) { return testing::scratch_path(name); }
 
 TEST(ExperimentTest, InterruptedThenResumedGivesTheSameTable) {
   const ExperimentConfig config = parse_experiment_config(kSmallExperiment, "small.yaml");

@@ -1,4 +1,5 @@
 #include "metaacl/plot/figure.hpp"
+#include "metaacl/testing/scratch_path.hpp"
 
 #include <cairo.h>
 #include <gtest/gtest.h>
@@ -23,7 +24,7 @@ TEST(FigureTest, WritesAPngOfTheRequestedSize) {
   figure.line({0, 1, 2}, {0.5, 1.5, 2}, palette(0), "a line");
   figure.points({0.5, 1.5}, {1, 2}, palette(1), 4, "points", Marker::kTriangle);
   figure.vertical_line(1.0, {0, 0, 0, 1}, "marker");
-  const auto path = std::filesystem::temp_directory_path() / "metaacl_figure_test.png";
+  const auto path = testing::scratch_path("figure.png");
   figure.save_png(path);
   std::ifstream file(path, std::ios::binary);
   std::vector<unsigned char> header(24);

@@ -6,6 +6,7 @@
 
 #include "metaacl/envs/box2d/box2d_env.hpp"
 #include "metaacl/students/drl_test_sets.hpp"
+#include "metaacl/testing/scratch_path.hpp"
 
 namespace metaacl {
 namespace {
@@ -68,8 +69,7 @@ TEST(DrlStudent, TestsDeterministicallyAndSavesAndLoads) {
   EXPECT_TRUE((kc.array() >= 0).all() && (kc.array() <= 1).all());
   EXPECT_EQ(student.competence(), kc);  // the same policy and terrain seeds: the same KC
 
-  const auto dir = std::filesystem::temp_directory_path() / "metaacl_drl_student_test";
-  std::filesystem::remove_all(dir);
+  const auto dir = testing::scratch_path("drl_student");
   student.save(dir);
   DrlStudent restored = small_student(5);
   restored.load(dir);

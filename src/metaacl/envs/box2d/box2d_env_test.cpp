@@ -11,6 +11,7 @@
 #include "metaacl/envs/box2d/constants.hpp"
 #include "metaacl/envs/box2d/render.hpp"
 #include "metaacl/envs/simple_policy.hpp"
+#include "metaacl/testing/scratch_path.hpp"
 
 namespace metaacl::box2d {
 namespace {
@@ -277,7 +278,7 @@ TEST(Box2dRender, WritesPngsOfTheViewportSize) {
   for (const WorldKind world : {WorldKind::kParkour, WorldKind::kBipedalWalker}) {
     Box2dEnv env({world, BodyChoice::kWalker, 1.0});
     env.reset(task(world == WorldKind::kParkour ? 4.0 : 1.0, 2.0), 1);
-    const auto path = std::filesystem::temp_directory_path() / "metaacl_box2d_render_test.png";
+    const auto path = testing::scratch_path("box2d_render.png");
     save_scene_png(env.scene(false), path);
     cairo_surface_t* image = cairo_image_surface_create_from_png(path.c_str());
     ASSERT_EQ(cairo_surface_status(image), CAIRO_STATUS_SUCCESS);

@@ -8,12 +8,13 @@
 #include "metaacl/core/error.hpp"
 #include "metaacl/students/sac/replay_buffer.hpp"
 #include "metaacl/students/sac/sac_agent.hpp"
+#include "metaacl/testing/scratch_path.hpp"
 
 namespace metaacl {
 namespace {
 
 std::filesystem::path temp_path(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("metaacl_sac_test_" + name);
+  return testing::scratch_path("sac_" + name);
 }
 
 TEST(ReplayBuffer, KeepsTheLastTransitionsAndSamplesStoredRows) {
