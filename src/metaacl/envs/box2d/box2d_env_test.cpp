@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/envs/box2d/agent_body.hpp"
 #include "metaacl/envs/box2d/constants.hpp"
 #include "metaacl/envs/box2d/render.hpp"
 #include "metaacl/envs/simple_policy.hpp"
@@ -153,6 +154,21 @@ TEST(Box2dEnv, ClimberThatLetsGoFallsAndEndsWithMinus100) {
   EXPECT_FALSE(result.truncated);
   EXPECT_TRUE(env.critical_contact());
   EXPECT_LT(env.episode_steps(), 200);
+}
+
+// The reference builds the walker with pybox2d, whose revoluteJointDef sets referenceAngle to
+// angle_B - angle_A: the legs are built tilted by ±0.05 rad, and every joint angle starts at 0.
+TEST(Box2dBodies, WalkerJointAnglesStartAtZeroAsInPybox2d) {
+  for (const double leg_height : {34.0 / 30.0, 17.0 / 30.0}) {
+    b2World world(b2Vec2(0.0f, -10.0f));
+    TagStore tags;
+    WalkerShape shape;
+    shape.leg_height = leg_height;
+    const AgentBody walker = build_walker(world, tags, shape, b2Vec2(5.0f, 6.0f), 0.0f);
+    ASSERT_EQ(walker.motors.size(), 4u);
+    for (const Motor& motor : walker.motors) EXPECT_NEAR(motor.joint->GetJointAngle(), 0.0, 1e-6);
+    EXPECT_NEAR(walker.parts[1]->GetAngle(), -0.05, 1e-6);  // the first leg, tilted back
+  }
 }
 
 TEST(Box2dEnv, ParkourWalkerHullIsNotCritical) {

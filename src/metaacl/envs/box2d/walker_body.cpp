@@ -21,6 +21,10 @@ b2RevoluteJoint* add_motor_joint(b2World& world, b2Body* a, b2Body* b, b2Vec2 an
   joint.bodyB = b;
   joint.localAnchorA = anchor_a;
   joint.localAnchorB = anchor_b;
+  // pybox2d's revoluteJointDef(bodyA=, bodyB=, ...) sets referenceAngle = angle_B - angle_A when
+  // it is not given: the hips start at 0 (the legs are built at ±0.05 rad) and their limits
+  // [-0.8, 1.1] count from there. Box2D's C++ default is 0.
+  joint.referenceAngle = b->GetAngle() - a->GetAngle();
   joint.enableMotor = true;
   joint.enableLimit = true;
   joint.maxMotorTorque = torque;
