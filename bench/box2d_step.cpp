@@ -6,12 +6,12 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 #include <vector>
 
 #include "metaacl/envs/box2d/box2d_env.hpp"
 #include "metaacl/envs/simple_policy.hpp"
+#include "flags.hpp"
 #include "timing.hpp"
 
 using namespace metaacl;
@@ -41,12 +41,10 @@ Timing time_steps(const box2d::Box2dEnvSpec& spec, long long steps, std::uint64_
 }  // namespace
 
 int main(int argc, char** argv) {
-  long long steps = 100000;
-  int repeats = 3;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--steps") == 0) steps = std::atoll(argv[i + 1]);
-    if (std::strcmp(argv[i], "--repeats") == 0) repeats = std::atoi(argv[i + 1]);
-  }
+  bench::Flags flags(argc, argv, "usage: box2d_step [--steps N] [--repeats R]");
+  const long long steps = flags.get("--steps", 100000LL);
+  const int repeats = flags.get("--repeats", 3);
+  flags.finish();
   const std::vector<box2d::Box2dEnvSpec> specs = {
       {box2d::WorldKind::kParkour, box2d::BodyChoice::kWalker, 1.0},
       {box2d::WorldKind::kParkour, box2d::BodyChoice::kClimber, 1.0},

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "metaacl/gmm/model_selection.hpp"
+#include "flags.hpp"
 #include "reference_window.hpp"
 #include "timing.hpp"
 
@@ -20,22 +21,12 @@ std::string default_script() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int reps = 200;
-  std::string script = default_script();
-  bool run_sklearn = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--reps" && i + 1 < argc) {
-      reps = std::stoi(argv[++i]);
-    } else if (arg == "--sklearn-script" && i + 1 < argc) {
-      script = argv[++i];
-    } else if (arg == "--no-sklearn") {
-      run_sklearn = false;
-    } else {
-      std::fprintf(stderr, "usage: gmm_select [--reps N] [--sklearn-script PATH] [--no-sklearn]\n");
-      return 2;
-    }
-  }
+  metaacl::bench::Flags flags(argc, argv,
+                              "usage: gmm_select [--reps N] [--sklearn-script PATH] [--no-sklearn]");
+  const int reps = flags.get("--reps", 200);
+  const std::string script = flags.get("--sklearn-script", default_script().c_str());
+  const bool run_sklearn = !flags.has("--no-sklearn");
+  flags.finish();
 
   const Eigen::MatrixXd window = metaacl::bench::make_reference_window();
   const metaacl::gmm::SelectionOptions options;  // k = 2..10, AIC, sklearn's EM settings

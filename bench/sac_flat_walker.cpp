@@ -11,13 +11,13 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 
 #include "metaacl/envs/box2d/box2d_env.hpp"
 #include "metaacl/students/drl_student.hpp"
+#include "flags.hpp"
 #include "timing.hpp"
 
 using namespace metaacl;
@@ -60,18 +60,16 @@ void write_loop_state(const std::filesystem::path& file, const LoopState& state)
 }  // namespace
 
 int main(int argc, char** argv) {
-  long long budget = 3000000, eval_every = 50000, checkpoint_every = 250000;
-  std::uint64_t seed = 1;
-  double target = 230.0;
-  std::filesystem::path checkpoint;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--budget") == 0) budget = std::atoll(argv[i + 1]);
-    if (std::strcmp(argv[i], "--eval-every") == 0) eval_every = std::atoll(argv[i + 1]);
-    if (std::strcmp(argv[i], "--seed") == 0) seed = std::strtoull(argv[i + 1], nullptr, 10);
-    if (std::strcmp(argv[i], "--target") == 0) target = std::atof(argv[i + 1]);
-    if (std::strcmp(argv[i], "--checkpoint") == 0) checkpoint = argv[i + 1];
-    if (std::strcmp(argv[i], "--checkpoint-every") == 0) checkpoint_every = std::atoll(argv[i + 1]);
-  }
+  bench::Flags flags(argc, argv,
+                     "usage: sac_flat_walker [--budget N] [--eval-every E] [--seed S] [--target R] "
+                     "[--checkpoint DIR] [--checkpoint-every C]");
+  const long long budget = flags.get("--budget", 3000000LL);
+  const long long eval_every = flags.get("--eval-every", 50000LL);
+  const auto seed = flags.get<std::uint64_t>("--seed", 1);
+  const double target = flags.get("--target", 230.0);
+  const std::filesystem::path checkpoint = flags.get("--checkpoint", "");
+  const long long checkpoint_every = flags.get("--checkpoint-every", 250000LL);
+  flags.finish();
   const box2d::Box2dEnvSpec spec{box2d::WorldKind::kBipedalWalker, box2d::BodyChoice::kWalker, 1.0};
   DrlStudentConfig config;  // the paper's SAC settings, one thread
   std::vector<Task> test_tasks;

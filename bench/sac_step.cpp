@@ -10,23 +10,21 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <cstring>
 #include <memory>
 
 #include "metaacl/envs/box2d/box2d_env.hpp"
 #include "metaacl/students/drl_student.hpp"
 #include "metaacl/students/drl_test_sets.hpp"
+#include "flags.hpp"
 #include "timing.hpp"
 
 using namespace metaacl;
 
 int main(int argc, char** argv) {
-  long long steps = 20000;
-  int threads = 1;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--steps") == 0) steps = std::atoll(argv[i + 1]);
-    if (std::strcmp(argv[i], "--threads") == 0) threads = std::atoi(argv[i + 1]);
-  }
+  bench::Flags flags(argc, argv, "usage: sac_step [--steps N] [--threads T]");
+  const long long steps = flags.get("--steps", 20000LL);
+  const int threads = flags.get("--threads", 1);
+  flags.finish();
   const box2d::Box2dEnvSpec spec{box2d::WorldKind::kBipedalWalker, box2d::BodyChoice::kWalker, 1.0};
   DrlStudentConfig config;
   config.sac.start_steps = 0;

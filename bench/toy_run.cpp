@@ -16,30 +16,17 @@
 #include "metaacl/students/toy_student.hpp"
 #include "metaacl/teachers/alp_gmm.hpp"
 #include "metaacl/teachers/random_teacher.hpp"
+#include "flags.hpp"
 #include "timing.hpp"
 
 int main(int argc, char** argv) {
-  int seeds = 5;
-  long long episodes = 200000;
-  std::string teacher_name = "alp-gmm";
-  int threads = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--seeds" && i + 1 < argc) {
-      seeds = std::stoi(argv[++i]);
-    } else if (arg == "--episodes" && i + 1 < argc) {
-      episodes = std::stoll(argv[++i]);
-    } else if (arg == "--threads" && i + 1 < argc) {
-      threads = std::stoi(argv[++i]);
-    } else if (arg == "--teacher" && i + 1 < argc) {
-      teacher_name = argv[++i];
-    } else {
-      std::fprintf(
-          stderr,
-          "usage: toy_run [--seeds N] [--episodes N] [--threads T] [--teacher alp-gmm|random]\n");
-      return 2;
-    }
-  }
+  metaacl::bench::Flags flags(argc, argv,
+                              "usage: toy_run [--seeds N] [--episodes N] [--threads T] [--teacher alp-gmm|random]");
+  const int seeds = flags.get("--seeds", 5);
+  const long long episodes = flags.get("--episodes", 200000LL);
+  const int threads = flags.get("--threads", 1);
+  const std::string teacher_name = flags.get("--teacher", "alp-gmm");
+  flags.finish();
   std::vector<double> times, scores;
   for (int seed = 1; seed <= seeds; ++seed) {
     const auto start = std::chrono::steady_clock::now();
