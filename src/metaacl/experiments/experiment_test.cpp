@@ -43,6 +43,9 @@ TEST(ExperimentTest, InterruptedThenResumedGivesTheSameTable) {
 
   options.stop_after_runs = 5;  // stops during the classroom phase
   EXPECT_FALSE(run_experiment(config, parts, options).complete);
+  const ExperimentReport partial = build_report(parts);  // no test run yet: no score to show
+  EXPECT_NE(to_markdown(partial).find("| ADR | — (no run yet) | 0 of 4 |"), std::string::npos);
+  EXPECT_TRUE(to_json(partial)["conditions"]["ADR"]["mean"].is_null());
   options.stop_after_runs = 9;  // then during the test phase
   const ExperimentOutcome second = run_experiment(config, parts, options);
   EXPECT_FALSE(second.complete);

@@ -87,7 +87,8 @@ std::string to_markdown(const ExperimentReport& report) {
     const std::string n = c.n < report.expected_runs_per_condition
                               ? fmt::format("{} of {}", c.n, report.expected_runs_per_condition)
                               : fmt::format("{}", c.n);
-    out += fmt::format("| {} | {:.1f} ± {:.1f} | {} | {} |\n", c.name, c.mean, c.std, n, p);
+    const std::string score = c.n == 0 ? "— (no run yet)" : fmt::format("{:.1f} ± {:.1f}", c.mean, c.std);
+    out += fmt::format("| {} | {} | {} | {} |\n", c.name, score, n, p);
   }
   return out;
 }
@@ -95,9 +96,10 @@ std::string to_markdown(const ExperimentReport& report) {
 nlohmann::json to_json(const ExperimentReport& report) {
   nlohmann::json conditions = nlohmann::json::object();
   for (const auto& c : report.conditions) {
+    const bool ran = c.n > 0;
     conditions[c.name] = {
-        {"mean", c.mean},
-        {"std", c.std},
+        {"mean", ran ? nlohmann::json(c.mean) : nlohmann::json()},
+        {"std", ran ? nlohmann::json(c.std) : nlohmann::json()},
         {"n", c.n},
         {"p_vs_baseline", c.p_vs_baseline ? nlohmann::json(*c.p_vs_baseline) : nlohmann::json()}};
   }
