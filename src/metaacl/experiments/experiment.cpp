@@ -51,6 +51,20 @@ std::filesystem::path classroom_networks(const std::filesystem::path& dir, int s
   return dir / "networks" / fmt::format("classroom-{}.pt", student);
 }
 
+// What the classroom's ALP-GMM runs saw, for the error when none of them is usable: the GMM
+// fits per student and the largest Gaussian LP among them.
+std::string classroom_progress(const std::vector<Trajectory>& trajectories) {
+  std::vector<std::string> fits;
+  double largest_lp = 0.0;
+  for (const Trajectory& t : trajectories) {
+    fits.push_back(std::to_string(t.fits.size()));
+    for (const AlpGmmFit& fit : t.fits)
+      for (int c = 0; c < fit.gmm.size(); ++c) largest_lp = std::max(largest_lp, fit.mean_alp(c));
+  }
+  return fmt::format("GMM fits per student: {}; the largest Gaussian LP: {:.3f}",
+                     fmt::join(fits, ", "), largest_lp);
+}
+
 }  // namespace
 
 History load_history(const ExperimentConfig& config, store::ExperimentStore& own_store) {
@@ -149,10 +163,14 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
   if (shares_history && history.size() == 0) {
     throw InvalidArgument(
         fmt::format("the classroom produced no usable trajectory: none of its {} students had a "
-                    "GMM with a Gaussian of LP above meta.lp_threshold = {} (ALP-GMM saw no learning "
-                    "progress). The classroom runs are saved; give the students a larger budget "
-                    "(classroom.budget, or a smaller scale) in a new --out folder",
-                    config.classroom_students, config.lp_threshold));
+                    "GMM with a Gaussian of LP above meta.lp_threshold = {} ({}). ALP-GMM fits "
+                    "every alp_gmm.fit_rate = {} episodes, so a student with few, long episodes "
+                    "(Box2D walkers run up to 2000 steps) may have none. The classroom runs are "
+                    "saved; in a new --out folder give the students a larger budget "
+                    "(classroom.budget, or a smaller scale), or a smaller alp_gmm.fit_rate or "
+                    "meta.lp_threshold",
+                    config.classroom_students, config.lp_threshold,
+                    classroom_progress(store.trajectories()), config.alp_gmm_fit_rate));
   }
   std::vector<RunSpec> specs;
   for (const auto& condition : config.conditions) {

@@ -111,6 +111,27 @@ TEST(ExperimentTest, AlpGmmScheduleComesFromTheConfig) {
                InvalidArgument);
 }
 
+// A classroom whose ALP-GMM never saw LP above δ_LP stops the experiment before the test phase,
+// saying what the classroom saw.
+TEST(ExperimentTest, AClassroomWithoutUsableTrajectoryIsAClearError) {
+  const auto dir = fresh_dir("unusable_classroom");
+  const ExperimentConfig config = parse_experiment_config(
+      kSmallExperiment, "small.yaml",
+      {"budget=600", "eval_every=300", "pretest_at=300", "classroom.students=2", "meta.lp_threshold=0.95"});
+  try {
+    run_experiment(config, dir);
+    FAIL() << "expected an error";
+  } catch (const InvalidArgument& error) {
+    const std::string what = error.what();
+    EXPECT_NE(what.find("no usable trajectory"), std::string::npos) << what;
+    EXPECT_NE(what.find("GMM fits per student: 2, 2"), std::string::npos) << what;
+    EXPECT_NE(what.find("alp_gmm.fit_rate = 250"), std::string::npos) << what;
+  }
+  store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
+  EXPECT_EQ(store.trajectories().size(), 2u);  // the classroom runs are kept
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ExperimentTest, ResumingWithADifferentConfigIsRefused) {
   const auto dir = fresh_dir("changed");
   ExperimentOptions options;
