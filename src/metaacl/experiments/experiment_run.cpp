@@ -216,7 +216,8 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
   }
   hooks.on_update = [&](const Task& task, double reward) {
     if (spec.record_trajectory) rewards.push_back(reward);
-    if (spec.keep_samples && episode % 10 == 0) {
+    // Every 10th of the toy's 200k episodes; every episode of a Box2D run, which has far fewer.
+    if (spec.keep_samples && (config.box2d() || episode % 10 == 0)) {
       record.samples.push_back({static_cast<float>(task[0]), static_cast<float>(task[1]),
                                 built.last_origin(), static_cast<std::int32_t>(episode)});
     }

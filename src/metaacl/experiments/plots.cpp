@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/envs/box2d/box2d_env.hpp"
+#include "metaacl/envs/toy/toy_env.hpp"
 #include "metaacl/plot/figure.hpp"
 #include "metaacl/stats/summary.hpp"
 #include "metaacl/store/experiment_store.hpp"
@@ -15,6 +17,18 @@ namespace {
 
 using plot::Color;
 using plot::Figure;
+
+std::string env_name(const nlohmann::json& config) {
+  return config.contains("env") ? config["env"].value("name", "toy") : "toy";
+}
+
+// The experiment's task space, for the axes of the task-sampling plot.
+TaskSpace task_space_of(const nlohmann::json& config) {
+  const std::string env = env_name(config);
+  if (env == "parkour") return box2d::task_space_of(box2d::WorldKind::kParkour);
+  if (env == "bipedal-walker") return box2d::task_space_of(box2d::WorldKind::kBipedalWalker);
+  return ToyEnv::task_space();
+}
 
 std::vector<std::string> condition_names(const nlohmann::json& config) {
   std::vector<std::string> names;
@@ -28,7 +42,7 @@ std::filesystem::path learning_curves(const std::vector<store::RunRecord>& runs,
   Figure figure(
       1000, 560,
       fmt::format("{}: learning curves (mean ± sem over test students)", config.value("name", "")),
-      "episodes", "% mastered");
+      env_name(config) == "toy" ? "episodes" : "env steps", "% mastered");
   const auto names = condition_names(config);
   for (std::size_t c = 0; c < names.size(); ++c) {
     std::map<long long, std::vector<double>> by_step;
@@ -164,9 +178,17 @@ std::optional<std::filesystem::path> task_sampling(store::ExperimentStore& store
   const auto samples = store.samples({"test", chosen, 0});
   if (samples.empty()) return std::nullopt;
   const double last_episode = std::max(1, samples.back().episode);
+  const int stride = samples.size() > 1 ? samples[1].episode - samples[0].episode : 1;
+  const TaskSpace space = task_space_of(config);
   Figure figure(900, 760,
-                fmt::format("Tasks sampled by {} for test student 0 (every 10th)", chosen),
-                "task dim 1", "task dim 2");
+                fmt::format("Tasks sampled by {} for test student 0 ({})", chosen,
+                            stride > 1 ? fmt::format("every {}th", stride) : "every task"),
+                space.dimensions()[0].name, space.dimensions()[1].name);
+  // Episode periods in thousands when the run is long, else in episodes.
+  auto episode_label = [&](double episode) {
+    return last_episode >= 10000 ? fmt::format("{:.0f}k", episode / 1000)
+                                 : fmt::format("{:.0f}", episode);
+  };
   constexpr int kPeriods = 5;
   const plot::Marker markers[3] = {plot::Marker::kCross, plot::Marker::kTriangle,
                                    plot::Marker::kCircle};
@@ -187,8 +209,8 @@ std::optional<std::filesystem::path> task_sampling(store::ExperimentStore& store
       }
       const std::string label =
           origin == 2
-              ? fmt::format("episodes {:.0f}k-{:.0f}k", last_episode * period / kPeriods / 1000,
-                            last_episode * (period + 1) / kPeriods / 1000)
+              ? fmt::format("episodes {}-{}", episode_label(last_episode * period / kPeriods),
+                            episode_label(last_episode * (period + 1) / kPeriods))
               : "";
       figure.points(x, y, color, 2.5, label, markers[origin]);
     }
@@ -197,8 +219,8 @@ std::optional<std::filesystem::path> task_sampling(store::ExperimentStore& store
     figure.points({}, {}, {0.1, 0.1, 0.1, 1}, 3.0, fmt::format("marker: {}", origin_names[origin]),
                   markers[origin]);
   }
-  figure.x_range(0, 1);
-  figure.y_range(0, 1);
+  figure.x_range(space.lows()[0], space.highs()[0]);
+  figure.y_range(space.lows()[1], space.highs()[1]);
   const auto path = dir / "task_sampling.png";
   figure.save_png(path);
   return path;

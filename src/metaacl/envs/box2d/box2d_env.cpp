@@ -22,13 +22,6 @@ constexpr double kJointLimitSlack = 0.5;
 constexpr int kHangSteps = 5;  // NB_FIRST_STEPS_HANG, then one more step in reset()
 constexpr double kClimberLegDown = 12.0 / kScale;  // LEG_DOWN: in the climber's spawn height
 
-TaskSpace make_task_space(WorldKind world) {
-  if (world == WorldKind::kParkour) {
-    return TaskSpace({{"gate_y", 2.5, 7.5}, {"wall_spacing", 0.0, 6.0}});
-  }
-  return TaskSpace({{"stump_height", 0.0, 3.0}, {"stump_spacing", 0.0, 6.0}});
-}
-
 void add_joint_entries(std::vector<ObservationEntry>& layout, const std::string& joint,
                        double low, double high, bool contact) {
   layout.push_back({joint + "_angle", low - kJointLimitSlack, high + kJointLimitSlack});
@@ -69,6 +62,13 @@ std::vector<ObservationEntry> make_layout(const Box2dEnvSpec& spec) {
 ScenePoint scene_point(b2Vec2 p) { return {p.x, p.y}; }
 
 }  // namespace
+
+TaskSpace task_space_of(WorldKind world) {
+  if (world == WorldKind::kParkour) {
+    return TaskSpace({{"gate_y", 2.5, 7.5}, {"wall_spacing", 0.0, 6.0}});
+  }
+  return TaskSpace({{"stump_height", 0.0, 3.0}, {"stump_spacing", 0.0, 6.0}});
+}
 
 std::string to_string(WorldKind world) {
   return world == WorldKind::kParkour ? "parkour" : "bipedal-walker";
@@ -121,7 +121,7 @@ Box2dEnvSpec parse_box2d_spec(const std::string& world, const std::string& body,
 
 Box2dEnv::Box2dEnv(Box2dEnvSpec spec)
     : spec_(spec),
-      task_space_(make_task_space(spec.world)),
+      task_space_(task_space_of(spec.world)),
       layout_(make_layout(spec)),
       action_size_(spec.body == BodyChoice::kClimber ? 8 : 4),
       viewport_height_(spec.world == WorldKind::kParkour ? 430.0 : 400.0),
