@@ -2,7 +2,12 @@
 # random bodies (50 % walkers, 50 % climbers) and limb scales, trained with ALP-GMM, makes H; 64
 # new students are then trained by 7 conditions for 10M steps, with the pre-test at 2M steps.
 #   build/metaacl run configs/parkour.yaml --out results/parkour            # the full experiment
-#   build/metaacl run configs/parkour.yaml --set scale=100 --out results/parkour-100
+#   build/metaacl run configs/parkour.yaml --out results/parkour-125 --jobs 2 --set scale=125 \
+#     --set eval_every=2500000 --set pretest_at=2500000 \
+#     --set 'alp_gmm={fit_rate: 20, bootstrap: 20}' --set meta.lp_threshold=0.05   # reduced: 95 min
+#   (ALP-GMM fits every 250 episodes and walkers play 2000-step episodes: a reduced run needs a
+#   smaller alp_gmm.fit_rate, and its little progress a smaller δ_LP; README, "What a DRL
+#   experiment costs".)
 # `scale` divides every budget and the student counts (at least 2 students remain); SAC
 # settings are not scaled. The full experiment is about 36 CPU-hours per student in the
 # reference; see README for what ours costs.
