@@ -9,11 +9,13 @@
 //                               [--checkpoint DIR] [--checkpoint-every 250000]
 #include <fmt/format.h>
 
+#include <array>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <string>
 
 #include "metaacl/envs/box2d/box2d_env.hpp"
 #include "metaacl/students/drl_student.hpp"

@@ -22,12 +22,12 @@ std::string env_name(const nlohmann::json& config) {
   return config.contains("env") ? config["env"].value("name", "toy") : "toy";
 }
 
-// The experiment's task space, for the axes of the task-sampling plot.
+// The experiment's task space, for the axes of the task-sampling plot (a Box2D world's does not
+// depend on the body).
 TaskSpace task_space_of(const nlohmann::json& config) {
   const std::string env = env_name(config);
-  if (env == "parkour") return box2d::task_space_of(box2d::WorldKind::kParkour);
-  if (env == "bipedal-walker") return box2d::task_space_of(box2d::WorldKind::kBipedalWalker);
-  return ToyEnv::task_space();
+  if (env == "toy") return ToyEnv::task_space();
+  return box2d::task_space_of(box2d::parse_box2d_spec(env, "walker", 1.0).world);
 }
 
 std::vector<std::string> condition_names(const nlohmann::json& config) {
