@@ -58,6 +58,13 @@ done
 "$metaacl" report "$work/tiny" --json --no-plots > "$work/report.json"
 grep -q '"p_vs_baseline"' "$work/report.json" || fail "report --json lacks p_vs_baseline"
 grep -q '"Random"' "$work/report.json" || fail "report --json lacks a condition"
+# The classroom's history H: a table, JSON for other programs, a clear error for a bad student.
+"$metaacl" history "$work/tiny" > "$work/history.md"
+grep -q "of 4 trajectories can be selected" "$work/history.md" || fail "history table: $(cat "$work/history.md")"
+"$metaacl" history "$work/tiny" --json --student 1,3 > "$work/history.json"
+grep -q '"reward_mean"' "$work/history.json" || fail "history --json lacks reward_mean"
+if "$metaacl" history "$work/tiny" --student 9 2> "$work/err"; then fail "student 9 accepted"; fi
+grep -q "no classroom student 9" "$work/err" || fail "history error: $(cat "$work/err")"
 # Running again finds everything done.
 "$metaacl" run "$work/tiny.yaml" --out "$work/tiny" --no-plots 2> "$work/err" > /dev/null
 grep -q "0 runs computed, 10 found finished" "$work/err" || fail "resume did not skip finished runs: $(cat "$work/err")"

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "metaacl/experiments/experiment.hpp"
+#include "metaacl/experiments/history_export.hpp"
 #include "metaacl/experiments/plots.hpp"
 #include "metaacl/experiments/report.hpp"
 #include "progress.hpp"
@@ -21,6 +22,13 @@ struct RunOptions {
   std::vector<std::string> overrides;
   bool quiet = false;
   bool no_plots = false;
+};
+
+struct HistoryOptions {
+  std::filesystem::path source;
+  bool json = false;
+  bool with_kc = false;
+  std::vector<int> students;
 };
 
 struct ReportOptions {
@@ -72,6 +80,16 @@ void report_command(const ReportOptions& options) {
   if (!options.no_plots) draw_plots(options.dir, options.json);
 }
 
+void history_command(const HistoryOptions& options) {
+  HistoryExport history = load_history_export(options.source);
+  if (!options.students.empty()) keep_students(history, options.students);
+  if (options.json) {
+    std::cout << to_json(history, options.with_kc).dump() << "\n";
+  } else {
+    std::cout << to_markdown(history);
+  }
+}
+
 }  // namespace
 
 void register_experiment_commands(CLI::App& app) {
@@ -105,6 +123,21 @@ void register_experiment_commands(CLI::App& app) {
   report->add_flag("--json", report_options->json, "Print JSON instead of a Markdown table");
   report->add_flag("--no-plots", report_options->no_plots, "Do not draw the plots");
   report->callback([report_options] { report_command(*report_options); });
+
+  auto history_options = std::make_shared<HistoryOptions>();
+  auto* history = app.add_subcommand(
+      "history", "List the classroom trajectories an experiment keeps (its history H)");
+  history->add_option("source", history_options->source,
+                      "Results folder of `metaacl run`, or its experiment.db")
+      ->required()
+      ->check(CLI::ExistingPath);
+  history->add_flag("--json", history_options->json,
+                    "Print every trajectory's GMM fits, Gaussians and reward thresholds as JSON");
+  history->add_option("--student", history_options->students,
+                      "Only these classroom students (repeat the flag, or a,b,c)")
+      ->delimiter(',');
+  history->add_flag("--kc", history_options->with_kc, "With --json: add the KC vectors");
+  history->callback([history_options] { history_command(*history_options); });
 }
 
 }  // namespace metaacl::cli
