@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   fmt::print("trajectory,type,seed,final_score,index,last\n");
   int stalls = 0, total = 0;
   for (const Trajectory& t : history.trajectories) {
-    const bool eligible = History({t}).eligible(history.lp_threshold).size() == 1;
+    const bool eligible = passes_classroom_filter(t, history.lp_threshold);
     if (wanted.empty() ? !eligible : !wanted.count(t.id)) continue;
     const CurriculumPriors priors = extract_priors(t, history.lp_threshold);
     if (priors.empty()) continue;

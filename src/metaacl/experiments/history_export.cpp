@@ -27,10 +27,6 @@ double largest_lp(const Trajectory& t) {
   return largest;
 }
 
-bool is_eligible(const Trajectory& t, double lp_threshold) {
-  return History({t}).eligible(lp_threshold).size() == 1;
-}
-
 double final_score(const Trajectory& t) {
   return t.curve_scores.empty() ? 0.0 : t.curve_scores.back();
 }
@@ -83,7 +79,7 @@ std::string to_markdown(const HistoryExport& history) {
     const std::string who =
         d.env == "toy" ? fmt::format("toy {} type {}", d.variant, d.student_type)
                        : fmt::format("{} {} leg_s {:.2f}", d.env, d.variant, d.limb_scale);
-    const bool eligible = is_eligible(t, history.lp_threshold);
+    const bool eligible = passes_classroom_filter(t, history.lp_threshold);
     kept += eligible;
     out += fmt::format("| {} | {} | {} | {} | {:.3f} | {:.1f} | {:.1f} | {} |\n", t.id, who,
                        t.fits.size(), extract_priors(t, history.lp_threshold).steps.size(),
@@ -112,7 +108,7 @@ nlohmann::json to_json(const HistoryExport& history, bool with_kc) {
                             {"variant", d.variant},     {"type", d.student_type},
                             {"limb_scale", d.limb_scale}, {"seed", d.seed},
                             {"score", t.score},         {"final_score", final_score(t)},
-                            {"eligible", is_eligible(t, history.lp_threshold)},
+                            {"eligible", passes_classroom_filter(t, history.lp_threshold)},
                             {"fits", fits}};
     if (with_kc) {
       entry["kc_steps"] = t.kc_steps;

@@ -46,7 +46,7 @@ TEST_F(HistoryExportTest, JsonHoldsEveryFitWithItsThresholdAndTheFilterVerdict) 
     const nlohmann::json& t = json["trajectories"][i];
     EXPECT_EQ(t["student"], stored[i].id);
     EXPECT_EQ(t["type"], stored[i].descriptor.student_type);
-    EXPECT_EQ(t["eligible"].get<bool>(), History({stored[i]}).eligible(0.3).size() == 1);
+    EXPECT_EQ(t["eligible"].get<bool>(), passes_classroom_filter(stored[i], 0.3));
     ASSERT_EQ(t["fits"].size(), stored[i].fits.size());
     ASSERT_GT(stored[i].fits.size(), 10u);
     const nlohmann::json& fit = t["fits"][7];

@@ -39,13 +39,16 @@ History::History(std::vector<Trajectory> trajectories) {
     trajectories_.push_back(std::make_shared<const Trajectory>(std::move(t)));
 }
 
+bool passes_classroom_filter(const Trajectory& trajectory, double lp_threshold) {
+  const auto& scores = trajectory.curve_scores;
+  const bool progressed = scores.size() < 2 || scores.back() >= scores[1];
+  return progressed && !extract_priors(trajectory, lp_threshold).empty();
+}
+
 History History::eligible(double lp_threshold) const {
   std::vector<std::shared_ptr<const Trajectory>> kept;
   for (const auto& trajectory : trajectories_) {
-    const auto& scores = trajectory->curve_scores;
-    const bool progressed = scores.size() < 2 || scores.back() >= scores[1];
-    if (progressed && !extract_priors(*trajectory, lp_threshold).empty())
-      kept.push_back(trajectory);
+    if (passes_classroom_filter(*trajectory, lp_threshold)) kept.push_back(trajectory);
   }
   return History(std::move(kept));
 }

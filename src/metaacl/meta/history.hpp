@@ -24,6 +24,10 @@ enum class PriorSelection { kKnowledgeComponents, kRandom, kGroundTruth, kSelf }
 PriorSelection parse_prior_selection(const std::string& text);  // "kc", "random", "ground-truth", "self"
 std::string to_string(PriorSelection selection);
 
+// The classroom filter (reference §2.5) on one trajectory: it keeps at least one GMM at
+// `lp_threshold`, and its score did not decrease from the first evaluation after 0 to the end.
+bool passes_classroom_filter(const Trajectory& trajectory, double lp_threshold);
+
 struct SelectionOutcome {
   int chosen = -1;              // index into History::trajectories()
   std::vector<int> neighbours;  // the k candidates considered (kc, ground truth)
@@ -38,8 +42,7 @@ class History {
   const Trajectory& at(std::size_t i) const { return *trajectories_[i]; }
   std::size_t size() const { return trajectories_.size(); }
 
-  // The classroom filter (reference §2.5): a student whose trajectory keeps at least one GMM at
-  // `lp_threshold` and whose score did not decrease from the first evaluation after 0 to the end.
+  // The trajectories that pass the classroom filter.
   History eligible(double lp_threshold) const;
   // A seeded random subset with round(portion · size) trajectories (at least 1), in order.
   History subset(double portion, std::uint64_t seed) const;
