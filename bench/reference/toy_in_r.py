@@ -124,9 +124,9 @@ def main():
             t = history[-1]
             print('# classroom student %d type %d score %.2f eligible %s (%.0f s)'
                   % (seed, t['type'], t['final_score'], t['eligible'], time.time() - start), flush=True)
-        if args.save_history:
-            with open(args.save_history, 'w') as f:
-                json.dump({'trajectories': history}, f)
+            if args.save_history:  # after each student: a long classroom can be stopped
+                with open(args.save_history, 'w') as f:
+                    json.dump({'trajectories': history}, f)
     wanted = {int(s) for s in args.trajectories.split(',') if s}
     print('trajectory,type,seed,final_score,index,last')
     stalls = total = 0
