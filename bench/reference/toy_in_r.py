@@ -16,6 +16,7 @@ when its final score is below --stall (default 50).
 """
 import argparse
 import json
+import os
 import sys
 import time
 from collections import deque
@@ -124,9 +125,10 @@ def main():
             t = history[-1]
             print('# classroom student %d type %d score %.2f eligible %s (%.0f s)'
                   % (seed, t['type'], t['final_score'], t['eligible'], time.time() - start), flush=True)
-            if args.save_history:  # after each student: a long classroom can be stopped
-                with open(args.save_history, 'w') as f:
+            if args.save_history:  # after each student, atomically: a long classroom can be stopped
+                with open(args.save_history + '.tmp', 'w') as f:
                     json.dump({'trajectories': history}, f)
+                os.replace(args.save_history + '.tmp', args.save_history)
     wanted = {int(s) for s in args.trajectories.split(',') if s}
     print('trajectory,type,seed,final_score,index,last')
     stalls = total = 0
