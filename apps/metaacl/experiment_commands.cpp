@@ -131,12 +131,14 @@ void register_experiment_commands(CLI::App& app) {
                       "Results folder of `metaacl run`, or its experiment.db")
       ->required()
       ->check(CLI::ExistingPath);
-  history->add_flag("--json", history_options->json,
-                    "Print every trajectory's GMM fits, Gaussians and reward thresholds as JSON");
+  auto* json_flag =
+      history->add_flag("--json", history_options->json,
+                        "Print every trajectory's GMM fits, Gaussians and reward thresholds as JSON");
   history->add_option("--student", history_options->students,
                       "Only these classroom students (repeat the flag, or a,b,c)")
       ->delimiter(',');
-  history->add_flag("--kc", history_options->with_kc, "With --json: add the KC vectors");
+  history->add_flag("--kc", history_options->with_kc, "With --json: add the KC vectors")
+      ->needs(json_flag);
   history->callback([history_options] { history_command(*history_options); });
 }
 
