@@ -84,16 +84,24 @@ def extract_priors(trajectory):
 
 def train_in_r(priors, rot, seed, episodes, window):
     """IN-R alone (reference §3.5): every task from the current GMM's niches, chosen in proportion
-    to their ALP; step when the last `window` rewards average >= mu_r, then empty the window."""
+    to their ALP; step when the last `window` rewards average >= mu_r, then empty the window.
+    A niche's task is drawn from its marginal over the task dimensions (the reference draws the
+    3-D Gaussian and drops ALP: the same distribution, with a Cholesky factor instead of numpy's
+    per-draw SVD, which was most of the time)."""
     rs = np.random.RandomState(seed)
     env = ToyEnvV1(rot)
     idx, last = 0, len(priors) - 1
     rewards = deque(maxlen=window)
+    step = None
     for _ in range(episodes):
-        means, covs, mu_r = priors[idx]
-        alps = means[:, -1]
-        i = rs.choice(len(alps), p=alps / alps.sum())
-        task = np.clip(rs.multivariate_normal(means[i], covs[i])[:-1], 0, 1).astype(np.float32)
+        if step != idx:  # the task marginal of each niche: mean and Cholesky factor of its 2x2 block
+            means, covs, mu_r = priors[idx]
+            cumulative = np.cumsum(means[:, -1]) / means[:, -1].sum()
+            factors = [np.linalg.cholesky(c[:-1, :-1] + 1e-12 * np.eye(2)) for c in covs]
+            step = idx
+        i = min(int(np.searchsorted(cumulative, rs.random_sample(), side='right')), len(factors) - 1)
+        draw = means[i, :-1] + factors[i] @ rs.standard_normal(2)
+        task = np.clip(draw, 0, 1).astype(np.float32)
         rewards.append(env.episode(task))
         if len(rewards) == window and np.mean(rewards) >= mu_r:  # NaN mu_r: never
             idx = min(idx + 1, last)
