@@ -58,8 +58,7 @@ std::string classroom_progress(const std::vector<Trajectory>& trajectories) {
   double largest_lp = 0.0;
   for (const Trajectory& t : trajectories) {
     fits.push_back(std::to_string(t.fits.size()));
-    for (const AlpGmmFit& fit : t.fits)
-      for (int c = 0; c < fit.gmm.size(); ++c) largest_lp = std::max(largest_lp, fit.mean_alp(c));
+    largest_lp = std::max(largest_lp, t.largest_lp());
   }
   return fmt::format("GMM fits per student: {}; the largest Gaussian LP: {:.3f}",
                      fmt::join(fits, ", "), largest_lp);

@@ -20,13 +20,6 @@ nlohmann::json matrix_rows(const Eigen::MatrixXd& m) {
   return rows;
 }
 
-double largest_lp(const Trajectory& t) {
-  double largest = 0.0;
-  for (const AlpGmmFit& fit : t.fits)
-    for (int c = 0; c < fit.gmm.size(); ++c) largest = std::max(largest, fit.mean_alp(c));
-  return largest;
-}
-
 double final_score(const Trajectory& t) {
   return t.curve_scores.empty() ? 0.0 : t.curve_scores.back();
 }
@@ -83,7 +76,7 @@ std::string to_markdown(const HistoryExport& history) {
     kept += eligible;
     out += fmt::format("| {} | {} | {} | {} | {:.3f} | {:.1f} | {:.1f} | {} |\n", t.id, who,
                        t.fits.size(), extract_priors(t, history.lp_threshold).steps.size(),
-                       largest_lp(t), t.score, final_score(t), eligible ? "yes" : "no");
+                       t.largest_lp(), t.score, final_score(t), eligible ? "yes" : "no");
   }
   out += fmt::format("\n{} of {} trajectories can be selected.\n", kept, history.trajectories.size());
   return out;

@@ -56,6 +56,11 @@ TEST_F(HistoryExportTest, JsonHoldsEveryFitWithItsThresholdAndTheFilterVerdict) 
     EXPECT_DOUBLE_EQ(fit["gaussians"][1]["mean"][2].get<double>(), c.mean(2));
     EXPECT_DOUBLE_EQ(fit["gaussians"][1]["covariance"][0][2].get<double>(), c.covariance(0, 2));
     EXPECT_FALSE(t.contains("kc"));
+    double largest = 0.0;  // LP_ti over every Gaussian of every fit, from the JSON
+    for (const auto& f : t["fits"])
+      for (const auto& g : f["gaussians"]) largest = std::max(largest, g["mean"][2].get<double>());
+    EXPECT_GT(largest, 0.0);
+    EXPECT_DOUBLE_EQ(stored[i].largest_lp(), largest);
   }
   const nlohmann::json with_kc = to_json(history, /*with_kc=*/true);
   EXPECT_EQ(with_kc["trajectories"][0]["kc"][0].size(), 400u);  // the toy's 400 cells

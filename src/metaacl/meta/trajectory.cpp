@@ -11,6 +11,13 @@ const CompetenceVector* Trajectory::kc_at(long long steps) const {
   return nullptr;
 }
 
+double Trajectory::largest_lp() const {
+  double largest = 0.0;
+  for (const AlpGmmFit& fit : fits)
+    for (int c = 0; c < fit.gmm.size(); ++c) largest = std::max(largest, fit.mean_alp(c));
+  return largest;
+}
+
 std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
                                              const std::vector<int>& origins,
                                              const std::vector<double>& rewards,

@@ -33,6 +33,8 @@ struct Trajectory {
 
   // The KC vector taken at `steps` (the pre-test), or nullptr.
   const CompetenceVector* kc_at(long long steps) const;
+  // The largest mean ALP (LP_ti) of any Gaussian of any fit; 0 without fits.
+  double largest_lp() const;
 };
 
 // R_raw (reference §3.1): for the fit t made at episode e_t, the mean reward of the last <= 50
