@@ -1,5 +1,6 @@
 #include "metaacl/experiments/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -26,6 +27,30 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
         fmt::format("cannot write {}: {}", temporary.string(), std::strerror(error)));
   }
   std::filesystem::rename(temporary, path);
+}
+
+namespace {
+
+void sync_path(const std::filesystem::path& path, int flags) {
+  const int fd = ::open(path.c_str(), flags);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const int error = errno;
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error(fmt::format("cannot sync {}: {}", path.string(), std::strerror(error)));
+  }
+  ::close(fd);
+}
+
+}  // namespace
+
+void sync_directory(const std::filesystem::path& dir) { sync_path(dir, O_RDONLY | O_DIRECTORY); }
+
+void sync_tree(const std::filesystem::path& root) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    if (entry.is_regular_file()) sync_path(entry.path(), O_RDONLY);
+    if (entry.is_directory()) sync_directory(entry.path());
+  }
+  sync_directory(root);
 }
 
 }  // namespace metaacl

@@ -10,4 +10,9 @@ namespace metaacl {
 // Throws std::runtime_error naming the path when the file cannot be written.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
+// fsync of a folder (so that a rename or a new file in it is durable), and of every file and
+// folder below `root`. Throw std::runtime_error naming the path on failure.
+void sync_directory(const std::filesystem::path& dir);
+void sync_tree(const std::filesystem::path& root);
+
 }  // namespace metaacl

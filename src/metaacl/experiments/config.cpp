@@ -212,6 +212,7 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   r.read("name", c.name);
   r.read("seed", c.seed);
   r.read("jobs", c.jobs, at_least(0), ">= 0");
+  r.read<long long>("checkpoint_every", c.checkpoint_every, at_least(0LL), ">= 0 (0: off)");
   r.read<long long>("budget", c.budget, at_least(1LL), ">= 1");
   r.read<long long>("eval_every", c.eval_every, at_least(1LL), ">= 1");
   r.read<long long>("pretest_at", c.pretest_at, at_least(1LL), ">= 1");
@@ -340,6 +341,7 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   }
   if (!names.count(c.baseline))
     r.fail("report.baseline", fmt::format("= '{}' is not a condition name", c.baseline));
+  if (c.checkpoint_every < 0) c.checkpoint_every = c.box2d() ? kBox2dCheckpointEvery : 0;
   return c;
 }
 

@@ -17,6 +17,8 @@
 
 namespace metaacl {
 
+inline constexpr long long kBox2dCheckpointEvery = 250'000;
+
 struct ConditionConfig {
   std::string name;                                     // as shown in reports, e.g. "AGAIN-R"
   std::string teacher = "alp-gmm";  // random | alp-gmm | adr | oracle | again | in
@@ -76,6 +78,10 @@ struct ExperimentConfig {
   std::vector<ConditionConfig> conditions;
   std::string baseline = "ALP-GMM";
   int jobs = 0;  // 0: all cores
+  // Mid-run checkpoints every this many budget units (0: off); like `jobs`, it does not change
+  // results, so it is not part of the saved configuration. Default: Box2D 250,000 env steps,
+  // toy off (a toy run takes a second).
+  long long checkpoint_every = -1;
 
   bool box2d() const { return env == "parkour" || env == "bipedal-walker"; }
   long long condition_budget(const ConditionConfig& c) const { return c.budget > 0 ? c.budget : budget; }

@@ -3,12 +3,13 @@
 #include <fmt/format.h>
 
 #include <atomic>
+#include <mutex>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/experiments/executor.hpp"
-#include "metaacl/experiments/experiment_run.hpp"
-#include "metaacl/experiments/student_factory.hpp"
+#include "metaacl/experiments/experiment_plan.hpp"
+#include "metaacl/experiments/run_files.hpp"
 
 namespace metaacl {
 namespace {
@@ -38,17 +39,9 @@ void check_same_config(store::ExperimentStore& store, const ExperimentConfig& co
       difference.empty() ? "?" : difference[0].value("path", "?")));
 }
 
-ConditionConfig classroom_condition(const ExperimentConfig& config) {
-  ConditionConfig c;
-  c.name = "ALP-GMM";
-  c.teacher = "alp-gmm";
-  c.random_ratio = config.classroom_random_ratio;
-  return c;
-}
-
-// Where classroom student i's networks are kept for the runs that fine-tune them.
-std::filesystem::path classroom_networks(const std::filesystem::path& dir, int student) {
-  return dir / "networks" / fmt::format("classroom-{}.pt", student);
+bool needs_history(const ExperimentConfig& config) {
+  return std::any_of(config.conditions.begin(), config.conditions.end(),
+                     [](const ConditionConfig& c) { return c.uses_history(); });
 }
 
 // What the classroom's ALP-GMM runs saw, for the error when none of them is usable: the GMM
@@ -64,130 +57,154 @@ std::string classroom_progress(const std::vector<Trajectory>& trajectories) {
                      fmt::join(fits, ", "), largest_lp);
 }
 
-}  // namespace
-
-History load_history(const ExperimentConfig& config, store::ExperimentStore& own_store) {
-  if (config.history == "classroom")
-    return History(own_store.trajectories()).eligible(config.lp_threshold);
-  if (!std::filesystem::exists(config.history)) {
-    throw InvalidArgument(fmt::format("history: {} does not exist", config.history));
-  }
-  store::ExperimentStore other(config.history, store::Database::Mode::kReadOnly);
-  History history = History(other.trajectories()).eligible(config.lp_threshold);
-  if (history.size() == 0)
+// The eligible H of the test phase; refuses one that the conditions cannot select from.
+History test_history(const ExperimentConfig& config, const std::vector<Trajectory>& trajectories) {
+  if (!needs_history(config)) return History();
+  History history = History(trajectories).eligible(config.lp_threshold);
+  const bool shares_history =
+      std::any_of(config.conditions.begin(), config.conditions.end(), [](const ConditionConfig& c) {
+        return c.uses_history() && c.selection != PriorSelection::kSelf;
+      });
+  if (!shares_history || history.size() > 0) return history;
+  if (config.history != "classroom")
     throw InvalidArgument(fmt::format("history: {} holds no usable trajectory", config.history));
-  return history;
+  throw InvalidArgument(fmt::format(
+      "the classroom produced no usable trajectory: none of its {} students had a "
+      "GMM with a Gaussian of LP above meta.lp_threshold = {} ({}). ALP-GMM fits "
+      "every alp_gmm.fit_rate = {} episodes, so a student with few, long episodes "
+      "(Box2D walkers run up to 2000 steps) may have none. The classroom runs are "
+      "saved; in a new --out folder give the students a larger budget "
+      "(classroom.budget, or a smaller scale), or a smaller alp_gmm.fit_rate or "
+      "meta.lp_threshold",
+      config.classroom_students, config.lp_threshold, classroom_progress(trajectories),
+      config.alp_gmm_fit_rate));
 }
 
-ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::filesystem::path& dir,
-                                 const ExperimentOptions& options) {
-  const bool needs_history = std::any_of(config.conditions.begin(), config.conditions.end(),
-                                         [](const ConditionConfig& c) { return c.uses_history(); });
-  if (needs_history && config.history != "classroom" && !std::filesystem::exists(config.history)) {
+CheckpointPolicy checkpoint_policy(const ExperimentConfig& config, const std::filesystem::path& dir,
+                                   const store::RunKey& key, const std::atomic<bool>* interrupt) {
+  CheckpointPolicy policy;
+  policy.dir = checkpoint_dir(dir, key);
+  policy.every = config.checkpoint_every;
+  policy.interrupt = interrupt;
+  return policy;
+}
+
+// Runs `spec` with checkpoints and hands the record to `commit`; the run's checkpoints and
+// its last error go once the record is committed. A failure is kept in the run's error file.
+template <class Commit>
+void run_and_commit(const ExperimentConfig& config, const std::filesystem::path& dir,
+                    const RunSpec& spec, const History& history,
+                    const std::atomic<bool>* interrupt, Commit&& commit) {
+  store::RunRecord record;
+  try {
+    record = execute_run(config, spec, history, checkpoint_policy(config, dir, spec.key, interrupt));
+  } catch (const RunInterrupted&) {
+    throw;
+  } catch (const std::exception& e) {
+    write_error_file(dir, spec.key, e.what());
+    throw;
+  }
+  commit(record);
+  std::filesystem::remove_all(checkpoint_dir(dir, spec.key));
+  std::filesystem::remove(error_file(dir, spec.key));
+}
+
+}  // namespace
+
+std::vector<Trajectory> history_trajectories(const ExperimentConfig& config,
+                                             store::ExperimentStore& own_store) {
+  if (config.history == "classroom") return own_store.trajectories();
+  store::ExperimentStore other(config.history, store::Database::Mode::kReadOnly);
+  return other.trajectories();
+}
+
+std::unique_ptr<store::ExperimentStore> open_experiment(const ExperimentConfig& config,
+                                                        const std::filesystem::path& dir) {
+  if (needs_history(config) && config.history != "classroom" &&
+      !std::filesystem::exists(config.history)) {
     throw InvalidArgument(
         fmt::format("history: {} does not exist", config.history));  // before writing anything
   }
   std::filesystem::create_directories(dir);
-  store::ExperimentStore store(dir / "experiment.db");
-  check_same_config(store, config, dir);
+  auto store = std::make_unique<store::ExperimentStore>(dir / "experiment.db");
+  check_same_config(*store, config, dir);
   write_file_atomically(dir / "config.resolved.yaml", to_yaml(config));
+  import_record_files(dir, *store);
+  return store;
+}
 
+ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::filesystem::path& dir,
+                                 const ExperimentOptions& options) {
+  const std::unique_ptr<store::ExperimentStore> opened = open_experiment(config, dir);
+  store::ExperimentStore& store = *opened;
+  const ExperimentPlan plan = plan_experiment(config, dir);
   const std::set<store::RunKey> finished = store.finished();
   LocalExecutor executor(options.jobs > 0 ? options.jobs : config.jobs);
   ExperimentOutcome outcome;
   std::atomic<bool> stop{false};
   std::atomic<long long> new_runs{0};
 
-  auto run_phase = [&](const std::string& phase, std::vector<RunSpec> all_specs,
-                       const History& history) {
-    std::vector<RunSpec> todo;
-    for (auto& spec : all_specs) {
+  auto run_phase = [&](const std::string& phase, const History& history) {
+    std::vector<const RunSpec*> todo;
+    for (const RunSpec& spec : plan.phase(phase)) {
       if (finished.count(spec.key)) {
         ++outcome.runs_skipped;
       } else {
-        todo.push_back(std::move(spec));
+        todo.push_back(&spec);
       }
     }
-    const long long total = static_cast<long long>(all_specs.size());
+    const long long total = static_cast<long long>(plan.phase(phase).size());
     std::atomic<long long> done{total - static_cast<long long>(todo.size())};
     std::mutex progress_mutex;
     if (options.on_progress) options.on_progress({phase, done, total, nullptr});
     executor.run(
         todo.size(),
         [&](std::size_t i) {
-          const store::RunRecord record = execute_run(config, todo[i], history);
-          store.save(record);
-          ++done;
-          if (options.stop_after_runs >= 0 && ++new_runs >= options.stop_after_runs) stop = true;
-          if (options.on_progress) {
-            std::lock_guard lock(progress_mutex);
-            options.on_progress({phase, done, total, &record});
-          }
+          run_and_commit(config, dir, *todo[i], history, options.interrupt,
+                         [&](const store::RunRecord& record) {
+                           store.save(record);
+                           ++done;
+                           if (options.stop_after_runs >= 0 &&
+                               ++new_runs >= options.stop_after_runs)
+                             stop = true;
+                           if (options.on_progress) {
+                             std::lock_guard lock(progress_mutex);
+                             options.on_progress({phase, done, total, &record});
+                           }
+                         });
         },
         &stop);
     outcome.runs_done += done - (total - static_cast<long long>(todo.size()));
   };
 
-  // Classroom phase.
-  const ConditionConfig classroom = classroom_condition(config);
-  const bool fine_tunes = std::any_of(config.conditions.begin(), config.conditions.end(),
-                                      [](const ConditionConfig& c) { return c.fine_tune; });
-  if (config.history == "classroom" && config.classroom_students > 0) {
-    std::vector<RunSpec> specs;
-    for (int i = 0; i < config.classroom_students; ++i) {
-      RunSpec spec;
-      spec.key = {"classroom", classroom.name, i};
-      // Paired (trying AGAIN): the same student and seed as test run i, so that the classroom
-      // run is the first part of that student's ALP-GMM run.
-      spec.student = config.classroom_paired
-                         ? draw_student(config, "test", i, config.test_types)
-                         : draw_student(config, "classroom", i, config.classroom_types);
-      spec.seed = run_seed(config.seed, config.classroom_paired ? "test" : "classroom", i);
-      spec.condition = &classroom;
-      spec.budget = config.classroom_budget > 0 ? config.classroom_budget : config.budget;
-      spec.record_trajectory = true;
-      if (fine_tunes) spec.save_networks_to = classroom_networks(dir, i);
-      specs.push_back(std::move(spec));
-    }
-    run_phase("classroom", std::move(specs), History());
+  if (!plan.classroom_runs.empty()) {
+    run_phase("classroom", History());
     if (stop) return outcome;
   }
-
-  // Test phase: every condition on the same students (type and teacher seed).
-  const History history = needs_history ? load_history(config, store) : History();
-  const bool shares_history =
-      std::any_of(config.conditions.begin(), config.conditions.end(), [](const ConditionConfig& c) {
-        return c.uses_history() && c.selection != PriorSelection::kSelf;
-      });
-  if (shares_history && history.size() == 0) {
-    throw InvalidArgument(
-        fmt::format("the classroom produced no usable trajectory: none of its {} students had a "
-                    "GMM with a Gaussian of LP above meta.lp_threshold = {} ({}). ALP-GMM fits "
-                    "every alp_gmm.fit_rate = {} episodes, so a student with few, long episodes "
-                    "(Box2D walkers run up to 2000 steps) may have none. The classroom runs are "
-                    "saved; in a new --out folder give the students a larger budget "
-                    "(classroom.budget, or a smaller scale), or a smaller alp_gmm.fit_rate or "
-                    "meta.lp_threshold",
-                    config.classroom_students, config.lp_threshold,
-                    classroom_progress(store.trajectories()), config.alp_gmm_fit_rate));
-  }
-  std::vector<RunSpec> specs;
-  for (const auto& condition : config.conditions) {
-    for (int j = 0; j < config.test_students; ++j) {
-      RunSpec spec;
-      spec.key = {"test", condition.name, j};
-      spec.student = draw_student(config, "test", j, config.test_types);
-      spec.seed = run_seed(config.seed, "test", j);
-      spec.condition = &condition;
-      spec.budget = config.condition_budget(condition);
-      spec.keep_samples = j == 0;
-      if (condition.fine_tune) spec.load_networks_from = classroom_networks(dir, j);
-      specs.push_back(std::move(spec));
-    }
-  }
-  run_phase("test", std::move(specs), history);
+  run_phase("test", test_history(config, history_trajectories(config, store)));
   outcome.complete = !stop;
   return outcome;
+}
+
+void run_experiment_task(const ExperimentConfig& config, const std::filesystem::path& dir,
+                         const store::RunKey& key, const std::atomic<bool>* interrupt) {
+  const ExperimentPlan plan = plan_experiment(config, dir);
+  const RunSpec* spec = plan.find(key);
+  if (!spec) {
+    throw InvalidArgument(fmt::format("{}: the experiment has no run {}/{}/{}", dir.string(),
+                                      key.phase, key.condition, key.student));
+  }
+  History history;
+  if (key.phase == "test") {
+    try {
+      history = test_history(config, read_history_files(dir));
+    } catch (const std::exception& e) {
+      write_error_file(dir, key, e.what());
+      throw;
+    }
+  }
+  run_and_commit(config, dir, *spec, history, interrupt,
+                 [&](const store::RunRecord& record) { write_record_file(dir, record); });
 }
 
 }  // namespace metaacl

@@ -1,10 +1,13 @@
 // A whole experiment from its config: the classroom phase (ALP-GMM students whose trajectories
 // make H), then every condition on the same test students. Results go to DIR/experiment.db,
-// one transaction per finished run; running again on the same DIR continues with what is missing.
+// one transaction per finished run; running again on the same DIR continues with what is
+// missing, each unfinished run from its latest checkpoint (`checkpoint_every`).
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <functional>
+#include <memory>
 
 #include "metaacl/experiments/config.hpp"
 #include "metaacl/store/experiment_store.hpp"
@@ -22,6 +25,9 @@ struct ExperimentOptions {
   int jobs = 0;  // parallel runs; 0: the config's jobs, or all cores
   std::function<void(const ExperimentProgress&)> on_progress;
   long long stop_after_runs = -1;  // stop scheduling after this many new runs (interruption tests)
+  // Set from outside (SIGINT, SIGTERM): every run in progress checkpoints at the end of its
+  // episode, and run_experiment throws RunInterrupted.
+  const std::atomic<bool>* interrupt = nullptr;
 };
 
 struct ExperimentOutcome {
@@ -30,10 +36,24 @@ struct ExperimentOutcome {
   bool complete = false;
 };
 
+// Opens (or creates) DIR/experiment.db for `config`: refuses a folder holding another
+// configuration, writes config.resolved.yaml and imports the runs finished elsewhere (record
+// files). Validates the history first, so that nothing is written for a bad one.
+std::unique_ptr<store::ExperimentStore> open_experiment(const ExperimentConfig& config,
+                                                        const std::filesystem::path& dir);
+
 ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::filesystem::path& dir,
                                  const ExperimentOptions& options = {});
 
-// The history H a config refers to: its own classroom phase or another experiment's database.
-History load_history(const ExperimentConfig& config, store::ExperimentStore& own_store);
+// One run of the plan, as a Slurm array task computes it: resumes from its checkpoint, writes
+// its record file (never the database) and removes the checkpoint; on failure the error goes
+// to its error file, then is rethrown. The test phase reads H from the files
+// (read_history_files). Throws InvalidArgument when the plan has no such run.
+void run_experiment_task(const ExperimentConfig& config, const std::filesystem::path& dir,
+                         const store::RunKey& key, const std::atomic<bool>* interrupt = nullptr);
+
+// The trajectories H is drawn from: the experiment's own classroom or the `history:` database.
+std::vector<Trajectory> history_trajectories(const ExperimentConfig& config,
+                                             store::ExperimentStore& own_store);
 
 }  // namespace metaacl

@@ -179,9 +179,18 @@ std::uint64_t run_seed(std::uint64_t experiment_seed, const std::string& phase, 
   return Rng(experiment_seed).split(phase).split(static_cast<std::uint64_t>(student)).seed();
 }
 
+namespace {
+
+// What a checkpoint must have been written for: this run of this configuration.
+std::string run_fingerprint(const ExperimentConfig& config, const RunSpec& spec) {
+  return fmt::format("{}/{}/{} seed {} config {:016x}", spec.key.phase, spec.key.condition,
+                     spec.key.student, spec.seed, fingerprint_hash(to_json(config).dump()));
+}
+
+}  // namespace
+
 store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec,
-                             const History& history) {
-  const auto start = std::chrono::steady_clock::now();
+                             const History& history, const CheckpointPolicy& checkpoints) {
   store::RunRecord record;
   record.key = spec.key;
   record.student_type = spec.student.student_type;
@@ -189,12 +198,15 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
 
   const bool fine_tuned = !spec.load_networks_from.empty();
   std::unique_ptr<Student> owned_student = make_student(config, spec.student, spec.seed, fine_tuned);
-  Student& student = *owned_student;
   auto* drl_student = dynamic_cast<DrlStudent*>(owned_student.get());
   if (fine_tuned) {
     if (!drl_student) throw InvalidArgument("fine-tuning needs a DRL student");
     drl_student->load_networks(spec.load_networks_from);
   }
+  // From here on the run sees the student through the session: after a resume it replays the
+  // checkpoint's tape first (run_checkpoint.hpp).
+  CheckpointSession session(*owned_student, checkpoints, run_fingerprint(config, spec));
+  Student& student = session.student();
   BuiltTeacher built = build_teacher(config, spec, student.task_space(), history, record);
 
   TrainingSchedule schedule{spec.budget, config.eval_every, 0};
@@ -223,6 +235,7 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
     }
     ++episode;
   };
+  hooks.at_episode_end = [&](long long steps) { session.at_episode_end(steps); };
 
   const TrainingResult result = train_student(student, *built.teacher, schedule, hooks);
   record.final_score = result.final_score;
@@ -245,8 +258,7 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
     if (!drl_student) throw InvalidArgument("only DRL students save networks");
     drl_student->save_networks(spec.save_networks_to);
   }
-  record.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  record.wall_time_s = session.wall_time_s();
   return record;
 }
 

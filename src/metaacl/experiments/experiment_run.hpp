@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "metaacl/experiments/config.hpp"
+#include "metaacl/experiments/run_checkpoint.hpp"
 #include "metaacl/meta/history.hpp"
 #include "metaacl/store/experiment_store.hpp"
 
@@ -27,8 +28,11 @@ struct RunSpec {
 // The seeded derivations: results never depend on the order or the number of threads.
 std::uint64_t run_seed(std::uint64_t experiment_seed, const std::string& phase, int student);
 
-// `history` is the eligible H (already filtered), used by again/in conditions.
+// `history` is the eligible H (already filtered), used by again/in conditions. With
+// checkpoints, the run resumes from its latest checkpoint in `checkpoints.dir` and gives the
+// same record as an uninterrupted run; the caller removes the checkpoints once the record is
+// committed (remove the folder). Throws RunInterrupted when `checkpoints.interrupt` is set.
 store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec,
-                             const History& history);
+                             const History& history, const CheckpointPolicy& checkpoints = {});
 
 }  // namespace metaacl

@@ -59,6 +59,7 @@ TrainingResult train_student(Student& student, Teacher& teacher, const TrainingS
       evaluate(mark);
       next_evaluation = mark + schedule.eval_every;
     }
+    if (hooks.at_episode_end) hooks.at_episode_end(student.steps());
   }
   evaluate(schedule.budget);
   result.final_score = result.curve.back().score;

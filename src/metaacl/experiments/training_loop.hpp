@@ -31,6 +31,9 @@ struct TrainingHooks {
   std::function<void(const Task& task, double normalised_reward)> on_update;
   // At the pre-test, with the KC vector given to the teacher.
   std::function<void(const CompetenceVector& competence)> on_pretest;
+  // Last in each episode, after its update, pre-test and evaluation: the run's state is whole
+  // here, so a checkpoint may be taken (or the run stopped by throwing).
+  std::function<void(long long steps)> at_episode_end;
 };
 
 struct TrainingResult {

@@ -5,36 +5,10 @@
 #include <cstring>
 
 #include "metaacl/store/codec.hpp"
+#include "metaacl/store/record_codec.hpp"
 
 namespace metaacl::store {
 namespace {
-
-std::vector<std::uint8_t> encode_samples(const std::vector<SampledTask>& samples) {
-  Writer w;
-  w.put<std::uint32_t>(static_cast<std::uint32_t>(samples.size()));
-  for (const auto& s : samples) {
-    w.put(s.x);
-    w.put(s.y);
-    w.put(s.origin);
-    w.put(s.episode);
-  }
-  return w.take();
-}
-
-std::vector<SampledTask> decode_samples(const std::vector<std::uint8_t>& blob) {
-  Reader r(blob);
-  const auto count = r.get<std::uint32_t>();
-  std::vector<SampledTask> samples;
-  for (std::uint32_t i = 0; i < count; ++i) {
-    SampledTask s;
-    s.x = r.get<float>();
-    s.y = r.get<float>();
-    s.origin = r.get<std::int8_t>();
-    s.episode = r.get<std::int32_t>();
-    samples.push_back(s);
-  }
-  return samples;
-}
 
 std::string join_ints(const std::vector<int>& values) {
   return fmt::format("{}", fmt::join(values, ","));

@@ -48,8 +48,8 @@ class DrlStudent : public Student {
 
   // Networks, optimisers, replay buffer and counters in `dir` (created); load() restores them
   // into a student of the same env, body and config (fine-tuning, trying AGAIN).
-  void save(const std::filesystem::path& dir) const;
-  void load(const std::filesystem::path& dir);
+  void save(const std::filesystem::path& dir) const override;
+  void load(const std::filesystem::path& dir) override;
   // Only the networks and optimiser states (one file): what a fine-tuning run starts from.
   void save_networks(const std::filesystem::path& path) const;
   void load_networks(const std::filesystem::path& path);

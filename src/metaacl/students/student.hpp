@@ -1,6 +1,7 @@
 // Student: a black-box, non-resettable learner trained one episode at a time.
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 #include "metaacl/core/competence.hpp"
@@ -26,6 +27,12 @@ class Student {
   virtual const TaskSpace& task_space() const = 0;
   virtual RewardRange reward_range() const = 0;
   virtual std::string describe() const = 0;  // e.g. "toy v1, type 2"
+
+  // Checkpoints: save() writes everything later training depends on into `dir` (created);
+  // load() restores it into a student built with the same settings, after which training
+  // continues bit for bit. A student that cannot checkpoint throws InvalidArgument.
+  virtual void save(const std::filesystem::path& dir) const;
+  virtual void load(const std::filesystem::path& dir);
 };
 
 }  // namespace metaacl

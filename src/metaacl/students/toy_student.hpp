@@ -22,6 +22,9 @@ class ToyStudent : public Student {
   const TaskSpace& task_space() const override { return space_; }
   RewardRange reward_range() const override { return {0.0, 1.0}; }
   std::string describe() const override;
+  // DIR/toy_student.bin: the episode count and the 400 cell counts.
+  void save(const std::filesystem::path& dir) const override;
+  void load(const std::filesystem::path& dir) override;
 
   const ToyEnv& env() const { return env_; }
 

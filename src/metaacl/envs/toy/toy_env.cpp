@@ -134,3 +134,17 @@ CompetenceVector ToyEnv::competence() const {
 }
 
 }  // namespace metaacl
+
+namespace metaacl {
+
+void ToyEnv::restore_counts(const std::array<int, kCells>& counts) {
+  for (int cell = 0; cell < kCells; ++cell) {
+    if (counts[cell] < 0 || counts[cell] > kMaxCount) {
+      throw InvalidArgument(
+          fmt::format("toy cell {}: count {} is outside [0, {}]", cell, counts[cell], kMaxCount));
+    }
+  }
+  counts_ = counts;
+}
+
+}  // namespace metaacl

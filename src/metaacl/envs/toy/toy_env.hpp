@@ -50,6 +50,9 @@ class ToyEnv {
   // The cell of a task in the student's own frame (after the v1 rotation): i·20 + j.
   int cell_of(const Task& task) const;
   int count(int cell) const { return counts_[cell]; }
+  // The counts in the student's frame, and their restoration (checkpoints).
+  const std::array<int, kCells>& counts() const { return counts_; }
+  void restore_counts(const std::array<int, kCells>& counts);
   bool unlocked(int cell) const;
   ToyVariant variant() const { return variant_; }
   int student_type() const { return student_type_; }

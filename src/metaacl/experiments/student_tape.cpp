@@ -1,0 +1,101 @@
+#include "metaacl/experiments/student_tape.hpp"
+
+#include <fmt/format.h>
+
+#include "metaacl/core/error.hpp"
+
+namespace metaacl {
+namespace {
+
+const char* call_name(StudentTape::Call call) {
+  switch (call) {
+    case StudentTape::Call::kTrain: return "a training episode";
+    case StudentTape::Call::kScore: return "a score";
+    case StudentTape::Call::kCompetence: return "a KC vector";
+  }
+  return "?";
+}
+
+std::string describe_task(const Task& task) {
+  return fmt::format("({})", fmt::join(task.data(), task.data() + task.size(), ", "));
+}
+
+}  // namespace
+
+long long StudentTape::steps() const {
+  for (auto entry = entries.rbegin(); entry != entries.rend(); ++entry) {
+    if (entry->call == Call::kTrain) return entry->steps;
+  }
+  return 0;
+}
+
+TapedStudent::TapedStudent(Student& inner, StudentTape tape, bool record)
+    : inner_(inner), tape_(std::move(tape)), record_(record) {}
+
+const StudentTape::Entry& TapedStudent::replay(StudentTape::Call call) {
+  const StudentTape::Entry& entry = tape_.entries[next_];
+  if (entry.call != call) {
+    throw InvalidArgument(fmt::format(
+        "checkpoint replay diverged at call {}: the run asked for {} where the checkpoint has {}; "
+        "it was written by another build or configuration (remove the checkpoint to start over)",
+        next_, call_name(call), call_name(entry.call)));
+  }
+  ++next_;
+  if (!replaying() && tape_.steps() != inner_.steps()) {
+    throw InvalidArgument(fmt::format(
+        "checkpoint is inconsistent: its tape ends at step {} but the student was saved at {}",
+        tape_.steps(), inner_.steps()));
+  }
+  return entry;
+}
+
+double TapedStudent::train_episode(const Task& task) {
+  if (replaying()) {
+    const std::size_t position = next_;
+    const StudentTape::Entry& entry = replay(StudentTape::Call::kTrain);
+    if (entry.task.size() != task.size() || entry.task != task) {
+      throw InvalidArgument(fmt::format(
+          "checkpoint replay diverged at call {}: the teacher proposed {} where the checkpoint "
+          "has {}; it was written by another build or configuration (remove the checkpoint to "
+          "start over)",
+          position, describe_task(task), describe_task(entry.task)));
+    }
+    replayed_steps_ = entry.steps;
+    return entry.value;
+  }
+  if (!record_) return inner_.train_episode(task);
+  StudentTape::Entry entry;
+  entry.call = StudentTape::Call::kTrain;
+  entry.task = task;
+  entry.value = inner_.train_episode(task);
+  entry.steps = inner_.steps();
+  tape_.entries.push_back(entry);
+  next_ = tape_.entries.size();
+  return entry.value;
+}
+
+long long TapedStudent::steps() const { return replaying() ? replayed_steps_ : inner_.steps(); }
+
+double TapedStudent::score() {
+  if (replaying()) return replay(StudentTape::Call::kScore).value;
+  if (!record_) return inner_.score();
+  StudentTape::Entry entry;
+  entry.call = StudentTape::Call::kScore;
+  entry.value = inner_.score();
+  tape_.entries.push_back(entry);
+  next_ = tape_.entries.size();
+  return entry.value;
+}
+
+CompetenceVector TapedStudent::competence() {
+  if (replaying()) return replay(StudentTape::Call::kCompetence).kc;
+  if (!record_) return inner_.competence();
+  StudentTape::Entry entry;
+  entry.call = StudentTape::Call::kCompetence;
+  entry.kc = inner_.competence();
+  tape_.entries.push_back(entry);
+  next_ = tape_.entries.size();
+  return entry.kc;
+}
+
+}  // namespace metaacl

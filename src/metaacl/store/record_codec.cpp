@@ -1,0 +1,112 @@
+#include "metaacl/store/record_codec.hpp"
+
+#include <fmt/format.h>
+
+#include "metaacl/store/codec.hpp"
+
+namespace metaacl::store {
+namespace {
+
+constexpr std::uint64_t kMagic = 0x314e55524c43414dULL;  // "MACLRUN1"
+constexpr std::uint32_t kVersion = 1;
+
+void put_blob(Writer& w, const std::vector<std::uint8_t>& blob) {
+  w.put<std::uint64_t>(blob.size());
+  for (const std::uint8_t byte : blob) w.put(byte);
+}
+
+std::vector<std::uint8_t> get_blob(Reader& r) {
+  const auto size = r.get<std::uint64_t>();
+  std::vector<std::uint8_t> blob;
+  for (std::uint64_t i = 0; i < size; ++i) blob.push_back(r.get<std::uint8_t>());
+  return blob;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_samples(const std::vector<SampledTask>& samples) {
+  Writer w;
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(samples.size()));
+  for (const auto& s : samples) {
+    w.put(s.x);
+    w.put(s.y);
+    w.put(s.origin);
+    w.put(s.episode);
+  }
+  return w.take();
+}
+
+std::vector<SampledTask> decode_samples(const std::vector<std::uint8_t>& blob) {
+  Reader r(blob);
+  const auto count = r.get<std::uint32_t>();
+  std::vector<SampledTask> samples;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    SampledTask s;
+    s.x = r.get<float>();
+    s.y = r.get<float>();
+    s.origin = r.get<std::int8_t>();
+    s.episode = r.get<std::int32_t>();
+    samples.push_back(s);
+  }
+  return samples;
+}
+
+std::vector<std::uint8_t> encode_run_record(const RunRecord& record) {
+  Writer w;
+  w.put(kMagic);
+  w.put(kVersion);
+  w.put_string(record.key.phase);
+  w.put_string(record.key.condition);
+  w.put<std::int32_t>(record.key.student);
+  w.put<std::int32_t>(record.student_type);
+  w.put<std::uint64_t>(record.seed);
+  w.put(record.final_score);
+  w.put<std::int64_t>(record.episodes);
+  w.put(record.wall_time_s);
+  w.put<std::uint64_t>(record.curve.size());
+  for (const auto& [steps, score] : record.curve) {
+    w.put<std::int64_t>(steps);
+    w.put(score);
+  }
+  w.put<std::int32_t>(record.selected);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(record.neighbours.size()));
+  for (const int n : record.neighbours) w.put<std::int32_t>(n);
+  w.put<std::uint8_t>(record.pretest_kc.has_value());
+  if (record.pretest_kc) w.put_vector(*record.pretest_kc);
+  w.put<std::uint8_t>(record.trajectory.has_value());
+  if (record.trajectory) put_blob(w, encode_trajectory(*record.trajectory));
+  put_blob(w, encode_samples(record.samples));
+  return w.take();
+}
+
+RunRecord decode_run_record(const std::vector<std::uint8_t>& blob) {
+  Reader r(blob);
+  if (r.get<std::uint64_t>() != kMagic) throw StoreError("not a metaacl run record");
+  const auto version = r.get<std::uint32_t>();
+  if (version != kVersion)
+    throw StoreError(fmt::format("run record version {}, expected {}", version, kVersion));
+  RunRecord record;
+  record.key.phase = r.get_string();
+  record.key.condition = r.get_string();
+  record.key.student = r.get<std::int32_t>();
+  record.student_type = r.get<std::int32_t>();
+  record.seed = r.get<std::uint64_t>();
+  record.final_score = r.get<double>();
+  record.episodes = r.get<std::int64_t>();
+  record.wall_time_s = r.get<double>();
+  const auto points = r.get<std::uint64_t>();
+  for (std::uint64_t i = 0; i < points; ++i) {
+    const auto steps = r.get<std::int64_t>();
+    record.curve.emplace_back(steps, r.get<double>());
+  }
+  record.selected = r.get<std::int32_t>();
+  const auto neighbours = r.get<std::uint32_t>();
+  for (std::uint32_t i = 0; i < neighbours; ++i) record.neighbours.push_back(r.get<std::int32_t>());
+  if (r.get<std::uint8_t>()) record.pretest_kc = r.get_vector();
+  if (r.get<std::uint8_t>()) record.trajectory = decode_trajectory(get_blob(r));
+  record.samples = decode_samples(get_blob(r));
+  if (!r.done()) throw StoreError("trailing bytes after the run record");
+  return record;
+}
+
+}  // namespace metaacl::store
