@@ -10,6 +10,9 @@
 #include "metaacl/experiments/history_export.hpp"
 #include "metaacl/experiments/plots.hpp"
 #include "metaacl/experiments/report.hpp"
+#include "interrupt.hpp"
+#include "metaacl/experiments/run_files.hpp"
+#include "metaacl/experiments/slurm.hpp"
 #include "progress.hpp"
 
 namespace metaacl::cli {
@@ -22,6 +25,8 @@ struct RunOptions {
   std::vector<std::string> overrides;
   bool quiet = false;
   bool no_plots = false;
+  std::string executor = "local";
+  SlurmOptions slurm;
 };
 
 struct HistoryOptions {
@@ -45,12 +50,32 @@ void draw_plots(const std::filesystem::path& dir, bool quiet) {
   }
 }
 
+void submit_command(const RunOptions& options, const ExperimentConfig& config) {
+  SlurmOptions slurm = options.slurm;
+  slurm.metaacl = std::filesystem::canonical("/proc/self/exe");
+  const SlurmSubmission submission = submit_to_slurm(config, options.out, slurm);
+  for (const SlurmJob& job : submission.jobs) {
+    if (slurm.dry_run) {
+      fmt::print("{}\n", job.command);
+    } else {
+      fmt::print("submitted {} job {} ({} task{}): {}\n", job.phase, job.job_id, job.tasks,
+                 job.tasks == 1 ? "" : "s", job.script.string());
+    }
+  }
+  if (submission.jobs.size() == 1)
+    fmt::print(stderr, "every run is finished: only the collecting job was {}\n",
+               slurm.dry_run ? "written" : "submitted");
+  fmt::print(stderr, "watch it with: metaacl status {}\n", options.out.string());
+}
+
 void run_command(const RunOptions& options) {
   const ExperimentConfig config = load_experiment_config(options.file, options.overrides);
+  if (options.executor == "slurm") return submit_command(options, config);
   std::optional<Progress> progress;
   std::string phase;
   ExperimentOptions run_options;
   run_options.jobs = options.jobs;
+  run_options.interrupt = interrupt_flag();
   run_options.on_progress = [&](const ExperimentProgress& p) {
     if (options.quiet) return;
     if (p.phase != phase) {
@@ -71,6 +96,7 @@ void run_command(const RunOptions& options) {
 }
 
 void report_command(const ReportOptions& options) {
+  import_record_files(options.dir);
   const ExperimentReport report = build_report(options.dir, options.baseline);
   if (options.json) {
     std::cout << to_json(report).dump(2) << "\n";
@@ -110,6 +136,22 @@ void register_experiment_commands(CLI::App& app) {
                   "Override a key: --set budget=50000 --set conditions.IN-R.random_ratio=0.2");
   run->add_flag("--quiet", run_options->quiet, "No progress output");
   run->add_flag("--no-plots", run_options->no_plots, "Do not draw the plots");
+  run->add_option("--executor", run_options->executor,
+                  "local: threads on this machine; slurm: submit array jobs and return")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
+  SlurmOptions& slurm = run_options->slurm;
+  run->add_option("--slurm-partition", slurm.partition, "sbatch --partition");
+  run->add_option("--slurm-time", slurm.time, "sbatch --time of each run's task (HH:MM:SS)");
+  run->add_option("--slurm-cpus-per-task", slurm.cpus_per_task, "sbatch --cpus-per-task")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  run->add_option("--slurm-mem", slurm.mem, "sbatch --mem of each task (e.g. 4G)");
+  run->add_option("--slurm-account", slurm.account, "sbatch --account");
+  run->add_option("--slurm-arg", slurm.extra_args,
+                  "Another sbatch option for every job, e.g. --slurm-arg=--qos=long (repeatable)");
+  run->add_flag("--dry-run", slurm.dry_run,
+                "With --executor slurm: write the job scripts, print the sbatch lines, submit nothing");
   run->callback([run_options] { run_command(*run_options); });
 
   auto report_options = std::make_shared<ReportOptions>();

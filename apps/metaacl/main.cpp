@@ -4,8 +4,12 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
 
+#include "cluster_commands.hpp"
 #include "env_commands.hpp"
+#include "interrupt.hpp"
+#include "metaacl/experiments/run_checkpoint.hpp"
 #include "experiment_commands.hpp"
 #include "metaacl/core/error.hpp"
 #include "train_command.hpp"
@@ -17,10 +21,17 @@ int main(int argc, char** argv) {
   metaacl::cli::register_train_command(app);
   metaacl::cli::register_experiment_commands(app);
   metaacl::cli::register_env_commands(app);
+  metaacl::cli::register_cluster_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
     return app.exit(error);
+  } catch (const metaacl::RunInterrupted& error) {
+    std::string command;
+    for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
+    fmt::print(stderr, "interrupted ({}): run the same command again to resume: {}\n",
+               error.what(), command);
+    return metaacl::cli::kInterruptedExitCode;
   } catch (const metaacl::InvalidArgument& error) {
     fmt::print(stderr, "error: {}\n", error.what());
     return 2;

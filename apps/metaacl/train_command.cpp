@@ -8,6 +8,7 @@
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/single_run.hpp"
+#include "interrupt.hpp"
 #include "progress.hpp"
 
 namespace metaacl::cli {
@@ -33,6 +34,7 @@ struct TrainOptions {
   bool overwrite = false;
   bool quiet = false;
   int threads = 0;  // 0: all cores
+  long long checkpoint_every = 0;  // episodes; 0: off
 };
 
 void run_train(const TrainOptions& options) {
@@ -53,11 +55,16 @@ void run_train(const TrainOptions& options) {
         options.out.string()));
   }
 
+  CheckpointPolicy checkpoints;
+  checkpoints.dir = options.out / "checkpoint";
+  checkpoints.every = options.checkpoint_every;
+  checkpoints.interrupt = interrupt_flag();
   Progress progress("train", settings.schedule.budget, !options.quiet);
   TrainingHooks hooks;
   hooks.on_episode = [&](long long steps) { progress.update(steps); };
-  const SingleRunResult result = run_single(settings, hooks);
+  const SingleRunResult result = run_single(settings, hooks, checkpoints);
   write_single_run(result, options.out);
+  std::filesystem::remove_all(checkpoints.dir);
   progress.finish(
       fmt::format("final score {:.2f}% (toy {}, student type {}, {}, seed {}) in {:.2f} s -> {}",
                   result.training.final_score, to_string(result.settings.toy_variant),
@@ -100,6 +107,12 @@ void register_train_command(CLI::App& app) {
   train->add_option("--out", options->out, "Output folder (progress.csv, summary.json)")
       ->required();
   train->add_flag("--overwrite", options->overwrite, "Replace a finished run already in --out");
+  train
+      ->add_option("--checkpoint-every", options->checkpoint_every,
+                   "Episodes between two checkpoints in --out/checkpoint (0: off); the same "
+                   "command resumes from the latest one, with identical results")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   train->add_flag("--quiet", options->quiet, "No progress output");
   auto& alp = s.teacher.alp_gmm;
   train

@@ -164,3 +164,13 @@ std::vector<Trajectory> read_history_files(const std::filesystem::path& dir) {
 }
 
 }  // namespace metaacl
+
+namespace metaacl {
+
+int import_record_files(const std::filesystem::path& dir) {
+  if (!std::filesystem::is_directory(dir / "records")) return 0;
+  store::ExperimentStore store(dir / "experiment.db");
+  return import_record_files(dir, store);
+}
+
+}  // namespace metaacl

@@ -44,3 +44,11 @@ void write_history_snapshot(const std::filesystem::path& dir,
 std::vector<Trajectory> read_history_files(const std::filesystem::path& dir);
 
 }  // namespace metaacl
+
+namespace metaacl {
+
+// Opens DIR/experiment.db and imports the record files it lacks (nothing is opened for writing
+// when DIR has no records folder); returns how many.
+int import_record_files(const std::filesystem::path& dir);
+
+}  // namespace metaacl

@@ -16,25 +16,33 @@ int draw_student_type(ToyVariant variant, std::uint64_t seed) {
   return static_cast<int>(Rng(seed).split("student-type").below(ToyEnv::student_types(variant)));
 }
 
-SingleRunResult run_single(SingleRunSettings settings, const TrainingHooks& hooks) {
+SingleRunResult run_single(SingleRunSettings settings, const TrainingHooks& hooks,
+                           const CheckpointPolicy& checkpoints) {
   if (settings.env != "toy") {
     throw InvalidArgument(
         fmt::format("environment '{}' is not available yet; known: toy", settings.env));
   }
   if (settings.student_type < 0)
     settings.student_type = draw_student_type(settings.toy_variant, settings.seed);
-  const auto start = std::chrono::steady_clock::now();
-  ToyStudent student(settings.toy_variant, settings.student_type);
+  ToyStudent toy(settings.toy_variant, settings.student_type);
+  nlohmann::json fingerprint = to_json(settings);
+  if (fingerprint.contains("alp_gmm")) fingerprint["alp_gmm"].erase("threads");  // no effect
+  CheckpointSession session(toy, checkpoints, fingerprint.dump());
+  Student& student = session.student();
   const auto teacher = make_teacher(settings.teacher, student.task_space(),
                                     Rng(settings.seed).split("teacher").seed());
 
+  TrainingHooks all_hooks = hooks;
+  all_hooks.at_episode_end = [&](long long steps) {
+    session.at_episode_end(steps);
+    if (hooks.at_episode_end) hooks.at_episode_end(steps);
+  };
   SingleRunResult result;
-  result.training = train_student(student, *teacher, settings.schedule, hooks);
+  result.training = train_student(student, *teacher, settings.schedule, all_hooks);
   if (const auto* alp_gmm = dynamic_cast<const AlpGmmTeacher*>(teacher.get())) {
     result.gmm_fits = static_cast<int>(alp_gmm->fits().size());
   }
-  result.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.wall_time_s = session.wall_time_s();
   result.settings = std::move(settings);
   return result;
 }

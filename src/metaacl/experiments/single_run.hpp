@@ -8,6 +8,7 @@
 #include <string>
 
 #include "metaacl/envs/toy/toy_env.hpp"
+#include "metaacl/experiments/run_checkpoint.hpp"
 #include "metaacl/experiments/training_loop.hpp"
 #include "metaacl/teachers/factory.hpp"
 
@@ -32,7 +33,10 @@ struct SingleRunResult {
 // The student type a seed draws when none is given.
 int draw_student_type(ToyVariant variant, std::uint64_t seed);
 
-SingleRunResult run_single(SingleRunSettings settings, const TrainingHooks& hooks = {});
+// With checkpoints, resumes from the latest one in `checkpoints.dir` (same result as an
+// uninterrupted run); the caller removes them once the result is written.
+SingleRunResult run_single(SingleRunSettings settings, const TrainingHooks& hooks = {},
+                           const CheckpointPolicy& checkpoints = {});
 
 nlohmann::json to_json(const SingleRunSettings& settings);
 
