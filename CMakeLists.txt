@@ -65,4 +65,8 @@ endif()
 
 if(METAACL_BUILD_TESTS)
   add_test(NAME cli COMMAND ${PROJECT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:metaacl_cli>)
+  # A private single-node Slurm (root and Debian's Slurm packages; fails saying why without).
+  add_test(NAME slurm COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm_test.sh $<TARGET_FILE:metaacl_cli>)
+  set_tests_properties(cli slurm PROPERTIES LABELS integration)
+  set_tests_properties(slurm PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()

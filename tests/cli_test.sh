@@ -2,7 +2,8 @@
 # End-to-end checks of the metaacl command line: help, errors, determinism, outputs.
 #   tests/cli_test.sh path/to/metaacl
 set -euo pipefail
-metaacl="$1"
+metaacl=$(realpath "$1")
+repo=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -86,4 +87,39 @@ if "$metaacl" env info --env parkour --body short-walker 2> "$work/err"; then fa
 "$metaacl" render --env bipedal-walker --sheet --count 4 --columns 2 --out "$work/s.png" > /dev/null
 [ "$(head -c 4 "$work/c.png" | od -An -c | tr -d ' ')" = "211PNG" ] || fail "render did not write a PNG"
 [ -s "$work/s.png" ] || fail "render --sheet wrote nothing"
+# SIGTERM: the run checkpoints, exits with 75 and says how to resume; resuming gives the
+# uninterrupted run's progress.csv.
+"$metaacl" train --teacher alp-gmm --episodes 60000 --eval-every 5000 --seed 3 --out "$work/whole" --quiet
+"$metaacl" train --teacher alp-gmm --episodes 60000 --eval-every 5000 --seed 3 --out "$work/cut" \
+  --checkpoint-every 2000 --quiet 2> "$work/err" & pid=$!
+for _ in $(seq 100); do ls "$work/cut/checkpoint" 2>/dev/null | grep -q '^step-' && break; sleep 0.05; done
+kill -TERM "$pid"; status=0; wait "$pid" || status=$?
+if [ "$status" -eq 0 ]; then
+  echo "note: the run finished before SIGTERM reached it"
+else
+  [ "$status" -eq 75 ] || fail "SIGTERM exit code $status, expected 75: $(cat "$work/err")"
+  grep -q "run the same command again to resume" "$work/err" || fail "no resume hint: $(cat "$work/err")"
+  [ ! -e "$work/cut/summary.json" ] || fail "an interrupted run wrote its summary"
+  "$metaacl" train --teacher alp-gmm --episodes 60000 --eval-every 5000 --seed 3 --out "$work/cut" \
+    --checkpoint-every 2000 --quiet
+fi
+cmp "$work/whole/progress.csv" "$work/cut/progress.csv" || fail "resumed run differs"
+[ ! -e "$work/cut/checkpoint" ] || fail "checkpoints left after the run finished"
+
+# --executor slurm --dry-run: the scripts and sbatch lines, nothing submitted; bad options refused.
+"$metaacl" run "$repo/configs/quickstart.yaml" --out "$work/sl" --executor slurm --dry-run \
+  --slurm-time 02:00:00 --slurm-partition short --slurm-arg=--qos=long > "$work/lines" 2> /dev/null
+grep -q "sbatch --parsable .*classroom-1.sh" "$work/lines" || fail "no classroom sbatch line"
+grep -q "dependency=afterok" "$work/lines" || fail "no dependency in: $(cat "$work/lines")"
+grep -q "#SBATCH --array=0-47" "$work/sl/slurm/test-1.sh" || fail "test array size"
+grep -q "#SBATCH --partition=short" "$work/sl/slurm/test-1.sh" || fail "partition missing"
+grep -q "#SBATCH --qos=long" "$work/sl/slurm/test-1.sh" || fail "--slurm-arg missing"
+grep -q "#SBATCH --signal=B:TERM@120" "$work/sl/slurm/test-1.sh" || fail "no pre-timeout signal"
+[ "$(wc -l < "$work/sl/slurm/classroom-1.tasks")" -eq 24 ] || fail "classroom task list"
+[ ! -e "$work/sl/slurm/submissions.json" ] || fail "a dry run recorded a submission"
+if "$metaacl" run "$repo/configs/quickstart.yaml" --out "$work/sl" --executor slurm --dry-run \
+  --slurm-time soon 2> "$work/err"; then fail "--slurm-time soon accepted"; fi
+grep -q -- "--slurm-time" "$work/err" || fail "error does not name --slurm-time: $(cat "$work/err")"
+"$metaacl" status "$work/sl" | grep -q "| test | AGAIN-R | 0 of 12 | 0 | 12 | 0 |" || fail "status of a new folder"
+"$metaacl" status "$work/sl" --json | grep -q '"pending": 12' || fail "status --json"
 echo "cli tests passed"

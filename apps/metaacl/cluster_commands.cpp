@@ -10,6 +10,7 @@
 #include "metaacl/experiments/experiment.hpp"
 #include "metaacl/experiments/plots.hpp"
 #include "metaacl/experiments/report.hpp"
+#include "metaacl/experiments/run_checkpoint.hpp"
 #include "metaacl/experiments/run_files.hpp"
 #include "metaacl/experiments/slurm.hpp"
 #include "metaacl/experiments/status.hpp"
@@ -33,8 +34,10 @@ void run_task_command(const TaskOptions& options) {
   const store::RunKey key = read_task(options.tasks, options.index);
   ExperimentConfig config = load_experiment_config(options.dir / "config.resolved.yaml");
   if (options.checkpoint_every >= 0) config.checkpoint_every = options.checkpoint_every;
-  fmt::print(stderr, "metaacl run-task: {}/{}/{} of {}\n", key.phase, key.condition, key.student,
-             options.dir.string());
+  const auto resumed = latest_checkpoint_steps(checkpoint_dir(options.dir, key));
+  fmt::print(stderr, "metaacl run-task: {}/{}/{} of {}{}\n", key.phase, key.condition, key.student,
+             options.dir.string(),
+             resumed ? fmt::format(", resuming from the checkpoint at step {}", *resumed) : "");
   run_experiment_task(config, options.dir, key, interrupt_flag());
   fmt::print(stderr, "metaacl run-task: finished, record {}\n",
              record_file(options.dir, key).string());

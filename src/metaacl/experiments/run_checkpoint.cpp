@@ -198,3 +198,13 @@ void CheckpointSession::finish() const {
 }
 
 }  // namespace metaacl
+
+namespace metaacl {
+
+std::optional<long long> latest_checkpoint_steps(const std::filesystem::path& dir) {
+  const auto found = complete_checkpoints(dir);
+  if (found.empty()) return std::nullopt;
+  return found.back().first;
+}
+
+}  // namespace metaacl

@@ -104,3 +104,10 @@ class CheckpointSession {
 };
 
 }  // namespace metaacl
+
+namespace metaacl {
+
+// The step count of the latest complete checkpoint in `dir` (from the folder names only).
+std::optional<long long> latest_checkpoint_steps(const std::filesystem::path& dir);
+
+}  // namespace metaacl
