@@ -7,7 +7,11 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
+
+#include "metaacl/core/error.hpp"
 
 namespace metaacl {
 
@@ -27,6 +31,18 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
         fmt::format("cannot write {}: {}", temporary.string(), std::strerror(error)));
   }
   std::filesystem::rename(temporary, path);
+}
+
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::vector<std::uint8_t>& bytes) {
+  write_file_atomically(
+      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+std::vector<std::uint8_t> read_file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InvalidArgument(fmt::format("cannot read {}", path.string()));
+  return {std::istreambuf_iterator<char>(in), {}};
 }
 
 namespace {

@@ -2,13 +2,19 @@
 // write a temporary file beside it, flush, then rename over the target.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string_view>
+#include <vector>
 
 namespace metaacl {
 
 // Throws std::runtime_error naming the path when the file cannot be written.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::vector<std::uint8_t>& bytes);
+// The whole file; throws InvalidArgument naming the path when it cannot be read.
+std::vector<std::uint8_t> read_file_bytes(const std::filesystem::path& path);
 
 // fsync of a folder (so that a rename or a new file in it is durable), and of every file and
 // folder below `root`. Throw std::runtime_error naming the path on failure.

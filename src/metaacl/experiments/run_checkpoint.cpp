@@ -2,8 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
-#include <iterator>
+#include <algorithm>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
@@ -112,10 +111,8 @@ std::optional<LoadedCheckpoint> RunCheckpoint::latest() const {
   const auto found = complete_checkpoints(dir_);
   if (found.empty()) return std::nullopt;
   const std::filesystem::path path = found.back().second / "tape.bin";
-  std::ifstream in(path, std::ios::binary);
-  const std::vector<std::uint8_t> data{std::istreambuf_iterator<char>(in), {}};
   try {
-    LoadedCheckpoint loaded = decode(data, fingerprint_, path);
+    LoadedCheckpoint loaded = decode(read_file_bytes(path), fingerprint_, path);
     loaded.student_dir = found.back().second / "student";
     return loaded;
   } catch (const store::StoreError& e) {
@@ -133,9 +130,7 @@ void RunCheckpoint::save(const Student& student, const StudentTape& tape,
   std::filesystem::remove_all(temporary);
   std::filesystem::create_directories(temporary);
   student.save(temporary / "student");
-  const std::vector<std::uint8_t> data = encode(fingerprint_, tape, wall_time_s);
-  write_file_atomically(temporary / "tape.bin",
-                        std::string_view(reinterpret_cast<const char*>(data.data()), data.size()));
+  write_file_atomically(temporary / "tape.bin", encode(fingerprint_, tape, wall_time_s));
   sync_tree(temporary);
   std::filesystem::remove_all(final_dir);  // a checkpoint at the same step (after a resume)
   std::filesystem::rename(temporary, final_dir);
@@ -146,11 +141,11 @@ void RunCheckpoint::save(const Student& student, const StudentTape& tape,
   }
 }
 
-void RunCheckpoint::remove() const { std::filesystem::remove_all(dir_); }
-
-}  // namespace metaacl
-
-namespace metaacl {
+std::optional<long long> latest_checkpoint_steps(const std::filesystem::path& dir) {
+  const auto found = complete_checkpoints(dir);
+  if (found.empty()) return std::nullopt;
+  return found.back().first;
+}
 
 CheckpointSession::CheckpointSession(Student& student, CheckpointPolicy policy,
                                      const std::string& fingerprint)
@@ -158,15 +153,16 @@ CheckpointSession::CheckpointSession(Student& student, CheckpointPolicy policy,
       checkpoint_(policy_.dir, fingerprint),
       started_(std::chrono::steady_clock::now()) {
   StudentTape tape;
+  long long resumed_at = 0;
   if (policy_.every > 0) {
     if (std::optional<LoadedCheckpoint> loaded = checkpoint_.latest()) {
       student.load(loaded->student_dir);
-      resumed_at_ = loaded->steps;
+      resumed_at = loaded->steps;
       previous_wall_time_s_ = loaded->wall_time_s;
       tape = std::move(loaded->tape);
     }
   }
-  next_due_ = (std::max(resumed_at_, 0LL) / std::max(policy_.every, 1LL) + 1) * policy_.every;
+  next_due_ = (resumed_at / std::max(policy_.every, 1LL) + 1) * policy_.every;
   taped_ = std::make_unique<TapedStudent>(student, std::move(tape), policy_.every > 0);
 }
 
@@ -191,20 +187,6 @@ void CheckpointSession::at_episode_end(long long steps) {
     throw RunInterrupted("interrupted (checkpoints are off: the run starts over)");
   }
   if (policy_.TEST_at_episode_end) policy_.TEST_at_episode_end(steps);
-}
-
-void CheckpointSession::finish() const {
-  if (policy_.every > 0) checkpoint_.remove();
-}
-
-}  // namespace metaacl
-
-namespace metaacl {
-
-std::optional<long long> latest_checkpoint_steps(const std::filesystem::path& dir) {
-  const auto found = complete_checkpoints(dir);
-  if (found.empty()) return std::nullopt;
-  return found.back().first;
 }
 
 }  // namespace metaacl

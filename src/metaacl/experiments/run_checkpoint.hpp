@@ -5,8 +5,8 @@
 //
 // A checkpoint is written into DIR/step-<steps>.tmp, every file fsynced, then renamed into
 // place; only then is the previous checkpoint removed. So a kill at any moment leaves the
-// last complete checkpoint, and a folder without ".tmp" is always complete. remove() deletes
-// the whole folder once the run's record is committed.
+// last complete checkpoint, and a folder without ".tmp" is always complete. Whoever commits
+// the run's record deletes DIR.
 #pragma once
 
 #include <atomic>
@@ -39,7 +39,6 @@ class RunCheckpoint {
   // is corrupted or belongs to another run.
   std::optional<LoadedCheckpoint> latest() const;
   void save(const Student& student, const StudentTape& tape, double wall_time_s) const;
-  void remove() const;
 
   const std::filesystem::path& dir() const { return dir_; }
 
@@ -48,12 +47,11 @@ class RunCheckpoint {
   std::string fingerprint_;
 };
 
+// The step count of the latest complete checkpoint in `dir` (from the folder names only).
+std::optional<long long> latest_checkpoint_steps(const std::filesystem::path& dir);
+
 // 64-bit FNV-1a of a text: a stable fingerprint of a configuration across builds.
 std::uint64_t fingerprint_hash(const std::string& text);
-
-}  // namespace metaacl
-
-namespace metaacl {
 
 // When and where one run takes checkpoints. every == 0: none.
 struct CheckpointPolicy {
@@ -80,34 +78,24 @@ class RunInterrupted : public std::runtime_error {
 //   CheckpointSession session(student, policy, fingerprint);
 //   hooks.at_episode_end = [&](long long steps) { session.at_episode_end(steps); };
 //   train_student(session.student(), teacher, schedule, hooks);
-//   ...commit the record..., session.finish();
+//   ...commit the record, then delete policy.dir...
 class CheckpointSession {
  public:
   CheckpointSession(Student& student, CheckpointPolicy policy, const std::string& fingerprint);
 
   TapedStudent& student() { return *taped_; }
-  long long resumed_at() const { return resumed_at_; }  // steps of the checkpoint (-1: none)
   // The run's wall time so far, across every resume.
   double wall_time_s() const;
 
   void at_episode_end(long long steps);
-  void finish() const;  // the record is committed: remove the checkpoints
 
  private:
   CheckpointPolicy policy_;
   RunCheckpoint checkpoint_;
   std::unique_ptr<TapedStudent> taped_;
-  long long resumed_at_ = -1;
   long long next_due_ = 0;
   double previous_wall_time_s_ = 0.0;
   std::chrono::steady_clock::time_point started_;
 };
-
-}  // namespace metaacl
-
-namespace metaacl {
-
-// The step count of the latest complete checkpoint in `dir` (from the folder names only).
-std::optional<long long> latest_checkpoint_steps(const std::filesystem::path& dir);
 
 }  // namespace metaacl

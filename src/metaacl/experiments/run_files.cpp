@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
-#include <iterator>
 #include <map>
 
 #include "metaacl/core/error.hpp"
@@ -33,17 +31,10 @@ std::filesystem::path run_path(const std::filesystem::path& root, const store::R
   return root / escape(key.phase) / escape(key.condition) / std::to_string(key.student);
 }
 
-std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidArgument(fmt::format("cannot read {}", path.string()));
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 void write_bytes_atomically(const std::filesystem::path& path,
                             const std::vector<std::uint8_t>& bytes) {
   std::filesystem::create_directories(path.parent_path());
-  write_file_atomically(path,
-                        std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  write_file_atomically(path, bytes);
 }
 
 }  // namespace
@@ -66,7 +57,7 @@ void write_record_file(const std::filesystem::path& dir, const store::RunRecord&
 
 store::RunRecord read_record_file(const std::filesystem::path& path) {
   try {
-    return store::decode_run_record(read_bytes(path));
+    return store::decode_run_record(read_file_bytes(path));
   } catch (const store::StoreError& e) {
     throw InvalidArgument(fmt::format("{}: not a whole run record ({})", path.string(), e.what()));
   }
@@ -115,7 +106,7 @@ std::optional<std::string> read_error_file(const std::filesystem::path& dir,
                                            const store::RunKey& key) {
   const std::filesystem::path path = error_file(dir, key);
   if (!std::filesystem::exists(path)) return std::nullopt;
-  const std::vector<std::uint8_t> bytes = read_bytes(path);
+  const std::vector<std::uint8_t> bytes = read_file_bytes(path);
   std::string text(bytes.begin(), bytes.end());
   while (!text.empty() && text.back() == '\n') text.pop_back();
   return text;
@@ -126,11 +117,7 @@ void write_history_snapshot(const std::filesystem::path& dir,
   store::Writer w;
   w.put(kHistoryMagic);
   w.put<std::uint64_t>(trajectories.size());
-  for (const Trajectory& t : trajectories) {
-    const std::vector<std::uint8_t> blob = store::encode_trajectory(t);
-    w.put<std::uint64_t>(blob.size());
-    for (const std::uint8_t byte : blob) w.put(byte);
-  }
+  for (const Trajectory& t : trajectories) w.put_bytes(store::encode_trajectory(t));
   write_bytes_atomically(dir / "slurm" / "history.bin", w.take());
 }
 
@@ -139,15 +126,13 @@ std::vector<Trajectory> read_history_files(const std::filesystem::path& dir) {
   const std::filesystem::path snapshot = dir / "slurm" / "history.bin";
   if (std::filesystem::exists(snapshot)) {
     try {
-      const std::vector<std::uint8_t> data = read_bytes(snapshot);
+      const std::vector<std::uint8_t> data = read_file_bytes(snapshot);
       store::Reader r(data);
       if (r.get<std::uint64_t>() != kHistoryMagic)
         throw store::StoreError("not a metaacl history snapshot");
       const auto count = r.get<std::uint64_t>();
       for (std::uint64_t i = 0; i < count; ++i) {
-        std::vector<std::uint8_t> blob(r.get<std::uint64_t>());
-        for (std::uint8_t& byte : blob) byte = r.get<std::uint8_t>();
-        Trajectory t = store::decode_trajectory(blob);
+        Trajectory t = store::decode_trajectory(r.get_bytes());
         by_id[t.id] = std::move(t);
       }
     } catch (const store::StoreError& e) {
@@ -162,10 +147,6 @@ std::vector<Trajectory> read_history_files(const std::filesystem::path& dir) {
   for (auto& [id, t] : by_id) trajectories.push_back(std::move(t));
   return trajectories;
 }
-
-}  // namespace metaacl
-
-namespace metaacl {
 
 int import_record_files(const std::filesystem::path& dir) {
   if (!std::filesystem::is_directory(dir / "records")) return 0;

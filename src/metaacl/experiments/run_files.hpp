@@ -26,11 +26,13 @@ std::filesystem::path error_file(const std::filesystem::path& dir, const store::
 void write_record_file(const std::filesystem::path& dir, const store::RunRecord& record);
 // Throws InvalidArgument naming the file when it is not a whole run record.
 store::RunRecord read_record_file(const std::filesystem::path& path);
-// The keys of the record files present (without reading them whole).
+// The record files present for a phase, sorted.
 std::vector<std::filesystem::path> record_files(const std::filesystem::path& dir,
                                                 const std::string& phase);
-// Imports the record files whose run the database lacks; returns how many.
+// Imports the record files whose run the database lacks; returns how many. The second form
+// opens DIR/experiment.db itself (not at all when DIR has no records folder).
 int import_record_files(const std::filesystem::path& dir, store::ExperimentStore& store);
+int import_record_files(const std::filesystem::path& dir);
 
 void write_error_file(const std::filesystem::path& dir, const store::RunKey& key,
                       const std::string& message);
@@ -42,13 +44,5 @@ std::optional<std::string> read_error_file(const std::filesystem::path& dir,
 void write_history_snapshot(const std::filesystem::path& dir,
                             const std::vector<Trajectory>& trajectories);
 std::vector<Trajectory> read_history_files(const std::filesystem::path& dir);
-
-}  // namespace metaacl
-
-namespace metaacl {
-
-// Opens DIR/experiment.db and imports the record files it lacks (nothing is opened for writing
-// when DIR has no records folder); returns how many.
-int import_record_files(const std::filesystem::path& dir);
 
 }  // namespace metaacl

@@ -1,10 +1,7 @@
 #include "metaacl/experiments/slurm.hpp"
 
 #include <fmt/format.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -15,6 +12,7 @@
 #include "metaacl/experiments/experiment.hpp"
 #include "metaacl/experiments/experiment_plan.hpp"
 #include "metaacl/experiments/run_files.hpp"
+#include "metaacl/experiments/shell_command.hpp"
 
 namespace metaacl {
 namespace {
@@ -116,14 +114,8 @@ void write_task_list(const std::filesystem::path& path, const std::vector<const 
 }
 
 // Runs sbatch --parsable and returns the job id it prints.
-std::string sbatch(const SlurmOptions& o, const std::string& command) {
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) throw InvalidArgument(fmt::format("cannot run {}", o.sbatch));
-  std::string output;
-  std::array<char, 512> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
-  const int status = ::pclose(pipe);
-  while (!output.empty() && (output.back() == '\n' || output.back() == '\r')) output.pop_back();
+std::string sbatch(const std::string& command) {
+  const auto [status, output] = run_shell_command(command + " 2>&1");
   if (status != 0 || output.empty()) {
     throw InvalidArgument(fmt::format("sbatch refused the job ({}): {}", command,
                                       output.empty() ? "no output" : output));
@@ -228,7 +220,7 @@ SlurmSubmission submit_to_slurm(const ExperimentConfig& config, const std::files
     job.command = fmt::format("{} --parsable{} {}", options.sbatch,
                               depends_on.empty() ? "" : " --dependency=afterok:" + depends_on,
                               shell_quote(job.script.string()));
-    if (!options.dry_run) depends_on = job.job_id = sbatch(options, job.command);
+    if (!options.dry_run) depends_on = job.job_id = sbatch(job.command);
     if (options.dry_run) depends_on = fmt::format("<{} job id>", phase);
     submission.jobs.push_back(job);
   }
@@ -240,7 +232,7 @@ SlurmSubmission submit_to_slurm(const ExperimentConfig& config, const std::files
   collect.command = fmt::format("{} --parsable{} {}", options.sbatch,
                                 depends_on.empty() ? "" : " --dependency=afterok:" + depends_on,
                                 shell_quote(collect.script.string()));
-  if (!options.dry_run) collect.job_id = sbatch(options, collect.command);
+  if (!options.dry_run) collect.job_id = sbatch(collect.command);
   submission.jobs.push_back(collect);
 
   if (!options.dry_run) {

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <array>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -11,20 +10,17 @@
 #include "metaacl/experiments/config.hpp"
 #include "metaacl/experiments/experiment_plan.hpp"
 #include "metaacl/experiments/run_files.hpp"
+#include "metaacl/experiments/shell_command.hpp"
 #include "metaacl/experiments/slurm.hpp"
 
 namespace metaacl {
 namespace {
 
 std::string run_squeue(const std::string& job_ids) {
-  const std::string command = "squeue -h -o '%i|%T' -j " + job_ids + " 2>/dev/null";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) throw std::runtime_error("squeue did not start");
-  std::string output;
-  std::array<char, 512> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
-  if (::pclose(pipe) != 0) throw std::runtime_error("squeue failed");
-  return output;
+  const ShellOutput result =
+      run_shell_command("squeue -h -o '%i|%T' -j " + job_ids + " 2>/dev/null");
+  if (result.status != 0) throw std::runtime_error("squeue failed");
+  return result.output;
 }
 
 ExperimentConfig saved_config(const std::filesystem::path& dir) {

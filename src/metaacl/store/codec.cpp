@@ -28,10 +28,24 @@ void Writer::put_matrix(const Eigen::MatrixXd& matrix) {
 }
 
 void Reader::need(std::size_t bytes) const {
-  if (position_ + bytes > data_.size()) {
+  if (bytes > data_.size() - position_) {
     throw StoreError(fmt::format("corrupted blob: needs {} more bytes at offset {} of {}", bytes,
                                  position_, data_.size()));
   }
+}
+
+void Writer::put_bytes(const std::vector<std::uint8_t>& bytes) {
+  put<std::uint64_t>(bytes.size());
+  data_.insert(data_.end(), bytes.begin(), bytes.end());
+}
+
+std::vector<std::uint8_t> Reader::get_bytes() {
+  const auto size = get<std::uint64_t>();
+  need(size);
+  const auto begin = data_.begin() + static_cast<std::ptrdiff_t>(position_);
+  std::vector<std::uint8_t> bytes(begin, begin + static_cast<std::ptrdiff_t>(size));
+  position_ += size;
+  return bytes;
 }
 
 std::string Reader::get_string() {

@@ -22,6 +22,7 @@ class Writer {
   void put_string(const std::string& text);
   void put_vector(const Eigen::VectorXd& vector);
   void put_matrix(const Eigen::MatrixXd& matrix);
+  void put_bytes(const std::vector<std::uint8_t>& bytes);  // a 64-bit size, then the bytes
   std::vector<std::uint8_t> take() { return std::move(data_); }
 
  private:
@@ -42,6 +43,7 @@ class Reader {
   std::string get_string();
   Eigen::VectorXd get_vector();
   Eigen::MatrixXd get_matrix();
+  std::vector<std::uint8_t> get_bytes();
   bool done() const { return position_ == data_.size(); }
 
  private:

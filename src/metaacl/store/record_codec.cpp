@@ -10,18 +10,6 @@ namespace {
 constexpr std::uint64_t kMagic = 0x314e55524c43414dULL;  // "MACLRUN1"
 constexpr std::uint32_t kVersion = 1;
 
-void put_blob(Writer& w, const std::vector<std::uint8_t>& blob) {
-  w.put<std::uint64_t>(blob.size());
-  for (const std::uint8_t byte : blob) w.put(byte);
-}
-
-std::vector<std::uint8_t> get_blob(Reader& r) {
-  const auto size = r.get<std::uint64_t>();
-  std::vector<std::uint8_t> blob;
-  for (std::uint64_t i = 0; i < size; ++i) blob.push_back(r.get<std::uint8_t>());
-  return blob;
-}
-
 }  // namespace
 
 std::vector<std::uint8_t> encode_samples(const std::vector<SampledTask>& samples) {
@@ -74,8 +62,8 @@ std::vector<std::uint8_t> encode_run_record(const RunRecord& record) {
   w.put<std::uint8_t>(record.pretest_kc.has_value());
   if (record.pretest_kc) w.put_vector(*record.pretest_kc);
   w.put<std::uint8_t>(record.trajectory.has_value());
-  if (record.trajectory) put_blob(w, encode_trajectory(*record.trajectory));
-  put_blob(w, encode_samples(record.samples));
+  if (record.trajectory) w.put_bytes(encode_trajectory(*record.trajectory));
+  w.put_bytes(encode_samples(record.samples));
   return w.take();
 }
 
@@ -103,8 +91,8 @@ RunRecord decode_run_record(const std::vector<std::uint8_t>& blob) {
   const auto neighbours = r.get<std::uint32_t>();
   for (std::uint32_t i = 0; i < neighbours; ++i) record.neighbours.push_back(r.get<std::int32_t>());
   if (r.get<std::uint8_t>()) record.pretest_kc = r.get_vector();
-  if (r.get<std::uint8_t>()) record.trajectory = decode_trajectory(get_blob(r));
-  record.samples = decode_samples(get_blob(r));
+  if (r.get<std::uint8_t>()) record.trajectory = decode_trajectory(r.get_bytes());
+  record.samples = decode_samples(r.get_bytes());
   if (!r.done()) throw StoreError("trailing bytes after the run record");
   return record;
 }
