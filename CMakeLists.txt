@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.22)
 project(metaacl VERSION 0.1.0 LANGUAGES CXX)
+include(GNUInstallDirs)
+# Every library can go into a shared object (libmetaacl_drl.so, the Python module).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -1,25 +1,95 @@
-# The library: every .cpp below this folder except the *_test.cpp files.
-file(GLOB_RECURSE metaacl_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-set(metaacl_tests ${metaacl_sources})
-list(FILTER metaacl_sources EXCLUDE REGEX "_test\\.cpp$")
-list(FILTER metaacl_tests INCLUDE REGEX "_test\\.cpp$")
+# One static library per module, each linking only what its code includes, so the module graph
+# (docs/design.md) is written here and enforced by the linker. The SAC students are a shared
+# library of their own, libmetaacl_drl.so, the only one linking libtorch: programs open it on
+# the first Box2D student (students/drl_plugin.hpp).
+#
+# metaacl_module(NAME DIRS... [LINK targets...]) builds metaacl_NAME from the .cpp files
+# directly in DIRS (tests excluded) and, when any *_test.cpp is there, the test program
+# metaacl_NAME_tests.
+function(metaacl_module name)
+  cmake_parse_arguments(PARSE_ARGV 1 MODULE "" "" "DIRS;SOURCES;LINK")
+  set(sources ${MODULE_SOURCES})
+  set(tests "")
+  foreach(dir IN LISTS MODULE_DIRS)
+    file(GLOB dir_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+    set(dir_tests ${dir_sources})
+    list(FILTER dir_sources EXCLUDE REGEX "_test\\.cpp$")
+    list(FILTER dir_tests INCLUDE REGEX "_test\\.cpp$")
+    list(APPEND sources ${dir_sources})
+    list(APPEND tests ${dir_tests})
+  endforeach()
+  add_library(metaacl_${name} STATIC ${sources})
+  target_include_directories(metaacl_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(metaacl_${name} PUBLIC ${MODULE_LINK})
+  set(metaacl_${name}_tests "${tests}" PARENT_SCOPE)
+endfunction()
 
-add_library(metaacl STATIC ${metaacl_sources})
+# metaacl_module_tests(NAME [LINK targets...]): the module's tests, one ctest per test case.
+function(metaacl_module_tests name)
+  if(NOT METAACL_BUILD_TESTS OR NOT metaacl_${name}_tests)
+    return()
+  endif()
+  cmake_parse_arguments(PARSE_ARGV 1 TESTS "" "" "LINK")
+  add_executable(metaacl_${name}_tests ${metaacl_${name}_tests})
+  target_link_libraries(metaacl_${name}_tests PRIVATE metaacl_${name} ${TESTS_LINK} GTest::gtest_main)
+  target_compile_definitions(metaacl_${name}_tests PRIVATE METAACL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(metaacl_${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+endfunction()
+
+metaacl_module(core DIRS core LINK Eigen3::Eigen fmt::fmt)
+metaacl_module(stats DIRS stats LINK metaacl_core Boost::headers)
+metaacl_module(gmm DIRS gmm LINK metaacl_core Threads::Threads)
 # The GMM kernels: selects and sums over points vectorise only with these (results stay
 # deterministic for a given binary; only the order of the additions changes).
 set_source_files_properties(gmm/vector_exp.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 set_source_files_properties(gmm/point_block.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-trapping-math;-fno-signed-zeros;-fassociative-math")
-target_include_directories(metaacl PUBLIC ${PROJECT_SOURCE_DIR}/src)
-# libtorch's headers are not warning-clean: include them as system headers.
-target_include_directories(metaacl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_link_libraries(metaacl PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
-                      SQLite::SQLite3 yaml-cpp Boost::headers PkgConfig::CAIRO box2d::box2d
-                      ${TORCH_LIBRARIES})
+metaacl_module(teachers DIRS teachers LINK metaacl_gmm)
+metaacl_module(meta DIRS meta LINK metaacl_teachers)
+metaacl_module(store DIRS store LINK metaacl_meta SQLite::SQLite3)
+metaacl_module(plot DIRS plot LINK fmt::fmt PkgConfig::CAIRO)
+metaacl_module(envs DIRS envs LINK metaacl_core)
+metaacl_module(envs_toy DIRS envs/toy LINK metaacl_envs)
+metaacl_module(envs_box2d DIRS envs/box2d LINK metaacl_envs box2d::box2d PkgConfig::CAIRO)
+# The students every program may build: the toy's, and the loader of the DRL ones.
+metaacl_module(students SOURCES students/student.cpp students/toy_student.cpp
+               students/drl_loader.cpp LINK metaacl_envs_toy ${CMAKE_DL_LIBS})
+target_compile_definitions(metaacl_students PRIVATE
+                           METAACL_DRL_BUILD_PATH="${PROJECT_BINARY_DIR}/libmetaacl_drl.so")
+metaacl_module(experiments DIRS experiments
+               LINK metaacl_store metaacl_stats metaacl_plot metaacl_students metaacl_envs_box2d
+                    nlohmann_json::nlohmann_json yaml-cpp Threads::Threads)
 
+# libmetaacl_drl.so: SAC (students/sac), the DRL student and its test sets.
+file(GLOB sac_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/students/sac/*.cpp)
+list(FILTER sac_sources EXCLUDE REGEX "_test\\.cpp$")
+add_library(metaacl_drl SHARED ${sac_sources} students/drl_student.cpp students/drl_test_sets.cpp
+            students/drl_plugin.cpp)
+target_include_directories(metaacl_drl PUBLIC ${PROJECT_SOURCE_DIR}/src)
+# libtorch's headers are not warning-clean: include them as system headers.
+target_include_directories(metaacl_drl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+target_link_libraries(metaacl_drl PUBLIC metaacl_students metaacl_envs_box2d PRIVATE ${TORCH_LIBRARIES})
+set_target_properties(metaacl_drl PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS metaacl_drl LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+metaacl_module_tests(core)
+metaacl_module_tests(stats)
+metaacl_module_tests(gmm)
+metaacl_module_tests(teachers)
+metaacl_module_tests(meta)
+metaacl_module_tests(store)
+metaacl_module_tests(plot)
+metaacl_module_tests(envs_toy)
+metaacl_module_tests(envs_box2d)
+metaacl_module_tests(experiments)
+if(TARGET metaacl_experiments_tests)
+  add_dependencies(metaacl_experiments_tests metaacl_drl)  # its DRL tests open the library
+endif()
 if(METAACL_BUILD_TESTS)
-  add_executable(metaacl_tests ${metaacl_tests})
-  target_link_libraries(metaacl_tests PRIVATE metaacl GTest::gtest_main)
-  target_compile_definitions(metaacl_tests PRIVATE METAACL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(metaacl_tests DISCOVERY_TIMEOUT 60)
+  file(GLOB drl_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/students/*_test.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/students/sac/*_test.cpp)
+  add_executable(metaacl_drl_tests ${drl_tests})
+  target_include_directories(metaacl_drl_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+  target_link_libraries(metaacl_drl_tests PRIVATE metaacl_drl ${TORCH_LIBRARIES} GTest::gtest_main)
+  gtest_discover_tests(metaacl_drl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS drl)
 endif()

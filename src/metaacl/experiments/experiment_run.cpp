@@ -9,7 +9,6 @@
 #include "metaacl/experiments/student_factory.hpp"
 #include "metaacl/experiments/training_loop.hpp"
 #include "metaacl/meta/priors.hpp"
-#include "metaacl/students/drl_student.hpp"
 #include "metaacl/teachers/adr.hpp"
 #include "metaacl/teachers/again.hpp"
 #include "metaacl/teachers/gaussian_oracle.hpp"
@@ -198,11 +197,7 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
 
   const bool fine_tuned = !spec.load_networks_from.empty();
   std::unique_ptr<Student> owned_student = make_student(config, spec.student, spec.seed, fine_tuned);
-  auto* drl_student = dynamic_cast<DrlStudent*>(owned_student.get());
-  if (fine_tuned) {
-    if (!drl_student) throw InvalidArgument("fine-tuning needs a DRL student");
-    drl_student->load_networks(spec.load_networks_from);
-  }
+  if (fine_tuned) owned_student->load_networks(spec.load_networks_from);
   // From here on the run sees the student through the session: after a resume it replays the
   // checkpoint's tape first (run_checkpoint.hpp).
   CheckpointSession session(*owned_student, checkpoints, run_fingerprint(config, spec));
@@ -254,10 +249,7 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
     for (const auto& point : result.curve) trajectory.curve_scores.push_back(point.score);
     record.trajectory = std::move(trajectory);
   }
-  if (!spec.save_networks_to.empty()) {
-    if (!drl_student) throw InvalidArgument("only DRL students save networks");
-    drl_student->save_networks(spec.save_networks_to);
-  }
+  if (!spec.save_networks_to.empty()) owned_student->save_networks(spec.save_networks_to);
   record.wall_time_s = session.wall_time_s();
   return record;
 }

@@ -3,10 +3,7 @@
 //   parkour:        a body of env.bodies (50/50 walker/climber in the paper) and leg_s =
 //                   round(U(0.5, 1), 2) when env.leg_scale is random;
 //   bipedal-walker: a body of env.bodies (walker, short-walker).
-// Box2D students are SAC learners (DrlStudent) scored on the reference's test sets: Parkour
-// walkers on the 10 × 10 low-gate grid, climbers on the 15 × 15 grid, BipedalWalkers on the
-// fixed 100-task set; KC vectors are normalised returns on the 15 × 15 grid (Parkour) or on the
-// 100-task set (BipedalWalker).
+// Box2D students are SAC learners, built by libmetaacl_drl.so (students/drl_plugin.hpp).
 #pragma once
 
 #include <cstdint>

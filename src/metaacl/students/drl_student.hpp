@@ -51,8 +51,8 @@ class DrlStudent : public Student {
   void save(const std::filesystem::path& dir) const override;
   void load(const std::filesystem::path& dir) override;
   // Only the networks and optimiser states (one file): what a fine-tuning run starts from.
-  void save_networks(const std::filesystem::path& path) const;
-  void load_networks(const std::filesystem::path& path);
+  void save_networks(const std::filesystem::path& path) const override;
+  void load_networks(const std::filesystem::path& path) override;
 
  private:
   double run_test(const Task& task, std::uint64_t seed);

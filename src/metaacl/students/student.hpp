@@ -33,6 +33,10 @@ class Student {
   // continues bit for bit. A student that cannot checkpoint throws InvalidArgument.
   virtual void save(const std::filesystem::path& dir) const;
   virtual void load(const std::filesystem::path& dir);
+  // Fine-tuning (trying AGAIN): only the networks and optimiser states, in one file. A student
+  // without networks throws InvalidArgument.
+  virtual void save_networks(const std::filesystem::path& path) const;
+  virtual void load_networks(const std::filesystem::path& path);
 };
 
 }  // namespace metaacl

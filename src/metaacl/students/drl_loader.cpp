@@ -1,0 +1,87 @@
+// Finds and opens libmetaacl_drl.so (drl_plugin.hpp).
+#include <dlfcn.h>
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <mutex>
+#include <vector>
+
+#include "metaacl/core/error.hpp"
+#include "metaacl/students/drl_plugin.hpp"
+
+namespace metaacl {
+namespace {
+
+using MakeStudent = Student* (*)(const DrlStudentRequest*);
+using PluginAbi = int (*)();
+
+// The folder of the binary (program or shared object) that holds this function.
+std::filesystem::path own_folder() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&own_folder), &info) == 0 || info.dli_fname == nullptr)
+    return {};
+  std::error_code error;
+  const auto path = std::filesystem::canonical(info.dli_fname, error);
+  return error ? std::filesystem::path() : path.parent_path();
+}
+
+std::vector<std::filesystem::path> candidate_paths() {
+  std::vector<std::filesystem::path> paths;
+  if (const char* configured = std::getenv("METAACL_DRL_LIBRARY"); configured && *configured) {
+    paths.emplace_back(configured);
+    return paths;
+  }
+  if (const auto folder = own_folder(); !folder.empty()) {
+    paths.push_back(folder / kDrlLibraryName);
+    paths.push_back(folder.parent_path() / "lib" / kDrlLibraryName);
+  }
+#ifdef METAACL_DRL_BUILD_PATH
+  paths.emplace_back(METAACL_DRL_BUILD_PATH);
+#endif
+  return paths;
+}
+
+MakeStudent open_plugin() {
+  std::string tried;
+  for (const auto& path : candidate_paths()) {
+    if (!std::filesystem::exists(path)) {
+      tried += fmt::format("\n  {} (missing)", path.string());
+      continue;
+    }
+    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      tried += fmt::format("\n  {} ({})", path.string(), dlerror());
+      continue;
+    }
+    auto abi = reinterpret_cast<PluginAbi>(dlsym(handle, "metaacl_drl_plugin_abi"));
+    auto make = reinterpret_cast<MakeStudent>(dlsym(handle, "metaacl_make_drl_student"));
+    if (abi == nullptr || make == nullptr || abi() != kDrlPluginAbi) {
+      tried += fmt::format("\n  {} (another version of metaacl)", path.string());
+      continue;
+    }
+    return make;
+  }
+  throw InvalidArgument(fmt::format(
+      "Box2D students need {} (the SAC students, built with libtorch), not found or not "
+      "loadable; tried:{}\nbuild it with `make build`, or set METAACL_DRL_LIBRARY to its path",
+      kDrlLibraryName, tried));
+}
+
+}  // namespace
+
+std::unique_ptr<Student> make_drl_student(const DrlStudentRequest& request) {
+  static std::once_flag once;
+  static MakeStudent make = nullptr;
+  static std::string failure;
+  std::call_once(once, [] {
+    try {
+      make = open_plugin();
+    } catch (const InvalidArgument& error) {
+      failure = error.what();
+    }
+  });
+  if (make == nullptr) throw InvalidArgument(failure);
+  return std::unique_ptr<Student>(make(&request));
+}
+
+}  // namespace metaacl

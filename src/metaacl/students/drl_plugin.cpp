@@ -1,0 +1,34 @@
+// The entry points of libmetaacl_drl.so: a Box2D env pair and a SAC learner, scored on the
+// reference's test sets (docs/reference.md): Parkour walkers on the 10 × 10 low-gate grid,
+// climbers on the 15 × 15 grid, BipedalWalkers on the fixed 100-task set; KC vectors are
+// normalised returns on the 15 × 15 grid (Parkour) or on the 100-task set (BipedalWalker).
+#include <utility>
+
+#include "metaacl/envs/box2d/box2d_env.hpp"
+#include "metaacl/students/drl_plugin.hpp"
+#include "metaacl/students/drl_student.hpp"
+#include "metaacl/students/drl_test_sets.hpp"
+
+using metaacl::box2d::Box2dEnv;
+
+extern "C" int metaacl_drl_plugin_abi() { return metaacl::kDrlPluginAbi; }
+
+extern "C" metaacl::Student* metaacl_make_drl_student(const metaacl::DrlStudentRequest* request) {
+  using namespace metaacl;
+  const box2d::Box2dEnvSpec spec =
+      box2d::parse_box2d_spec(request->env, request->body, request->limb_scale);
+  auto train_env = std::make_unique<Box2dEnv>(spec);
+  DrlStudentConfig drl;
+  drl.sac = request->sac;
+  if (request->fine_tuned) drl.sac.start_steps = 0;  // the reference's -expw: the loaded policy acts at once
+  if (spec.world == box2d::WorldKind::kParkour) {
+    drl.pretest_tasks = parkour_grid_225();
+    drl.test_tasks =
+        spec.body == box2d::BodyChoice::kWalker ? parkour_walker_test_set() : parkour_grid_225();
+  } else {
+    drl.test_tasks = bipedal_walker_test_set(train_env->task_space());
+    drl.pretest_tasks = drl.test_tasks;
+  }
+  return new DrlStudent(std::move(train_env), std::make_unique<Box2dEnv>(spec), std::move(drl),
+                        request->seed);
+}
