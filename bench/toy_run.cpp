@@ -1,7 +1,7 @@
 // bench/toy_run: wall time, peak memory and final scores of full toy runs (v1, 200,000
 // episodes, ALP-GMM by default), one run after another, over seeds 1..N with the student type
 // drawn from each seed (as `metaacl train` draws it).
-//   build/bench/toy_run [--seeds N] [--episodes N] [--threads T] [--teacher alp-gmm|random]
+//   build/bench/toy_run [--seeds N] [--episodes N] [--threads T] [--teacher random|alp-gmm|adr]
 // --threads: GMM candidates fitted in parallel within the run (the result does not change).
 #include <algorithm>
 #include <chrono>
@@ -14,14 +14,13 @@
 #include "metaacl/core/rng.hpp"
 #include "metaacl/experiments/training_loop.hpp"
 #include "metaacl/students/toy_student.hpp"
-#include "metaacl/teachers/alp_gmm.hpp"
-#include "metaacl/teachers/random_teacher.hpp"
+#include "metaacl/teachers/factory.hpp"
 #include "flags.hpp"
 #include "timing.hpp"
 
 int main(int argc, char** argv) {
   metaacl::bench::Flags flags(argc, argv,
-                              "usage: toy_run [--seeds N] [--episodes N] [--threads T] [--teacher alp-gmm|random]");
+                              "usage: toy_run [--seeds N] [--episodes N] [--threads T] [--teacher random|alp-gmm|adr]");
   const int seeds = flags.get("--seeds", 5);
   const long long episodes = flags.get("--episodes", 200000LL);
   const int threads = flags.get("--threads", 1);
@@ -32,16 +31,11 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     const int type = static_cast<int>(metaacl::Rng(seed).split("student-type").below(4));
     metaacl::ToyStudent student(metaacl::ToyVariant::kV1, type);
-    std::unique_ptr<metaacl::Teacher> teacher;
-    const auto teacher_seed = metaacl::Rng(seed).split("teacher").seed();
-    if (teacher_name == "random") {
-      teacher = std::make_unique<metaacl::RandomTeacher>(student.task_space(), teacher_seed);
-    } else {
-      metaacl::AlpGmmOptions options;
-      options.selection.threads = threads;
-      teacher =
-          std::make_unique<metaacl::AlpGmmTeacher>(student.task_space(), options, teacher_seed);
-    }
+    metaacl::TeacherOptions options;
+    options.kind = metaacl::parse_teacher_kind(teacher_name);
+    options.alp_gmm.selection.threads = threads;
+    const auto teacher = metaacl::make_teacher(options, student.task_space(),
+                                               metaacl::Rng(seed).split("teacher").seed());
     const auto result = metaacl::train_student(student, *teacher, {episodes, episodes});
     times.push_back(metaacl::bench::seconds_since(start));
     scores.push_back(result.final_score);

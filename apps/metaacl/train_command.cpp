@@ -8,6 +8,7 @@
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/single_run.hpp"
+#include "metaacl/teachers/factory.hpp"
 #include "interrupt.hpp"
 #include "progress.hpp"
 
@@ -30,6 +31,9 @@ struct TrainOptions {
   SingleRunSettings settings;
   std::string toy_variant = "v1";
   std::string criterion = "aic";
+  std::string teacher;
+  std::string selection = "kc";
+  std::string curriculum = "reward";
   std::filesystem::path out;
   bool overwrite = false;
   bool quiet = false;
@@ -40,6 +44,11 @@ struct TrainOptions {
 void run_train(const TrainOptions& options) {
   SingleRunSettings settings = options.settings;
   settings.toy_variant = parse_toy_variant(options.toy_variant);
+  settings.teacher.kind = parse_teacher_kind(options.teacher);
+  settings.selection = parse_prior_selection(options.selection);
+  settings.teacher.again.curriculum.mode = parse_curriculum_mode(options.curriculum);
+  if (!settings.history.empty() && !uses_history(settings.teacher.kind))
+    throw InvalidArgument(fmt::format("--history is for teachers again and in, not {}", options.teacher));
   settings.teacher.alp_gmm.selection.criterion =
       options.criterion == "bic" ? gmm::Criterion::kBic : gmm::Criterion::kAic;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -68,7 +77,7 @@ void run_train(const TrainOptions& options) {
   progress.finish(
       fmt::format("final score {:.2f}% (toy {}, student type {}, {}, seed {}) in {:.2f} s -> {}",
                   result.training.final_score, to_string(result.settings.toy_variant),
-                  result.settings.student_type, result.settings.teacher.name, result.settings.seed,
+                  result.settings.student_type, to_string(result.settings.teacher.kind), result.settings.seed,
                   result.wall_time_s, options.out.string()));
 }
 
@@ -91,9 +100,9 @@ void register_train_command(CLI::App& app) {
       ->add_option("--student-type", s.student_type,
                    "Student type (v1: 0-3, v2: 0-399); default: drawn from the seed")
       ->check(CLI::NonNegativeNumber);
-  train->add_option("--teacher", s.teacher.name, "Teacher")
+  train->add_option("--teacher", options->teacher, "Teacher")
       ->required()
-      ->check(CLI::IsMember(teacher_names()));
+      ->check(CLI::IsMember(teacher_kind_names()));
   train->add_option("--episodes", s.schedule.budget, "Training episodes")
       ->check(kPositiveInteger)
       ->capture_default_str();
@@ -140,6 +149,36 @@ void register_train_command(CLI::App& app) {
       ->add_option("--threads", options->threads,
                    "Threads for the GMM fits (0: all cores); results do not change")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  auto& again = s.teacher.again;
+  train
+      ->add_option("--history", s.history,
+                   "again, in: the history H, an experiment folder (or its experiment.db) whose "
+                   "classroom has run")
+      ->check(CLI::ExistingPath);
+  train
+      ->add_option("--selection", options->selection,
+                   "again, in: how the earlier student is chosen (kc: at the history's pretest_at)")
+      ->check(CLI::IsMember({"kc", "random", "ground-truth"}))
+      ->capture_default_str();
+  train->add_option("--knn", s.knn, "again, in: k of the KC and ground-truth selections")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  train->add_option("--curriculum", options->curriculum, "again, in: IN's schedule (R, T, P)")
+      ->check(CLI::IsMember({"reward", "time", "pool"}))
+      ->capture_default_str();
+  train
+      ->add_option("--random-ratio-low", again.random_ratio_low,
+                   "again: probability of a uniform task after the selection (rho_low)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  auto& adr = s.teacher.adr;
+  train->add_option("--adr-threshold", adr.reward_threshold,
+                    "adr: mean normalised reward that moves a bound out")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  train->add_option("--adr-queue", adr.queue_length, "adr: rewards per bound before a decision")
+      ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
   train->callback([options] { run_train(*options); });
 }

@@ -13,28 +13,24 @@
 #include "metaacl/envs/toy/toy_env.hpp"
 #include "metaacl/meta/history.hpp"
 #include "metaacl/students/sac/sac_config.hpp"
-#include "metaacl/teachers/niche_curriculum.hpp"
+#include "metaacl/teachers/factory.hpp"
 
 namespace metaacl {
 
 inline constexpr long long kBox2dCheckpointEvery = 250'000;
 
 struct ConditionConfig {
-  std::string name;                                     // as shown in reports, e.g. "AGAIN-R"
-  std::string teacher = "alp-gmm";  // random | alp-gmm | adr | oracle | again | in
-  CurriculumMode curriculum = CurriculumMode::kReward;  // again, in
+  std::string name;  // as shown in reports, e.g. "AGAIN-R"
+  // The teacher and its options. YAML keys: teacher (the kind), random_ratio (alp-gmm ρ_rnd;
+  // again/in ρ_high while pre-training), random_ratio_low (again ρ_low), curriculum (again/in:
+  // reward, time, pool), adr_steps, adr_threshold, adr_queue, adr_boundary_probability,
+  // oracle_threshold (thresholds in normalised reward: 230 in [-150, 350] is 0.76).
+  TeacherOptions teacher;
   PriorSelection selection = PriorSelection::kKnowledgeComponents;  // again, in
-  double random_ratio = 0.1;       // alp-gmm ρ_rnd; again/in ρ_high while pre-training
-  double random_ratio_low = 0.02;  // again ρ_low
-  double history_portion = 1.0;    // again, in: share of H used (classroom-size experiment)
-  std::vector<double> adr_steps = {0.05, 0.1};
-  double adr_threshold = 1.0;  // normalised reward
-  int adr_queue = 10;
-  double adr_boundary_probability = 0.5;
-  double oracle_threshold = 0.76;  // normalised reward (230 in [-150, 350])
-  long long budget = 0;            // 0: the experiment's budget
-  bool fine_tune = false;          // DRL: start from the paired classroom student's networks
-  bool uses_history() const { return teacher == "again" || teacher == "in"; }
+  double history_portion = 1.0;  // again, in: share of H used (classroom-size experiment)
+  long long budget = 0;          // 0: the experiment's budget
+  bool fine_tune = false;        // DRL: start from the paired classroom student's networks
+  bool uses_history() const { return metaacl::uses_history(teacher.kind); }
 };
 
 struct ExperimentConfig {
@@ -53,16 +49,15 @@ struct ExperimentConfig {
   long long budget = 200000;
   long long eval_every = 10000;
   long long pretest_at = 20000;  // K_pre
-  // The meta-learning settings.
+  // The meta-learning settings (meta.lp_threshold, meta.knn).
   double lp_threshold = 0.2;  // δ_LP
   int knn = 5;                // k of the KC-based selection
-  int reward_window = 10;     // IN-R window
-  int time_period = 250;      // IN-T period
-  // ALP-GMM's schedule, in episodes, for every teacher that runs it (classroom, ALP-GMM,
-  // AGAIN): a fit every `fit_rate` episodes after `bootstrap` random ones (reference §1.2).
-  // Not scaled: a reduced Box2D run whose students play few episodes can lower them.
-  int alp_gmm_fit_rate = 250;
-  int alp_gmm_bootstrap = 250;
+  // Teacher settings every condition starts from (and the classroom): ALP-GMM's schedule in
+  // episodes, a fit every `fit_rate` after `bootstrap` random ones (docs/reference.md §1.2;
+  // keys alp_gmm.fit_rate, alp_gmm.bootstrap; not scaled: a reduced Box2D run whose students
+  // play few episodes can lower them), and IN's (meta.time_period, meta.reward_window).
+  AlpGmmOptions alp_gmm;
+  InScheduleOptions in_schedule;
   // Classroom phase: ALP-GMM students whose trajectories make H.
   int classroom_students = 128;
   std::string classroom_types = "random";  // random | each (student i has type i mod types)
@@ -93,6 +88,9 @@ ExperimentConfig load_experiment_config(const std::filesystem::path& path,
                                         const std::vector<std::string>& overrides = {});
 ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& source,
                                          const std::vector<std::string>& overrides = {});
+
+// The configuration saved in a results folder (to_json's text), read by the same parser.
+ExperimentConfig parse_saved_config(const std::string& json_text, const std::string& source);
 
 nlohmann::json to_json(const ExperimentConfig& config);
 std::string to_yaml(const ExperimentConfig& config);

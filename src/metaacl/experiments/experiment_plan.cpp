@@ -11,8 +11,9 @@ namespace {
 std::unique_ptr<ConditionConfig> classroom_condition(const ExperimentConfig& config) {
   auto c = std::make_unique<ConditionConfig>();
   c->name = "ALP-GMM";
-  c->teacher = "alp-gmm";
-  c->random_ratio = config.classroom_random_ratio;
+  c->teacher.kind = TeacherKind::kAlpGmm;
+  c->teacher.alp_gmm = config.alp_gmm;
+  c->teacher.alp_gmm.random_ratio = config.classroom_random_ratio;
   return c;
 }
 

@@ -8,11 +8,8 @@
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/student_factory.hpp"
 #include "metaacl/experiments/training_loop.hpp"
-#include "metaacl/meta/priors.hpp"
-#include "metaacl/teachers/adr.hpp"
-#include "metaacl/teachers/again.hpp"
-#include "metaacl/teachers/gaussian_oracle.hpp"
-#include "metaacl/teachers/random_teacher.hpp"
+#include "metaacl/meta/history_priors.hpp"
+#include "metaacl/teachers/factory.hpp"
 
 namespace metaacl {
 namespace {
@@ -29,156 +26,48 @@ History condition_history(const ExperimentConfig& config, const ConditionConfig&
                             .seed());
 }
 
-struct BuiltTeacher {
-  std::unique_ptr<Teacher> teacher;
-  AgainTeacher* again = nullptr;
-  AlpGmmTeacher* alp_gmm = nullptr;
-
-  // Where the task just sampled came from, as a TaskOriginKind.
-  std::int8_t last_origin() const {
-    if (again) return static_cast<std::int8_t>(again->origins().back());
-    if (alp_gmm && alp_gmm->origins().back() != kRandomOrigin)
-      return static_cast<std::int8_t>(TaskOriginKind::kAlpGmm);
-    return static_cast<std::int8_t>(TaskOriginKind::kRandom);
-  }
-};
-
 StudentDescriptor describe_student(const RunSpec& spec) {
   StudentDescriptor student = spec.student;
   student.seed = spec.seed;
   return student;
 }
 
-// Trying AGAIN: the priors of this student's own classroom run, or nothing when that run kept
-// no Gaussian (then the condition falls back to ALP-GMM, see docs/decisions.md).
-std::optional<CurriculumPriors> own_priors(const ExperimentConfig& config, const History& history,
-                                           const RunSpec& spec, store::RunRecord& record) {
-  for (std::size_t i = 0; i < history.size(); ++i) {
-    const Trajectory& trajectory = history.at(static_cast<int>(i));
-    if (trajectory.id != spec.key.student) continue;
-    record.selected = trajectory.id;
-    CurriculumPriors priors = extract_priors(trajectory, config.lp_threshold);
-    if (priors.steps.empty()) break;
-    return priors;
-  }
-  record.selected = -1;
-  return std::nullopt;
-}
-
-AlpGmmOptions alp_gmm_options(const ExperimentConfig& config, double random_ratio) {
-  AlpGmmOptions options;
-  options.fit_rate = config.alp_gmm_fit_rate;
-  options.bootstrap = config.alp_gmm_bootstrap;
-  options.random_ratio = random_ratio;
-  return options;
-}
-
-std::unique_ptr<AlpGmmTeacher> alp_gmm_teacher(const ExperimentConfig& config,
-                                               const TaskSpace& space, double random_ratio,
-                                               std::uint64_t seed) {
-  const AlpGmmOptions options = alp_gmm_options(config, random_ratio);
-  return std::make_unique<AlpGmmTeacher>(space, options, seed);
-}
-
-// Records which classroom student was chosen (and the candidates) and returns its priors.
-CurriculumPriors chosen_priors(const ExperimentConfig& config, const History& history,
-                               const SelectionOutcome& outcome, store::RunRecord& record) {
-  const Trajectory& trajectory = history.at(outcome.chosen);
-  record.selected = trajectory.id;
-  for (int n : outcome.neighbours) record.neighbours.push_back(history.at(n).id);
-  return extract_priors(trajectory, config.lp_threshold);
-}
-
-BuiltTeacher build_teacher(const ExperimentConfig& config, const RunSpec& spec,
-                           const TaskSpace& space, const History& history,
-                           store::RunRecord& record) {
+// AGAIN and IN: where their priors come from. Self-selection looks in the whole H, the other
+// methods in the condition's share of it.
+std::unique_ptr<HistoryPriors> history_priors(const ExperimentConfig& config, const RunSpec& spec,
+                                              const History& history) {
   const ConditionConfig& c = *spec.condition;
-  BuiltTeacher built;
-  if (c.teacher == "random") {
-    built.teacher = std::make_unique<RandomTeacher>(space, spec.seed);
-  } else if (c.teacher == "alp-gmm") {
-    auto teacher = alp_gmm_teacher(config, space, c.random_ratio, spec.seed);
-    built.alp_gmm = teacher.get();
-    built.teacher = std::move(teacher);
-  } else if (c.teacher == "oracle") {
-    // BipedalWalker: from the easiest task (no stumps, widest spacing) to the hardest.
-    GaussianOracleOptions options;
-    options.start = Task{{space.lows()[0], space.highs()[1]}};
-    options.end = Task{{space.highs()[0], space.lows()[1]}};
-    options.reward_threshold = c.oracle_threshold;
-    built.teacher = std::make_unique<GaussianOracleTeacher>(space, options, spec.seed);
-  } else if (c.teacher == "adr") {
-    // The initial easy task, drawn from the run's seed (the student's type is unknown): toy,
-    // one of the corners of the space (the 4 possible starts); Box2D, uniform over the space,
-    // rounded to 0.01 as the reference (which could draw gate_y up to 10, outside the space).
-    Rng start_rng = Rng(spec.seed).split("adr-start");
-    Task start(space.size());
-    if (config.box2d()) {
-      start = (space.sample_uniform(start_rng) * 100).array().round() / 100;
-      start = space.clip(start);
-    } else {
-      for (int d = 0; d < space.size(); ++d)
-        start[d] = start_rng.bernoulli(0.5) ? space.highs()[d] : space.lows()[d];
-    }
-    AdrOptions options{start, c.adr_steps, c.adr_threshold, c.adr_queue,
-                       c.adr_boundary_probability};
-    built.teacher = std::make_unique<AdrTeacher>(space, options, spec.seed);
-  } else if (c.teacher == "again" || c.teacher == "in") {
-    AgainOptions options;
-    options.use_alp_gmm = c.teacher == "again";
-    options.curriculum = {c.curriculum, config.time_period, config.reward_window, 1.0};
-    options.random_ratio_low = c.random_ratio_low;
-    options.alp_gmm = alp_gmm_options(config, c.random_ratio);
-    if (c.selection == PriorSelection::kSelf) {
-      std::optional<CurriculumPriors> priors = own_priors(config, history, spec, record);
-      if (!priors) {
-        auto teacher = alp_gmm_teacher(config, space, c.random_ratio, spec.seed);
-        built.alp_gmm = teacher.get();
-        built.teacher = std::move(teacher);
-        return built;
-      }
-      auto teacher = std::make_unique<AgainTeacher>(space, options, std::move(*priors), spec.seed);
-      built.again = teacher.get();
-      built.teacher = std::move(teacher);
-      return built;
-    }
-    const History chosen_from = condition_history(config, c, history);
-    if (chosen_from.size() == 0)
-      throw InvalidArgument(fmt::format("condition {}: the history H is empty", c.name));
-    std::unique_ptr<AgainTeacher> teacher;
-    if (c.selection == PriorSelection::kKnowledgeComponents) {
-      auto provider = [chosen_from, &config, &record](const CompetenceVector& kc) {
-        record.pretest_kc = kc;
-        return chosen_priors(config, chosen_from,
-                             chosen_from.select_by_competence(kc, config.pretest_at, config.knn),
-                             record);
-      };
-      teacher = std::make_unique<AgainTeacher>(space, options, provider, spec.seed);
-    } else {
-      Rng selection_rng = Rng(spec.seed).split("selection");
-      const SelectionOutcome outcome =
-          c.selection == PriorSelection::kRandom
-              ? chosen_from.select_random(selection_rng)
-              : chosen_from.select_ground_truth(describe_student(spec), config.knn,
-                                                selection_rng);
-      teacher = std::make_unique<AgainTeacher>(
-          space, options, chosen_priors(config, chosen_from, outcome, record), spec.seed);
-    }
-    built.again = teacher.get();
-    built.teacher = std::move(teacher);
-  } else {
-    throw InvalidArgument(fmt::format("condition {}: unknown teacher '{}'", c.name, c.teacher));
-  }
-  return built;
+  if (!c.uses_history()) return nullptr;
+  const HistoryPriorsOptions options{c.selection, config.knn, config.pretest_at,
+                                     config.lp_threshold};
+  const History chosen_from =
+      c.selection == PriorSelection::kSelf ? history : condition_history(config, c, history);
+  if (chosen_from.size() == 0 && c.selection != PriorSelection::kSelf)
+    throw InvalidArgument(fmt::format("condition {}: the history H is empty", c.name));
+  return std::make_unique<HistoryPriors>(chosen_from, options, describe_student(spec),
+                                         spec.key.student, spec.seed);
 }
 
-}  // namespace
-
-std::uint64_t run_seed(std::uint64_t experiment_seed, const std::string& phase, int student) {
-  return Rng(experiment_seed).split(phase).split(static_cast<std::uint64_t>(student)).seed();
+void record_choice(const PriorChoice& choice, store::RunRecord& record) {
+  record.selected = choice.selected;
+  record.neighbours = choice.neighbours;
+  record.pretest_kc = choice.pretest_kc;
 }
 
-namespace {
+// A classroom run's trajectory: the ALP-GMM fits and, per fit, R's reward mean.
+Trajectory classroom_trajectory(const ExperimentConfig& config, const RunSpec& spec,
+                                const AlpGmmTeacher& teacher, const std::vector<double>& rewards,
+                                const TrainingResult& result, Trajectory trajectory) {
+  trajectory.id = spec.key.student;
+  trajectory.descriptor = describe_student(spec);
+  trajectory.fits = teacher.fits();
+  trajectory.reward_lp_threshold = config.lp_threshold;
+  trajectory.fit_reward_means = compute_fit_reward_means(trajectory.fits, teacher.gaussians(),
+                                                         rewards, config.lp_threshold);
+  trajectory.score = trajectory.kc.back().sum();  // j_s
+  for (const auto& point : result.curve) trajectory.curve_scores.push_back(point.score);
+  return trajectory;
+}
 
 // What a checkpoint must have been written for: this run of this configuration.
 std::string run_fingerprint(const ExperimentConfig& config, const RunSpec& spec) {
@@ -186,7 +75,53 @@ std::string run_fingerprint(const ExperimentConfig& config, const RunSpec& spec)
                      spec.key.student, spec.seed, fingerprint_hash(to_json(config).dump()));
 }
 
+// The hooks that fill the record while the student trains: the classroom's KC vectors and
+// rewards, the plots' task samples, the checkpoints.
+struct RunObserver {
+  const ExperimentConfig& config;
+  const RunSpec& spec;
+  Student& student;
+  const Teacher& teacher;
+  CheckpointSession& session;
+  store::RunRecord& record;
+  Trajectory trajectory;
+  std::vector<double> rewards;
+  long long episode = 0;
+
+  TrainingHooks hooks() {
+    TrainingHooks hooks;
+    if (spec.record_trajectory) {
+      // A DRL KC vector costs a test episode per grid task: take it where it is used only,
+      // at K_pre (selection) and at the end (j_s).
+      hooks.on_evaluation = [this](const EvaluationPoint& point) {
+        if (config.box2d() && point.steps != config.pretest_at && point.steps != spec.budget)
+          return;
+        trajectory.kc_steps.push_back(point.steps);
+        trajectory.kc.push_back(student.kc());
+      };
+    }
+    hooks.on_update = [this](const Task& task, double reward) { on_update(task, reward); };
+    hooks.at_episode_end = [this](long long steps) { session.at_episode_end(steps); };
+    return hooks;
+  }
+
+  void on_update(const Task& task, double reward) {
+    if (spec.record_trajectory) rewards.push_back(reward);
+    // Every 10th of the toy's 200k episodes; every episode of a Box2D run, which has far fewer.
+    if (spec.keep_samples && (config.box2d() || episode % 10 == 0)) {
+      record.samples.push_back({static_cast<float>(task[0]), static_cast<float>(task[1]),
+                                static_cast<std::int8_t>(teacher.last_origin()),
+                                static_cast<std::int32_t>(episode)});
+    }
+    ++episode;
+  }
+};
+
 }  // namespace
+
+std::uint64_t run_seed(std::uint64_t experiment_seed, const std::string& phase, int student) {
+  return Rng(experiment_seed).split(phase).split(static_cast<std::uint64_t>(student)).seed();
+}
 
 store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec,
                              const History& history, const CheckpointPolicy& checkpoints) {
@@ -202,52 +137,29 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
   // checkpoint's tape first (run_checkpoint.hpp).
   CheckpointSession session(*owned_student, checkpoints, run_fingerprint(config, spec));
   Student& student = session.student();
-  BuiltTeacher built = build_teacher(config, spec, student.task_space(), history, record);
+  const TaskSpace& space = student.task_space();
+  std::unique_ptr<HistoryPriors> priors = history_priors(config, spec, history);
+  // The classroom is ALP-GMM by definition (paper §3): its run keeps the teacher's fits.
+  std::unique_ptr<AlpGmmTeacher> classroom_teacher;
+  std::unique_ptr<Teacher> condition_teacher;
+  if (spec.record_trajectory) {
+    classroom_teacher = std::make_unique<AlpGmmTeacher>(space, spec.condition->teacher.alp_gmm, spec.seed);
+  } else {
+    condition_teacher = make_teacher(spec.condition->teacher, space, spec.seed, priors.get());
+  }
+  Teacher& teacher = classroom_teacher ? *classroom_teacher : *condition_teacher;
 
   TrainingSchedule schedule{spec.budget, config.eval_every, 0};
-  const bool selects_at_pretest = built.again && built.again->pretraining();
-  if (selects_at_pretest) schedule.pretest_at = config.pretest_at;
-
-  Trajectory trajectory;
-  std::vector<double> rewards;
-  long long episode = 0;
-  TrainingHooks hooks;
-  if (spec.record_trajectory) {
-    // A DRL KC vector costs a test episode per grid task: take it where it is used only,
-    // at K_pre (selection) and at the end (j_s).
-    hooks.on_evaluation = [&](const EvaluationPoint& point) {
-      if (config.box2d() && point.steps != config.pretest_at && point.steps != spec.budget) return;
-      trajectory.kc_steps.push_back(point.steps);
-      trajectory.kc.push_back(student.competence());
-    };
-  }
-  hooks.on_update = [&](const Task& task, double reward) {
-    if (spec.record_trajectory) rewards.push_back(reward);
-    // Every 10th of the toy's 200k episodes; every episode of a Box2D run, which has far fewer.
-    if (spec.keep_samples && (config.box2d() || episode % 10 == 0)) {
-      record.samples.push_back({static_cast<float>(task[0]), static_cast<float>(task[1]),
-                                built.last_origin(), static_cast<std::int32_t>(episode)});
-    }
-    ++episode;
-  };
-  hooks.at_episode_end = [&](long long steps) { session.at_episode_end(steps); };
-
-  const TrainingResult result = train_student(student, *built.teacher, schedule, hooks);
+  if (teacher.awaits_pretest()) schedule.pretest_at = config.pretest_at;
+  RunObserver observer{config, spec, student, teacher, session, record, {}, {}, 0};
+  const TrainingResult result = train_student(student, teacher, schedule, observer.hooks());
   record.final_score = result.final_score;
   record.episodes = result.episodes;
   for (const auto& point : result.curve) record.curve.push_back({point.steps, point.score});
-
-  if (spec.record_trajectory) {
-    if (!built.alp_gmm) throw InvalidArgument("the classroom must be trained with ALP-GMM");
-    trajectory.id = spec.key.student;
-    trajectory.descriptor = describe_student(spec);
-    trajectory.fits = built.alp_gmm->fits();
-    trajectory.reward_lp_threshold = config.lp_threshold;
-    trajectory.fit_reward_means = compute_fit_reward_means(
-        trajectory.fits, built.alp_gmm->origins(), rewards, config.lp_threshold);
-    trajectory.score = trajectory.kc.back().sum();
-    for (const auto& point : result.curve) trajectory.curve_scores.push_back(point.score);
-    record.trajectory = std::move(trajectory);
+  if (priors) record_choice(priors->choice(), record);
+  if (classroom_teacher) {
+    record.trajectory = classroom_trajectory(config, spec, *classroom_teacher, observer.rewards,
+                                             result, std::move(observer.trajectory));
   }
   if (!spec.save_networks_to.empty()) owned_student->save_networks(spec.save_networks_to);
   record.wall_time_s = session.wall_time_s();

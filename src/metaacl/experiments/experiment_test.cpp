@@ -95,7 +95,8 @@ TEST(ExperimentTest, AlpGmmScheduleComesFromTheConfig) {
     std::vector<std::string> overrides = {"classroom.students=4", "test.students=2"};
     if (fit_rate != 250) overrides.push_back("alp_gmm={fit_rate: 100, bootstrap: 100}");
     const ExperimentConfig config = parse_experiment_config(kSmallExperiment, "small.yaml", overrides);
-    EXPECT_EQ(config.alp_gmm_fit_rate, fit_rate);
+    EXPECT_EQ(config.alp_gmm.fit_rate, fit_rate);
+    EXPECT_EQ(config.conditions[0].teacher.alp_gmm.fit_rate, fit_rate);
     ASSERT_TRUE(run_experiment(config, dir).complete);
     store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
     const auto trajectories = store.trajectories();
@@ -197,7 +198,7 @@ TEST(ConfigTest, MalformedFilesNameFileKeyAndValue) {
   expect_config_error("classroom: {students: 4, size: 3}\n" + conditions,
                       "classroom.size is not a known key");
   expect_config_error("conditions:\n  - {name: X, teacher: magic}\nreport: {baseline: X}\n",
-                      "conditions[0].teacher = magic must be one of");
+                      "conditions[0].teacher = magic: unknown teacher 'magic'; known teachers: random, alp-gmm");
   expect_config_error(
       "conditions:\n  - {name: X, teacher: again, random_ratio_low: 2}\nreport: {baseline: X}\n",
       "conditions[0].random_ratio_low = 2 must be in [0, 1]");
@@ -214,7 +215,7 @@ TEST(ConfigTest, SetOverridesKeysAndConditions) {
       {"budget=30000", "classroom.students=5", "conditions.AGAIN-R.random_ratio_low=0.05"});
   EXPECT_EQ(config.budget, 30000);
   EXPECT_EQ(config.classroom_students, 5);
-  EXPECT_DOUBLE_EQ(config.conditions[0].random_ratio_low, 0.05);
+  EXPECT_DOUBLE_EQ(config.conditions[0].teacher.again.random_ratio_low, 0.05);
   EXPECT_THROW(
       parse_experiment_config(kSmallExperiment, "small.yaml", {"conditions.Nope.random_ratio=0.1"}),
       InvalidArgument);

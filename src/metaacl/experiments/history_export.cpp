@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/experiments/config.hpp"
 #include "metaacl/meta/history.hpp"
 #include "metaacl/meta/priors.hpp"
 #include "metaacl/store/experiment_store.hpp"
@@ -34,11 +35,11 @@ HistoryExport load_history_export(const std::filesystem::path& dir_or_db) {
                                       db.string()));
   }
   store::ExperimentStore store(db, store::Database::Mode::kReadOnly);
-  HistoryExport history{db, 0.2, store.trajectories()};
+  HistoryExport history{db, 0.2, 0, store.trajectories()};
   if (const auto config_text = store.config_json()) {
-    const nlohmann::json config = nlohmann::json::parse(*config_text);
-    if (config.contains("meta") && config["meta"].contains("lp_threshold"))
-      history.lp_threshold = config["meta"]["lp_threshold"].get<double>();
+    const ExperimentConfig config = parse_saved_config(*config_text, db.string() + " (config)");
+    history.lp_threshold = config.lp_threshold;
+    history.pretest_at = config.pretest_at;
   }
   if (history.trajectories.empty()) {
     throw InvalidArgument(fmt::format("{} holds no classroom trajectory yet", db.string()));
@@ -106,7 +107,7 @@ nlohmann::json to_json(const HistoryExport& history, bool with_kc) {
     if (with_kc) {
       entry["kc_steps"] = t.kc_steps;
       nlohmann::json kc = nlohmann::json::array();
-      for (const CompetenceVector& v : t.kc) kc.push_back(to_std(v));
+      for (const KcVector& v : t.kc) kc.push_back(to_std(v));
       entry["kc"] = kc;
     }
     trajectories.push_back(std::move(entry));

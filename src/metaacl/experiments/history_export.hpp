@@ -15,6 +15,7 @@ namespace metaacl {
 struct HistoryExport {
   std::filesystem::path db;
   double lp_threshold = 0.2;  // δ_LP: the experiment's meta.lp_threshold when it has one
+  long long pretest_at = 0;   // K_pre: when its classroom took the KC vectors compared (0: unknown)
   std::vector<Trajectory> trajectories;
 };
 

@@ -34,7 +34,7 @@ std::vector<std::uint8_t> encode(const std::string& fingerprint, const StudentTa
         w.put<std::int64_t>(e.steps);
         break;
       case StudentTape::Call::kScore: w.put(e.value); break;
-      case StudentTape::Call::kCompetence: w.put_vector(e.kc); break;
+      case StudentTape::Call::kKc: w.put_vector(e.kc); break;
     }
   }
   return w.take();
@@ -68,7 +68,7 @@ LoadedCheckpoint decode(const std::vector<std::uint8_t>& data, const std::string
         e.steps = r.get<std::int64_t>();
         break;
       case StudentTape::Call::kScore: e.value = r.get<double>(); break;
-      case StudentTape::Call::kCompetence: e.kc = r.get_vector(); break;
+      case StudentTape::Call::kKc: e.kc = r.get_vector(); break;
       default: throw store::StoreError(fmt::format("unknown tape entry at {}", i));
     }
     loaded.tape.entries.push_back(std::move(e));

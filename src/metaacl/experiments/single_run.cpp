@@ -8,6 +8,8 @@
 #include "metaacl/core/error.hpp"
 #include "metaacl/core/rng.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
+#include "metaacl/experiments/history_export.hpp"
+#include "metaacl/meta/history_priors.hpp"
 #include "metaacl/students/toy_student.hpp"
 
 namespace metaacl {
@@ -16,11 +18,47 @@ int draw_student_type(ToyVariant variant, std::uint64_t seed) {
   return static_cast<int>(Rng(seed).split("student-type").below(ToyEnv::student_types(variant)));
 }
 
+namespace {
+
+// AGAIN and IN: H from the history given, filtered as an experiment's test phase filters it.
+std::unique_ptr<HistoryPriors> single_run_priors(const SingleRunSettings& settings,
+                                                 std::uint64_t teacher_seed,
+                                                 TrainingSchedule& schedule) {
+  if (!uses_history(settings.teacher.kind)) return nullptr;
+  if (settings.history.empty()) {
+    throw InvalidArgument(fmt::format("teacher {} needs --history (an experiment folder or its "
+                                      "experiment.db with a classroom)",
+                                      to_string(settings.teacher.kind)));
+  }
+  if (settings.selection == PriorSelection::kSelf)
+    throw InvalidArgument("selection self needs a paired classroom: use an experiment file");
+  const HistoryExport loaded = load_history_export(settings.history);
+  const History history = History(loaded.trajectories).eligible(loaded.lp_threshold);
+  if (history.size() == 0)
+    throw InvalidArgument(fmt::format("{} holds no usable trajectory", loaded.db.string()));
+  if (settings.selection == PriorSelection::kKnowledgeComponents) {
+    if (loaded.pretest_at <= 0 || loaded.pretest_at >= settings.schedule.budget) {
+      throw InvalidArgument(fmt::format(
+          "{}: its pretest_at ({}) must be within the run's {} episodes", loaded.db.string(),
+          loaded.pretest_at, settings.schedule.budget));
+    }
+    schedule.pretest_at = loaded.pretest_at;
+  }
+  StudentDescriptor student{settings.env, to_string(settings.toy_variant), settings.student_type,
+                            1.0, teacher_seed};
+  const HistoryPriorsOptions options{settings.selection, settings.knn, loaded.pretest_at,
+                                     loaded.lp_threshold};
+  return std::make_unique<HistoryPriors>(history, options, student, -1, teacher_seed);
+}
+
+}  // namespace
+
 SingleRunResult run_single(SingleRunSettings settings, const TrainingHooks& hooks,
                            const CheckpointPolicy& checkpoints) {
   if (settings.env != "toy") {
     throw InvalidArgument(
-        fmt::format("environment '{}' is not available yet; known: toy", settings.env));
+        fmt::format("environment '{}' is not available to train; known: toy (Box2D students "
+                    "run from experiment files)", settings.env));
   }
   if (settings.student_type < 0)
     settings.student_type = draw_student_type(settings.toy_variant, settings.seed);
@@ -29,8 +67,11 @@ SingleRunResult run_single(SingleRunSettings settings, const TrainingHooks& hook
   if (fingerprint.contains("alp_gmm")) fingerprint["alp_gmm"].erase("threads");  // no effect
   CheckpointSession session(toy, checkpoints, fingerprint.dump());
   Student& student = session.student();
-  const auto teacher = make_teacher(settings.teacher, student.task_space(),
-                                    Rng(settings.seed).split("teacher").seed());
+  const std::uint64_t teacher_seed = Rng(settings.seed).split("teacher").seed();
+  TrainingSchedule schedule = settings.schedule;
+  const auto priors = single_run_priors(settings, teacher_seed, schedule);
+  const auto teacher =
+      make_teacher(settings.teacher, student.task_space(), teacher_seed, priors.get());
 
   TrainingHooks all_hooks = hooks;
   all_hooks.at_episode_end = [&](long long steps) {
@@ -38,27 +79,28 @@ SingleRunResult run_single(SingleRunSettings settings, const TrainingHooks& hook
     if (hooks.at_episode_end) hooks.at_episode_end(steps);
   };
   SingleRunResult result;
-  result.training = train_student(student, *teacher, settings.schedule, all_hooks);
-  if (const auto* alp_gmm = dynamic_cast<const AlpGmmTeacher*>(teacher.get())) {
+  result.training = train_student(student, *teacher, schedule, all_hooks);
+  if (const auto* alp_gmm = dynamic_cast<const AlpGmmTeacher*>(teacher.get()))
     result.gmm_fits = static_cast<int>(alp_gmm->fits().size());
-  }
+  if (priors) result.selected = priors->choice().selected;
   result.wall_time_s = session.wall_time_s();
   result.settings = std::move(settings);
   return result;
 }
 
 nlohmann::json to_json(const SingleRunSettings& settings) {
+  const TeacherOptions& teacher = settings.teacher;
   nlohmann::json json = {
       {"env", settings.env},
       {"toy_variant", to_string(settings.toy_variant)},
       {"student_type", settings.student_type},
-      {"teacher", settings.teacher.name},
+      {"teacher", to_string(teacher.kind)},
       {"episodes", settings.schedule.budget},
       {"eval_every", settings.schedule.eval_every},
       {"seed", settings.seed},
   };
-  if (settings.teacher.name == "alp-gmm") {
-    const auto& options = settings.teacher.alp_gmm;
+  if (teacher.kind == TeacherKind::kAlpGmm || uses_history(teacher.kind)) {
+    const auto& options = teacher.alp_gmm;
     json["alp_gmm"] = {
         {"fit_rate", options.fit_rate},
         {"bootstrap", options.bootstrap},
@@ -68,6 +110,13 @@ nlohmann::json to_json(const SingleRunSettings& settings) {
         {"criterion", options.selection.criterion == gmm::Criterion::kAic ? "aic" : "bic"},
         {"threads", options.selection.threads},
     };
+  }
+  if (uses_history(teacher.kind)) {
+    json["history"] = {{"path", settings.history.string()},
+                       {"selection", to_string(settings.selection)},
+                       {"knn", settings.knn},
+                       {"curriculum", to_string(teacher.again.curriculum.mode)},
+                       {"random_ratio_low", teacher.again.random_ratio_low}};
   }
   return json;
 }
@@ -82,6 +131,7 @@ void write_single_run(const SingleRunResult& result, const std::filesystem::path
   const nlohmann::json summary = {
       {"settings", to_json(result.settings)}, {"final_score", result.training.final_score},
       {"episodes", result.training.episodes}, {"gmm_fits", result.gmm_fits},
+      {"selected", result.selected},
       {"wall_time_s", result.wall_time_s},
   };
   write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");

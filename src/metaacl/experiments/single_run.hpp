@@ -10,6 +10,7 @@
 #include "metaacl/envs/toy/toy_env.hpp"
 #include "metaacl/experiments/run_checkpoint.hpp"
 #include "metaacl/experiments/training_loop.hpp"
+#include "metaacl/meta/history.hpp"
 #include "metaacl/teachers/factory.hpp"
 
 namespace metaacl {
@@ -18,7 +19,12 @@ struct SingleRunSettings {
   std::string env = "toy";
   ToyVariant toy_variant = ToyVariant::kV1;
   int student_type = -1;  // -1: drawn from the seed
-  TeacherSettings teacher;
+  TeacherOptions teacher;
+  // AGAIN and IN: the history H (an experiment folder or its experiment.db) and how the
+  // earlier student is chosen (kc at the history's pretest_at, random, ground-truth).
+  std::filesystem::path history;
+  PriorSelection selection = PriorSelection::kKnowledgeComponents;
+  int knn = 5;
   TrainingSchedule schedule;
   std::uint64_t seed = 0;
 };
@@ -27,6 +33,7 @@ struct SingleRunResult {
   SingleRunSettings settings;  // resolved: student_type drawn if it was -1
   TrainingResult training;
   int gmm_fits = 0;
+  int selected = -1;  // AGAIN/IN: the classroom student whose curriculum was followed
   double wall_time_s = 0.0;
 };
 

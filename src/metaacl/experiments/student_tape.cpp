@@ -11,7 +11,7 @@ const char* call_name(StudentTape::Call call) {
   switch (call) {
     case StudentTape::Call::kTrain: return "a training episode";
     case StudentTape::Call::kScore: return "a score";
-    case StudentTape::Call::kCompetence: return "a KC vector";
+    case StudentTape::Call::kKc: return "a KC vector";
   }
   return "?";
 }
@@ -87,12 +87,12 @@ double TapedStudent::score() {
   return entry.value;
 }
 
-CompetenceVector TapedStudent::competence() {
-  if (replaying()) return replay(StudentTape::Call::kCompetence).kc;
-  if (!record_) return inner_.competence();
+KcVector TapedStudent::kc() {
+  if (replaying()) return replay(StudentTape::Call::kKc).kc;
+  if (!record_) return inner_.kc();
   StudentTape::Entry entry;
-  entry.call = StudentTape::Call::kCompetence;
-  entry.kc = inner_.competence();
+  entry.call = StudentTape::Call::kKc;
+  entry.kc = inner_.kc();
   tape_.entries.push_back(entry);
   next_ = tape_.entries.size();
   return entry.kc;

@@ -22,13 +22,13 @@
 namespace metaacl {
 
 struct StudentTape {
-  enum class Call : std::uint8_t { kTrain = 1, kScore = 2, kCompetence = 3 };
+  enum class Call : std::uint8_t { kTrain = 1, kScore = 2, kKc = 3 };
   struct Entry {
     Call call = Call::kTrain;
     Task task;              // kTrain: the task trained on
     double value = 0.0;     // kTrain: the episodic return; kScore: the score
     long long steps = 0;    // kTrain: the student's steps() after the episode
-    CompetenceVector kc;    // kCompetence
+    KcVector kc;    // kKc
   };
   std::vector<Entry> entries;
 
@@ -49,7 +49,7 @@ class TapedStudent : public Student {
   double test_episode(const Task& task) override { return inner_.test_episode(task); }  // untaped
   long long steps() const override;
   double score() override;
-  CompetenceVector competence() override;
+  KcVector kc() override;
   const TaskSpace& task_space() const override { return inner_.task_space(); }
   RewardRange reward_range() const override { return inner_.reward_range(); }
   std::string describe() const override { return inner_.describe(); }

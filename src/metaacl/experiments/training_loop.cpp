@@ -49,9 +49,9 @@ TrainingResult train_student(Student& student, Teacher& teacher, const TrainingS
     if (hooks.on_episode) hooks.on_episode(student.steps());
     if (!pretested && schedule.pretest_at > 0 && student.steps() >= schedule.pretest_at) {
       pretested = true;
-      const CompetenceVector competence = student.competence();
-      teacher.observe_competence(competence);
-      if (hooks.on_pretest) hooks.on_pretest(competence);
+      const KcVector kc = student.kc();
+      teacher.observe_kc(kc);
+      if (hooks.on_pretest) hooks.on_pretest(kc);
     }
     if (student.steps() >= next_evaluation && student.steps() < schedule.budget) {
       long long mark = next_evaluation;

@@ -30,7 +30,7 @@ struct TrainingHooks {
   // After each teacher update, with the task and the normalised reward the teacher was given.
   std::function<void(const Task& task, double normalised_reward)> on_update;
   // At the pre-test, with the KC vector given to the teacher.
-  std::function<void(const CompetenceVector& competence)> on_pretest;
+  std::function<void(const KcVector& kc)> on_pretest;
   // Last in each episode, after its update, pre-test and evaluation: the run's state is whole
   // here, so a checkpoint may be taken (or the run stopped by throwing).
   std::function<void(long long steps)> at_episode_end;

@@ -24,8 +24,8 @@ class ScriptedStudent : public Student {
   double test_episode(const Task& task) override { return reward_(task); }
   long long steps() const override { return steps_; }
   double score() override { return static_cast<double>(steps_); }
-  CompetenceVector competence() override {
-    return CompetenceVector::Constant(2, static_cast<double>(steps_));
+  KcVector kc() override {
+    return KcVector::Constant(2, static_cast<double>(steps_));
   }
   const TaskSpace& task_space() const override { return space_; }
   RewardRange reward_range() const override { return {-150.0, 350.0}; }
@@ -43,11 +43,11 @@ class RecordingTeacher : public Teacher {
   explicit RecordingTeacher(double proposal) : proposal_(proposal) {}
   Task sample() override { return Task::Constant(1, proposal_); }
   void update(const Task&, double reward) override { rewards.push_back(reward); }
-  void observe_competence(const CompetenceVector& kc) override { competence_seen.push_back(kc[0]); }
+  void observe_kc(const KcVector& kc) override { kc_seen.push_back(kc[0]); }
   const TaskSpace& task_space() const override { return space_; }
   std::string name() const override { return "recording"; }
   std::vector<double> rewards;
-  std::vector<double> competence_seen;
+  std::vector<double> kc_seen;
 
  private:
   double proposal_;
@@ -71,7 +71,7 @@ TEST(TrainingLoopTest, PretestsOnceAtKpre) {
   ScriptedStudent student([](const Task&) { return 0.0; });
   RecordingTeacher teacher(0.5);
   train_student(student, teacher, {40, 10, 13});
-  EXPECT_EQ(teacher.competence_seen, (std::vector<double>{14.0}));  // the first step count >= 13
+  EXPECT_EQ(teacher.kc_seen, (std::vector<double>{14.0}));  // the first step count >= 13
 }
 
 TEST(TrainingLoopTest, ClipsRewardsOutsideTheRange) {
@@ -122,7 +122,7 @@ TEST(SingleRunTest, AlpGmmLearnsTheToyEnvWhereRandomDoesNot) {
   settings.schedule = {30000, 30000};
   settings.seed = 2;
   const double alp_gmm = run_single(settings).training.final_score;
-  settings.teacher.name = "random";
+  settings.teacher.kind = TeacherKind::kRandom;
   const double random = run_single(settings).training.final_score;
   EXPECT_GT(alp_gmm, 5.0);
   EXPECT_GT(alp_gmm, random + 4.0);

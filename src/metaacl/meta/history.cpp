@@ -77,12 +77,12 @@ int History::best_score_among(const std::vector<int>& candidates) const {
   return best;
 }
 
-SelectionOutcome History::select_by_competence(const CompetenceVector& kc, long long pretest_steps,
+SelectionOutcome History::select_by_kc(const KcVector& kc, long long pretest_steps,
                                                int k) const {
   if (trajectories_.empty()) throw InvalidArgument("prior selection: the history is empty");
   std::vector<std::pair<double, int>> distances;
   for (int i = 0; i < static_cast<int>(size()); ++i) {
-    const CompetenceVector* theirs = trajectories_[i]->kc_at(pretest_steps);
+    const KcVector* theirs = trajectories_[i]->kc_at(pretest_steps);
     if (!theirs) {
       throw InvalidArgument(
           fmt::format("prior selection: classroom student {} has no KC vector at step {}",

@@ -47,7 +47,7 @@ class History {
   // A seeded random subset with round(portion · size) trajectories (at least 1), in order.
   History subset(double portion, std::uint64_t seed) const;
 
-  SelectionOutcome select_by_competence(const CompetenceVector& kc, long long pretest_steps,
+  SelectionOutcome select_by_kc(const KcVector& kc, long long pretest_steps,
                                         int k) const;
   SelectionOutcome select_random(Rng& rng) const;
   SelectionOutcome select_ground_truth(const StudentDescriptor& student, int k, Rng& rng) const;

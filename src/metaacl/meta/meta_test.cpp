@@ -33,7 +33,7 @@ TEST(TrajectoryTest, RewardMeansUseTheLastFiftyTasksOfKeptGaussians) {
     rewards[e] = e % 2 ? e : 1000;  // kept tasks' reward = their episode
   }
   for (int e = 100; e < 200; ++e) {
-    origins[e] = e % 3 == 0 ? kRandomOrigin : 0;
+    origins[e] = e % 3 == 0 ? kUniformTask : 0;
     rewards[e] = 2.0;
   }
   const auto means = compute_fit_reward_means(fits, origins, rewards, 0.2);
@@ -52,7 +52,7 @@ Trajectory make_trajectory(int id, int type, double score, std::vector<AlpGmmFit
   t.fits = std::move(fits);
   t.fit_reward_means.assign(t.fits.size(), 0.5);
   t.kc_steps = {20000};
-  t.kc = {CompetenceVector::Constant(4, kc_value)};
+  t.kc = {KcVector::Constant(4, kc_value)};
   t.score = score;
   t.curve_scores = {0.0, 1.0, 2.0};
   return t;
@@ -79,12 +79,12 @@ TEST(HistoryTest, KnnPicksTheBestScoreAmongTheNearest) {
   History history({make_trajectory(0, 0, 50, fits, 0.0), make_trajectory(1, 1, 90, fits, 1.0),
                    make_trajectory(2, 2, 70, fits, 2.0), make_trajectory(3, 3, 99, fits, 10.0)});
   // Nearest three to 1.2: #1 (0.2), #2 (0.8), #0 (1.2); the best score among them is #1 (90).
-  const auto outcome = history.select_by_competence(CompetenceVector::Constant(4, 1.2), 20000, 3);
+  const auto outcome = history.select_by_kc(KcVector::Constant(4, 1.2), 20000, 3);
   EXPECT_EQ(outcome.neighbours, (std::vector<int>{1, 2, 0}));
   EXPECT_EQ(outcome.chosen, 1);
   // With k = 4 the far student with the best score wins.
-  EXPECT_EQ(history.select_by_competence(CompetenceVector::Constant(4, 1.2), 20000, 4).chosen, 3);
-  EXPECT_THROW(history.select_by_competence(CompetenceVector::Constant(4, 1.2), 10000, 3),
+  EXPECT_EQ(history.select_by_kc(KcVector::Constant(4, 1.2), 20000, 4).chosen, 3);
+  EXPECT_THROW(history.select_by_kc(KcVector::Constant(4, 1.2), 10000, 3),
                InvalidArgument);
 }
 

@@ -4,7 +4,7 @@
 
 namespace metaacl {
 
-const CompetenceVector* Trajectory::kc_at(long long steps) const {
+const KcVector* Trajectory::kc_at(long long steps) const {
   for (std::size_t i = 0; i < kc_steps.size(); ++i) {
     if (kc_steps[i] == steps) return &kc[i];
   }
@@ -19,11 +19,11 @@ double Trajectory::largest_lp() const {
 }
 
 std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
-                                             const std::vector<int>& origins,
+                                             const std::vector<int>& gaussians,
                                              const std::vector<double>& rewards,
                                              double lp_threshold, int last_tasks) {
   std::vector<double> means;
-  const long long total = static_cast<long long>(std::min(origins.size(), rewards.size()));
+  const long long total = static_cast<long long>(std::min(gaussians.size(), rewards.size()));
   for (std::size_t t = 0; t < fits.size(); ++t) {
     const long long begin = std::min(fits[t].episode, total);
     const long long end = t + 1 < fits.size() ? std::min(fits[t + 1].episode, total) : total;
@@ -33,7 +33,7 @@ std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
     int count = 0;
     for (long long e = end - 1; e >= begin; --e) {
       window_sum += rewards[e];
-      const int origin = origins[e];
+      const int origin = gaussians[e];
       if (count < last_tasks && origin >= 0 && origin < static_cast<int>(kept.size()) &&
           kept[origin]) {
         sum += rewards[e];

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "metaacl/core/competence.hpp"
+#include "metaacl/core/kc_vector.hpp"
 #include "metaacl/teachers/alp_gmm.hpp"
 
 namespace metaacl {
@@ -27,12 +27,12 @@ struct Trajectory {
   std::vector<double> fit_reward_means;  // R_raw, one per fit (see compute_fit_reward_means)
   double reward_lp_threshold = 0.2;      // the δ_LP R_raw was computed with
   std::vector<long long> kc_steps;       // when each KC vector was taken
-  std::vector<CompetenceVector> kc;      // the KC vectors
+  std::vector<KcVector> kc;      // the KC vectors
   double score = 0.0;                    // j_s: the sum of the final KC vector
   std::vector<double> curve_scores;      // the environment's score at each evaluation
 
   // The KC vector taken at `steps` (the pre-test), or nullptr.
-  const CompetenceVector* kc_at(long long steps) const;
+  const KcVector* kc_at(long long steps) const;
   // The largest mean ALP (LP_ti) of any Gaussian of any fit; 0 without fits.
   double largest_lp() const;
 };
@@ -42,7 +42,7 @@ struct Trajectory {
 // > lp_threshold. When no task of the window qualifies, the mean reward of the whole window
 // (the published code's mean of nothing is NaN, a threshold no student can reach).
 std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
-                                             const std::vector<int>& origins,
+                                             const std::vector<int>& gaussians,  // per task
                                              const std::vector<double>& rewards,
                                              double lp_threshold, int last_tasks = 50);
 

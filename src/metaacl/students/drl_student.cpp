@@ -95,8 +95,8 @@ double DrlStudent::score() {
   return 100.0 * mastered / static_cast<double>(config_.test_tasks.size());
 }
 
-CompetenceVector DrlStudent::competence() {
-  CompetenceVector kc(static_cast<Eigen::Index>(config_.pretest_tasks.size()));
+KcVector DrlStudent::kc() {
+  KcVector kc(static_cast<Eigen::Index>(config_.pretest_tasks.size()));
   const RewardRange range = reward_range();
   for (std::size_t i = 0; i < config_.pretest_tasks.size(); ++i) {
     kc[static_cast<Eigen::Index>(i)] = range.normalise(

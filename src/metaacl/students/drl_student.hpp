@@ -3,7 +3,7 @@
 //     the first start_steps env steps), every transition into the replay buffer (an episode cut
 //     by the time limit is not terminal), then ceil(length / 10) gradient steps.
 //   test_episode(task): one deterministic (μ) episode on a separate env instance, no learning.
-//   score(): % of the test set mastered (return > 230); competence(): normalised returns
+//   score(): % of the test set mastered (return > 230); kc(): normalised returns
 //   on the pre-test set. Budget: env steps of training.
 #pragma once
 
@@ -36,7 +36,7 @@ class DrlStudent : public Student {
   double test_episode(const Task& task) override;
   long long steps() const override { return steps_; }
   double score() override;
-  CompetenceVector competence() override;
+  KcVector kc() override;
   const TaskSpace& task_space() const override { return train_env_->task_space(); }
   RewardRange reward_range() const override { return train_env_->reward_range(); }
   std::string describe() const override;

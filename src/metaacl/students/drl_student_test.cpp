@@ -64,17 +64,17 @@ TEST(DrlStudent, TestsDeterministicallyAndSavesAndLoads) {
   const double score = student.score();
   EXPECT_GE(score, 0.0);
   EXPECT_LE(score, 100.0);
-  const CompetenceVector kc = student.competence();
+  const KcVector kc = student.kc();
   ASSERT_EQ(kc.size(), 3);
   EXPECT_TRUE((kc.array() >= 0).all() && (kc.array() <= 1).all());
-  EXPECT_EQ(student.competence(), kc);  // the same policy and terrain seeds: the same KC
+  EXPECT_EQ(student.kc(), kc);  // the same policy and terrain seeds: the same KC
 
   const auto dir = testing::scratch_path("drl_student");
   student.save(dir);
   DrlStudent restored = small_student(5);
   restored.load(dir);
   EXPECT_EQ(restored.steps(), student.steps());
-  EXPECT_EQ(restored.competence(), kc);
+  EXPECT_EQ(restored.kc(), kc);
   // Training continues identically from the saved state.
   EXPECT_EQ(restored.train_episode(Task{{2.0, 1.0}}), student.train_episode(Task{{2.0, 1.0}}));
   std::filesystem::remove_all(dir);

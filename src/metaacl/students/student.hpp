@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "metaacl/core/competence.hpp"
+#include "metaacl/core/kc_vector.hpp"
 #include "metaacl/core/reward_range.hpp"
 #include "metaacl/core/task.hpp"
 #include "metaacl/core/task_space.hpp"
@@ -22,7 +22,7 @@ class Student {
   virtual double score() = 0;
   // The KC vector of a pre-test (toy: the 400 raw cell counts; DRL: normalised returns on the
   // pre-test grid).
-  virtual CompetenceVector competence() = 0;
+  virtual KcVector kc() = 0;
 
   virtual const TaskSpace& task_space() const = 0;
   virtual RewardRange reward_range() const = 0;

@@ -18,7 +18,7 @@ class ToyStudent : public Student {
   double test_episode(const Task& task) override { return env_.test(task); }
   long long steps() const override { return episodes_; }
   double score() override { return env_.score(); }
-  CompetenceVector competence() override { return env_.competence(); }
+  KcVector kc() override { return env_.kc(); }
   const TaskSpace& task_space() const override { return space_; }
   RewardRange reward_range() const override { return {0.0, 1.0}; }
   std::string describe() const override;

@@ -24,7 +24,20 @@ AdrTeacher::AdrTeacher(TaskSpace space, AdrOptions options, std::uint64_t seed)
   high_queues_.assign(dims, RewardWindow(options_.queue_length));
 }
 
+Task draw_adr_start(const TaskSpace& space, AdrStart rule, std::uint64_t seed) {
+  Rng rng = Rng(seed).split("adr-start");
+  Task start(space.size());
+  if (rule == AdrStart::kUniformRounded) {
+    start = (space.sample_uniform(rng) * 100).array().round() / 100;
+    return space.clip(start);
+  }
+  for (int d = 0; d < space.size(); ++d)
+    start[d] = rng.bernoulli(0.5) ? space.highs()[d] : space.lows()[d];
+  return start;
+}
+
 Task AdrTeacher::sample() {
+  record_origin(TaskOrigin::kRandom);
   Task task(space_.size());
   for (int d = 0; d < space_.size(); ++d) task[d] = rng_.uniform(low_[d], high_[d]);
   if (rng_.uniform() < options_.boundary_probability) {

@@ -14,13 +14,22 @@
 
 namespace metaacl {
 
+// How the initial easy task is drawn when none is given, from the teacher's seed (the student's
+// type is unknown to the teacher): toy, one of the corners of the space (its 4 possible
+// starts); Box2D, uniform over the space rounded to 0.01 as the reference (which could draw
+// gate_y up to 10, outside the space: clipped here).
+enum class AdrStart { kCorner, kUniformRounded };
+
 struct AdrOptions {
-  Task initial_task;                  // empty: drawn by the caller
-  std::vector<double> step_sizes;     // Δ per dimension (toy: [0.05, 0.1]; Parkour: [0.1, 0.1])
+  Task initial_task;                  // empty: drawn by `start`
+  AdrStart start = AdrStart::kCorner;
+  std::vector<double> step_sizes = {0.05, 0.1};  // Δ per dimension (toy; Parkour: [0.1, 0.1])
   double reward_threshold = 1.0;      // in normalised reward units (toy 1; Parkour 230 → 0.76)
   int queue_length = 10;              // q
   double boundary_probability = 0.5;  // ρ_b
 };
+
+Task draw_adr_start(const TaskSpace& space, AdrStart rule, std::uint64_t seed);
 
 class AdrTeacher : public Teacher {
  public:

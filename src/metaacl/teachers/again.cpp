@@ -52,21 +52,20 @@ void AgainTeacher::start_curriculum(CurriculumPriors priors) {
   curriculum_.emplace(std::move(priors), options_.curriculum);
 }
 
-void AgainTeacher::observe_competence(const CompetenceVector& competence) {
+void AgainTeacher::observe_kc(const KcVector& kc) {
   if (!pretraining() || !provider_) return;  // selection happens once
-  start_curriculum(provider_(competence));
+  start_curriculum(provider_(kc));
 }
 
 Task AgainTeacher::sample() {
   last_niche_ = -1;
   if (pretraining()) {
     const Task task = alp_gmm_.sample();
-    origins_.push_back(alp_gmm_.origins().back() == kRandomOrigin ? TaskOriginKind::kRandom
-                                                                  : TaskOriginKind::kAlpGmm);
+    record_origin(alp_gmm_.last_origin());
     return task;
   }
   if (options_.use_alp_gmm && rng_.uniform() < options_.random_ratio_low) {
-    origins_.push_back(TaskOriginKind::kRandom);
+    record_origin(TaskOrigin::kRandom);
     return alp_gmm_.sample_uniform();
   }
   // The composite GMM: IN niches first, then ALP-GMM's Gaussians, weighed by their LP.
@@ -81,10 +80,12 @@ Task AgainTeacher::sample() {
   const int niche_count = static_cast<int>(niches.size());
   if (chosen < niche_count) {
     last_niche_ = chosen;
-    origins_.push_back(TaskOriginKind::kNiche);
-    return sample_gaussian_task(niches[chosen].mean, niches[chosen].covariance, space_, rng_);
+    record_origin(TaskOrigin::kNiche);
+    return sample_gaussian_task(niches[chosen].mean,
+                                task_cholesky(niches[chosen].covariance, space_.size()), space_,
+                                rng_);
   }
-  origins_.push_back(TaskOriginKind::kAlpGmm);
+  record_origin(TaskOrigin::kAlpGmm);
   return alp_gmm_.sample_gaussian(chosen - niche_count);
 }
 
@@ -103,7 +104,7 @@ void AgainTeacher::update(const Task& task, double reward) {
   if (!refreshing_) {
     if (!curriculum_->at_last() || !alp_gmm_.has_gmm()) return;
     refreshing_ = true;  // IN stepping is over; the last GMM's niches get live LP estimates
-    niche_alps_.assign(curriculum_->current().size(), {});
+    niche_alps_.assign(curriculum_->current().size(), RewardWindow(options_.lp_window));
     added_since_refresh_ = 0;
     return;
   }
@@ -112,17 +113,11 @@ void AgainTeacher::update(const Task& task, double reward) {
 
 void AgainTeacher::refresh_lp(int niche_index) {
   // The ALP of this very episode (the published code reads the previous one: a bug, not kept).
-  auto& alps = niche_alps_[niche_index];
-  alps.push_back(alp_gmm_.last_alp());
-  if (static_cast<int>(alps.size()) > options_.lp_window) alps.pop_front();
+  niche_alps_[niche_index].push(alp_gmm_.last_alp());
   if (++added_since_refresh_ < options_.lp_refresh_every) return;
   added_since_refresh_ = 0;
-  auto& niches = curriculum_->current_mutable();
-  for (std::size_t i = 0; i < niches.size(); ++i) {
-    double sum = 0.0;
-    for (double alp : niche_alps_[i]) sum += alp;
-    niches[i].lp = niche_alps_[i].empty() ? 0.0 : sum / static_cast<double>(niche_alps_[i].size());
-  }
+  for (std::size_t i = 0; i < niche_alps_.size(); ++i)
+    curriculum_->set_lp(static_cast<int>(i), niche_alps_[i].mean());  // LP_i: mean ALP, 0 if none
 }
 
 }  // namespace metaacl

@@ -1,7 +1,7 @@
 // AGAIN, Alp-Gmm And Inferred progress Niches (paper §3 and algorithm 6; reference §3), and
 // IN alone (use_alp_gmm = false).
 //   1. Pre-training: ALP-GMM with ρ_high until the student's pre-test at K_pre, which the run
-//      loop delivers through observe_competence(); the priors provider then selects an earlier
+//      loop delivers through observe_kc(); the priors provider then selects an earlier
 //      student in H and returns its curriculum priors C. With priors given at construction
 //      (AGAIN_RND, AGAIN_GT), there is no pre-training.
 //   2. Then: with probability ρ_low a uniform task; otherwise a Gaussian of the composite
@@ -13,7 +13,6 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -21,13 +20,14 @@
 
 #include "metaacl/teachers/alp_gmm.hpp"
 #include "metaacl/teachers/curriculum_priors.hpp"
-#include "metaacl/teachers/niche_curriculum.hpp"
+#include "metaacl/teachers/in_schedule.hpp"
+#include "metaacl/teachers/reward_window.hpp"
 
 namespace metaacl {
 
 struct AgainOptions {
   bool use_alp_gmm = true;  // false: IN alone
-  NicheCurriculumOptions curriculum;
+  InScheduleOptions curriculum;
   double random_ratio_low = 0.02;  // ρ_low after selection (toy 2%, Parkour 0%)
   AlpGmmOptions alp_gmm;           // its random_ratio is ρ_high, used while pre-training
   bool refresh_lp_at_end = true;   // step 3 (AGAIN-R and AGAIN-T only)
@@ -36,29 +36,26 @@ struct AgainOptions {
 };
 
 // Returns the priors of the earlier student chosen for this KC vector (may throw).
-using PriorsProvider = std::function<CurriculumPriors(const CompetenceVector&)>;
-
-// Where a task came from.
-enum class TaskOriginKind : std::int8_t { kRandom = 0, kAlpGmm = 1, kNiche = 2 };
+using PriorsProvider = std::function<CurriculumPriors(const KcVector&)>;
 
 class AgainTeacher : public Teacher {
  public:
-  // KC-based selection: pre-trains with ALP-GMM until observe_competence().
+  // KC-based selection: pre-trains with ALP-GMM until observe_kc().
   AgainTeacher(TaskSpace space, AgainOptions options, PriorsProvider provider, std::uint64_t seed);
   // Priors chosen before training (random or ground-truth selection): no pre-training.
   AgainTeacher(TaskSpace space, AgainOptions options, CurriculumPriors priors, std::uint64_t seed);
 
   Task sample() override;
   void update(const Task& task, double reward) override;
-  void observe_competence(const CompetenceVector& competence) override;
+  void observe_kc(const KcVector& kc) override;
+  bool awaits_pretest() const override { return pretraining() && provider_ != nullptr; }
   const TaskSpace& task_space() const override { return space_; }
   std::string name() const override;
 
   bool pretraining() const { return !curriculum_.has_value(); }
-  const NicheCurriculum* curriculum() const { return curriculum_ ? &*curriculum_ : nullptr; }
+  const InSchedule* curriculum() const { return curriculum_ ? &*curriculum_ : nullptr; }
   const AlpGmmTeacher& alp_gmm() const { return alp_gmm_; }
   bool refreshing_lp() const { return refreshing_; }
-  const std::vector<TaskOriginKind>& origins() const { return origins_; }
 
  private:
   void start_curriculum(CurriculumPriors priors);
@@ -69,12 +66,11 @@ class AgainTeacher : public Teacher {
   PriorsProvider provider_;
   Rng rng_;
   AlpGmmTeacher alp_gmm_;
-  std::optional<NicheCurriculum> curriculum_;
-  std::vector<TaskOriginKind> origins_;
+  std::optional<InSchedule> curriculum_;
   int last_niche_ = -1;  // the IN niche of the last sampled task, -1 if it came from elsewhere
   // End-of-curriculum LP refresh.
   bool refreshing_ = false;
-  std::vector<std::deque<double>> niche_alps_;
+  std::vector<RewardWindow> niche_alps_;  // the last lp_window ALPs of each niche's tasks
   int added_since_refresh_ = 0;
 };
 

@@ -25,8 +25,8 @@ CurriculumPriors three_steps() {
   return priors;
 }
 
-TEST(NicheCurriculumTest, RewardModeStepsOnlyWhenTheWindowMeanReachesTheThreshold) {
-  NicheCurriculum curriculum(three_steps(), {CurriculumMode::kReward, 250, 10, 1.0});
+TEST(InScheduleTest, RewardModeStepsOnlyWhenTheWindowMeanReachesTheThreshold) {
+  InSchedule curriculum(three_steps(), {CurriculumMode::kReward, 250, 10, 1.0});
   for (int i = 0; i < 9; ++i) curriculum.record(1.0, true);
   EXPECT_EQ(curriculum.index(), 0);                            // the window is not full yet
   for (int i = 0; i < 20; ++i) curriculum.record(1.0, false);  // tasks from elsewhere do not count
@@ -42,11 +42,11 @@ TEST(NicheCurriculumTest, RewardModeStepsOnlyWhenTheWindowMeanReachesTheThreshol
   EXPECT_EQ(curriculum.index(), 2);
 }
 
-TEST(NicheCurriculumTest, RewardModeReachesAThresholdOfOneAfterMixedRewards) {
+TEST(InScheduleTest, RewardModeReachesAThresholdOfOneAfterMixedRewards) {
   // Rounding in a running sum once left the mean of ten 1.0 rewards just below 1.0.
   CurriculumPriors priors = three_steps();
   priors.steps[0].reward_threshold = 1.0;
-  NicheCurriculum curriculum(priors, {CurriculumMode::kReward, 250, 10, 1.0});
+  InSchedule curriculum(priors, {CurriculumMode::kReward, 250, 10, 1.0});
   // With this sequence a running sum gives 0.9999999999999998 after ten 1.0 rewards.
   for (double r : {0.9, 0.03, 0.03, 0.54, 0.94, 0.38, 0.22, 0.42, 0.03}) curriculum.record(r, true);
   for (int i = 0; i < 9; ++i) curriculum.record(1.0, true);
@@ -55,8 +55,8 @@ TEST(NicheCurriculumTest, RewardModeReachesAThresholdOfOneAfterMixedRewards) {
   EXPECT_EQ(curriculum.index(), 1);
 }
 
-TEST(NicheCurriculumTest, TimeModeStepsEveryPeriodFromItsStart) {
-  NicheCurriculum curriculum(three_steps(), {CurriculumMode::kTime, 250, 10, 1.0});
+TEST(InScheduleTest, TimeModeStepsEveryPeriodFromItsStart) {
+  InSchedule curriculum(three_steps(), {CurriculumMode::kTime, 250, 10, 1.0});
   for (int i = 0; i < 249; ++i) curriculum.record(0.0, true);
   EXPECT_EQ(curriculum.index(), 0);
   curriculum.record(0.0, false);
@@ -65,8 +65,8 @@ TEST(NicheCurriculumTest, TimeModeStepsEveryPeriodFromItsStart) {
   EXPECT_EQ(curriculum.index(), 2);
 }
 
-TEST(NicheCurriculumTest, PoolModeSamplesEveryNiche) {
-  NicheCurriculum curriculum(three_steps(), {CurriculumMode::kPool, 250, 10, 1.0});
+TEST(InScheduleTest, PoolModeSamplesEveryNiche) {
+  InSchedule curriculum(three_steps(), {CurriculumMode::kPool, 250, 10, 1.0});
   EXPECT_EQ(curriculum.current().size(), 3u);
   EXPECT_TRUE(curriculum.at_last());
   AgainOptions options;
@@ -82,8 +82,8 @@ TEST(NicheCurriculumTest, PoolModeSamplesEveryNiche) {
   for (int count : near) EXPECT_NEAR(count / 3000.0, 1.0 / 3.0, 0.04);
 }
 
-TEST(NicheCurriculumTest, EmptyPriorsAreRejected) {
-  EXPECT_THROW(NicheCurriculum(CurriculumPriors{}, {}), InvalidArgument);
+TEST(InScheduleTest, EmptyPriorsAreRejected) {
+  EXPECT_THROW(InSchedule(CurriculumPriors{}, {}), InvalidArgument);
 }
 
 TEST(AgainTest, RejectsBadOptionsWhicheverTheSelection) {
@@ -92,7 +92,7 @@ TEST(AgainTest, RejectsBadOptionsWhicheverTheSelection) {
   EXPECT_THROW(AgainTeacher(unit_square(), options, three_steps(), 1), InvalidArgument);
   EXPECT_THROW(
       AgainTeacher(
-          unit_square(), options, [](const CompetenceVector&) { return three_steps(); }, 1),
+          unit_square(), options, [](const KcVector&) { return three_steps(); }, 1),
       InvalidArgument);
   options.random_ratio_low = 0.02;
   EXPECT_THROW(AgainTeacher(unit_square(), options, PriorsProvider{}, 1), InvalidArgument);
@@ -106,7 +106,7 @@ TEST(AgainTest, InAloneSamplesOnlyItsCurrentNiche) {
   for (int i = 0; i < 500; ++i) {
     const Task t = in.sample();
     EXPECT_NEAR(t[0], 0.1, 0.01);
-    EXPECT_EQ(in.origins().back(), TaskOriginKind::kNiche);
+    EXPECT_EQ(in.origins().back(), TaskOrigin::kNiche);
     in.update(t, 0.0);  // rewards below the threshold: no step
   }
   EXPECT_EQ(in.curriculum()->index(), 0);
@@ -114,10 +114,10 @@ TEST(AgainTest, InAloneSamplesOnlyItsCurrentNiche) {
 
 TEST(AgainTest, PretrainsWithAlpGmmUntilThePretestThenSelects) {
   AgainOptions options;
-  CompetenceVector seen;
+  KcVector seen;
   AgainTeacher again(
       unit_square(), options,
-      [&](const CompetenceVector& kc) {
+      [&](const KcVector& kc) {
         seen = kc;
         return three_steps();
       },
@@ -128,7 +128,7 @@ TEST(AgainTest, PretrainsWithAlpGmmUntilThePretestThenSelects) {
   }
   EXPECT_TRUE(again.pretraining());
   EXPECT_EQ(again.alp_gmm().fits().size(), 1u);
-  again.observe_competence(CompetenceVector::Constant(3, 7.0));
+  again.observe_kc(KcVector::Constant(3, 7.0));
   EXPECT_FALSE(again.pretraining());
   EXPECT_EQ(seen.size(), 3);
   // The composite GMM: the IN niche (LP 0.5) plus ALP-GMM's Gaussians, and 2% random tasks.
@@ -136,13 +136,13 @@ TEST(AgainTest, PretrainsWithAlpGmmUntilThePretestThenSelects) {
   for (int i = 0; i < 4000; ++i) {
     const Task t = again.sample();
     switch (again.origins().back()) {
-      case TaskOriginKind::kNiche:
+      case TaskOrigin::kNiche:
         ++niche;
         break;
-      case TaskOriginKind::kAlpGmm:
+      case TaskOrigin::kAlpGmm:
         ++alp_gmm;
         break;
-      case TaskOriginKind::kRandom:
+      case TaskOrigin::kRandom:
         ++random;
         break;
     }

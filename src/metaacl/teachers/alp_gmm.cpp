@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/teachers/gaussian_task.hpp"
 #include "metaacl/teachers/proportional_choice.hpp"
 
 namespace metaacl {
@@ -29,7 +30,8 @@ AlpGmmTeacher::AlpGmmTeacher(TaskSpace space, AlpGmmOptions options, std::uint64
 Task AlpGmmTeacher::sample_uniform() { return space_.sample_uniform(uniform_rng_); }
 
 Task AlpGmmTeacher::sample_gaussian(int component) {
-  return space_.clip(current_gmm().sample_component(component, sampling_rng_, space_.size()));
+  const auto& gaussian = current_gmm().component(component);
+  return sample_gaussian_task(gaussian.mean, gaussian.cholesky, space_, sampling_rng_);
 }
 
 std::vector<double> AlpGmmTeacher::current_mean_alps() const {
@@ -43,11 +45,13 @@ Task AlpGmmTeacher::sample() {
   // As the reference: no ρ_rnd draw during the bootstrap (short-circuit).
   const bool bootstrap = updates() < options_.bootstrap || !has_gmm();
   if (bootstrap || sampling_rng_.uniform() < options_.random_ratio) {
-    origins_.push_back(kRandomOrigin);
+    gaussians_.push_back(kUniformTask);
+    record_origin(TaskOrigin::kRandom);
     return sample_uniform();
   }
   const int component = proportional_choice(current_mean_alps(), sampling_rng_);
-  origins_.push_back(component);
+  gaussians_.push_back(component);
+  record_origin(TaskOrigin::kAlpGmm);
   return sample_gaussian(component);
 }
 

@@ -32,8 +32,8 @@ struct AlpGmmFit {
   }
 };
 
-// Where a sampled task came from.
-inline constexpr int kRandomOrigin = -1;  // uniform (bootstrap or ρ_rnd); else the Gaussian index
+// The Gaussian of a sampled task, as AlpGmmTeacher::gaussians() records it.
+inline constexpr int kUniformTask = -1;  // uniform (bootstrap or ρ_rnd); else the Gaussian index
 
 class AlpGmmTeacher : public Teacher {
  public:
@@ -55,7 +55,7 @@ class AlpGmmTeacher : public Teacher {
 
   // The record of the run.
   const std::vector<AlpGmmFit>& fits() const { return fits_; }
-  const std::vector<int>& origins() const { return origins_; }  // per sampled task
+  const std::vector<int>& gaussians() const { return gaussians_; }  // per sampled task
   const std::vector<double>& alps() const { return alps_; }     // per update
   long long updates() const { return static_cast<long long>(alps_.size()); }
   const AlpGmmOptions& options() const { return options_; }
@@ -72,7 +72,7 @@ class AlpGmmTeacher : public Teacher {
   std::vector<double> window_;  // the points [task, ALP] of every update, flattened
   std::vector<double> alps_;
   std::vector<AlpGmmFit> fits_;
-  std::vector<int> origins_;
+  std::vector<int> gaussians_;
 };
 
 }  // namespace metaacl

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/teachers/gaussian_task.hpp"
 
 namespace metaacl {
 
@@ -14,6 +15,10 @@ GaussianOracleTeacher::GaussianOracleTeacher(TaskSpace space, GaussianOracleOpti
       options_(std::move(options)),
       rng_(Rng(seed).split("oracle")),
       window_(options_.window) {
+  if (options_.start.size() == 0 && options_.end.size() == 0 && space_.size() == 2) {
+    options_.start = Task{{space_.lows()[0], space_.highs()[1]}};
+    options_.end = Task{{space_.highs()[0], space_.lows()[1]}};
+  }
   if (options_.start.size() != space_.size() || options_.end.size() != space_.size()) {
     throw InvalidArgument("oracle: start and end must have the task space's dimensions");
   }
@@ -28,10 +33,10 @@ Task GaussianOracleTeacher::current_mean() const {
 }
 
 Task GaussianOracleTeacher::sample() {
-  Task task = current_mean();
-  const double std = std::sqrt(options_.variance);
-  for (int d = 0; d < task.size(); ++d) task[d] += std * rng_.normal();
-  return space_.clip(task);
+  record_origin(TaskOrigin::kRandom);
+  const Eigen::MatrixXd factor = Eigen::MatrixXd::Identity(space_.size(), space_.size()) *
+                                 std::sqrt(options_.variance);  // Σ = variance · I
+  return sample_gaussian_task(current_mean(), factor, space_, rng_);
 }
 
 void GaussianOracleTeacher::update(const Task& task, double reward) {

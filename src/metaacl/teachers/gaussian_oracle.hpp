@@ -13,8 +13,10 @@
 namespace metaacl {
 
 struct GaussianOracleOptions {
-  Task start;  // the easiest task (BipedalWalker: [0, 6])
-  Task end;    // the hardest task ([3, 0])
+  // Empty: from (low₀, high₁) to (high₀, low₁), BipedalWalker's easiest task (no stumps,
+  // widest spacing: [0, 6]) to its hardest ([3, 0]).
+  Task start;
+  Task end;
   int steps = 50;
   double variance = 0.05;
   int window = 50;

@@ -4,13 +4,17 @@
 
 namespace metaacl {
 
-Task sample_gaussian_task(const Eigen::VectorXd& mean, const Eigen::MatrixXd& covariance,
+Task sample_gaussian_task(const Eigen::VectorXd& mean, const Eigen::MatrixXd& lower_factor,
                           const TaskSpace& space, Rng& rng) {
   const int dims = space.size();
-  const Eigen::MatrixXd factor = gmm::robust_cholesky(covariance.topLeftCorner(dims, dims));
   Eigen::VectorXd z(dims);
   for (int d = 0; d < dims; ++d) z[d] = rng.normal();
-  return space.clip(mean.head(dims) + factor.triangularView<Eigen::Lower>() * z);
+  return space.clip(mean.head(dims) +
+                    lower_factor.topLeftCorner(dims, dims).triangularView<Eigen::Lower>() * z);
+}
+
+Eigen::MatrixXd task_cholesky(const Eigen::MatrixXd& covariance, int task_dims) {
+  return gmm::robust_cholesky(covariance.topLeftCorner(task_dims, task_dims));
 }
 
 }  // namespace metaacl

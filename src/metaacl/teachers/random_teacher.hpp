@@ -13,7 +13,10 @@ class RandomTeacher : public Teacher {
   RandomTeacher(TaskSpace space, std::uint64_t seed)
       : space_(std::move(space)), rng_(Rng(seed).split("uniform")) {}
 
-  Task sample() override { return space_.sample_uniform(rng_); }
+  Task sample() override {
+    record_origin(TaskOrigin::kRandom);
+    return space_.sample_uniform(rng_);
+  }
   void update(const Task& task, double reward) override {
     check_teacher_update(space_, task, reward);
   }

@@ -83,24 +83,23 @@ std::string to_string(BodyChoice body) {
   return "?";
 }
 
+WorldKind parse_world(const std::string& world) {
+  if (world == "parkour") return WorldKind::kParkour;
+  if (world == "bipedal-walker") return WorldKind::kBipedalWalker;
+  throw InvalidArgument(fmt::format("env '{}': expected parkour or bipedal-walker", world));
+}
+
+BodyChoice parse_body(const std::string& body) {
+  if (body == "walker") return BodyChoice::kWalker;
+  if (body == "climber") return BodyChoice::kClimber;
+  if (body == "short-walker") return BodyChoice::kShortWalker;
+  throw InvalidArgument(fmt::format("body '{}': expected walker, climber or short-walker", body));
+}
+
 Box2dEnvSpec parse_box2d_spec(const std::string& world, const std::string& body, double leg_scale) {
   Box2dEnvSpec spec;
-  if (world == "parkour") {
-    spec.world = WorldKind::kParkour;
-  } else if (world == "bipedal-walker") {
-    spec.world = WorldKind::kBipedalWalker;
-  } else {
-    throw InvalidArgument(fmt::format("env '{}': expected parkour or bipedal-walker", world));
-  }
-  if (body == "walker") {
-    spec.body = BodyChoice::kWalker;
-  } else if (body == "climber") {
-    spec.body = BodyChoice::kClimber;
-  } else if (body == "short-walker") {
-    spec.body = BodyChoice::kShortWalker;
-  } else {
-    throw InvalidArgument(fmt::format("body '{}': expected walker, climber or short-walker", body));
-  }
+  spec.world = parse_world(world);
+  spec.body = parse_body(body);
   if (spec.world == WorldKind::kParkour && spec.body == BodyChoice::kShortWalker) {
     throw InvalidArgument("body 'short-walker' belongs to bipedal-walker; in parkour use "
                           "walker with --leg-scale");

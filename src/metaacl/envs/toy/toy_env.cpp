@@ -127,8 +127,8 @@ double ToyEnv::score() const {
   return 100.0 * static_cast<double>(mastered) / kCells;
 }
 
-CompetenceVector ToyEnv::competence() const {
-  CompetenceVector kc(kCells);
+KcVector ToyEnv::kc() const {
+  KcVector kc(kCells);
   for (int cell = 0; cell < kCells; ++cell) kc[cell] = counts_[parameter_to_student_cell_[cell]];
   return kc;
 }

@@ -11,7 +11,7 @@
 #include <array>
 #include <string>
 
-#include "metaacl/core/competence.hpp"
+#include "metaacl/core/kc_vector.hpp"
 #include "metaacl/core/task.hpp"
 #include "metaacl/core/task_space.hpp"
 
@@ -45,7 +45,7 @@ class ToyEnv {
   double score() const;
   // The KC vector: the raw counts of the 400 cells in parameter-space order, index x_bin·20 +
   // y_bin.
-  CompetenceVector competence() const;
+  KcVector kc() const;
 
   // The cell of a task in the student's own frame (after the v1 rotation): i·20 + j.
   int cell_of(const Task& task) const;

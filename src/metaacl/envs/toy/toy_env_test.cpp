@@ -83,7 +83,7 @@ TEST(ToyEnvTest, StudentTypesAreRotationsOfTheStartCorner) {
 TEST(ToyEnvTest, KcVectorIsInParameterSpaceOrder) {
   ToyEnv env(ToyVariant::kV1, 1);  // starts at the parameter corner (0, 1): cell (0, 19)
   train_times(env, at(0.01, 0.99), 80);
-  const CompetenceVector kc = env.competence();
+  const KcVector kc = env.kc();
   ASSERT_EQ(kc.size(), 400);
   EXPECT_EQ(kc[0 * 20 + 19], 80);
   EXPECT_EQ(kc.sum(), 80);

@@ -20,20 +20,21 @@ CurriculumMode parse_curriculum_mode(const std::string& text);  // "time", "pool
 std::string to_string(CurriculumMode mode);
 char mode_letter(CurriculumMode mode);  // T, P, R
 
-struct NicheCurriculumOptions {
+struct InScheduleOptions {
   CurriculumMode mode = CurriculumMode::kReward;
   int period = 250;              // IN-T: episodes per GMM (ALP-GMM's fit rate)
   int reward_window = 10;        // IN-R: rewards averaged (the published code's -rlen default)
   double tolerance_ratio = 1.0;  // IN-R: step when mean >= tolerance_ratio · μ_r
 };
 
-class NicheCurriculum {
+class InSchedule {
  public:
   // Throws InvalidArgument when the priors are empty.
-  NicheCurriculum(CurriculumPriors priors, NicheCurriculumOptions options);
+  InSchedule(CurriculumPriors priors, InScheduleOptions options);
 
   const std::vector<Niche>& current() const { return current_; }
-  std::vector<Niche>& current_mutable() { return current_; }
+  // AGAIN's end-of-curriculum refresh: niche `niche` of the current GMM gets a live LP.
+  void set_lp(int niche, double lp) { current_.at(static_cast<std::size_t>(niche)).lp = lp; }
   int index() const { return index_; }
   int last_index() const { return static_cast<int>(priors_.steps.size()) - 1; }
   bool at_last() const { return mode() == CurriculumMode::kPool || index_ == last_index(); }
@@ -47,7 +48,7 @@ class NicheCurriculum {
   void set_index(int index);
 
   CurriculumPriors priors_;
-  NicheCurriculumOptions options_;
+  InScheduleOptions options_;
   int index_ = 0;
   long long episodes_ = 0;
   RewardWindow window_;

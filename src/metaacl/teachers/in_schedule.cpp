@@ -1,4 +1,4 @@
-#include "metaacl/teachers/niche_curriculum.hpp"
+#include "metaacl/teachers/in_schedule.hpp"
 
 #include <fmt/format.h>
 
@@ -31,7 +31,7 @@ char mode_letter(CurriculumMode mode) {
   return mode == CurriculumMode::kTime ? 'T' : mode == CurriculumMode::kPool ? 'P' : 'R';
 }
 
-NicheCurriculum::NicheCurriculum(CurriculumPriors priors, NicheCurriculumOptions options)
+InSchedule::InSchedule(CurriculumPriors priors, InScheduleOptions options)
     : priors_(std::move(priors)), options_(options), window_(options.reward_window) {
   if (priors_.empty()) throw InvalidArgument("IN: the curriculum priors are empty (no GMM kept)");
   if (options_.period < 1 || options_.reward_window < 1) {
@@ -46,12 +46,12 @@ NicheCurriculum::NicheCurriculum(CurriculumPriors priors, NicheCurriculumOptions
   }
 }
 
-void NicheCurriculum::set_index(int index) {
+void InSchedule::set_index(int index) {
   index_ = index;
   current_ = priors_.steps[index].niches;
 }
 
-bool NicheCurriculum::record(double reward, bool from_niche) {
+bool InSchedule::record(double reward, bool from_niche) {
   ++episodes_;
   switch (options_.mode) {
     case CurriculumMode::kPool:

@@ -1,4 +1,4 @@
-// A knowledge-component (KC) vector: a student's competence on a fixed set of pre-test tasks
+// A knowledge-component (KC) vector: a student's results on a fixed set of pre-test tasks
 // (toy env: the 400 cell counts; Box2D: normalised returns on the 225-task grid).
 #pragma once
 
@@ -6,6 +6,6 @@
 
 namespace metaacl {
 
-using CompetenceVector = Eigen::VectorXd;
+using KcVector = Eigen::VectorXd;
 
 }  // namespace metaacl

@@ -1,0 +1,96 @@
+// The configuration as saved in a results folder (JSON) and as printed (YAML). The keys are the
+// experiment file's; parse_saved_config() reads them back with the file's parser.
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+
+#include "metaacl/experiments/config.hpp"
+
+namespace metaacl {
+namespace {
+
+nlohmann::json condition_json(const ConditionConfig& d) {
+  const TeacherOptions& t = d.teacher;
+  return {{"name", d.name},
+          {"teacher", to_string(t.kind)},
+          {"curriculum", to_string(t.again.curriculum.mode)},
+          {"selection", to_string(d.selection)},
+          {"random_ratio", t.alp_gmm.random_ratio},
+          {"random_ratio_low", t.again.random_ratio_low},
+          {"history_portion", d.history_portion},
+          {"adr_steps", t.adr.step_sizes},
+          {"adr_threshold", t.adr.reward_threshold},
+          {"adr_queue", t.adr.queue_length},
+          {"adr_boundary_probability", t.adr.boundary_probability},
+          {"oracle_threshold", t.oracle.reward_threshold},
+          {"budget", d.budget},
+          {"fine_tune", d.fine_tune}};
+}
+
+nlohmann::json sac_json(const SacConfig& s) {
+  return {{"hidden_sizes", s.hidden_sizes},       {"learning_rate", s.learning_rate},
+          {"batch_size", s.batch_size},           {"entropy_coefficient", s.entropy_coefficient},
+          {"discount", s.discount},               {"polyak", s.polyak},
+          {"replay_capacity", s.replay_capacity}, {"start_steps", s.start_steps},
+          {"train_frequency", s.train_frequency}, {"threads", s.threads}};
+}
+
+// Nodes parsed from JSON keep JSON's flow style; maps and long lists read better as blocks.
+void use_block_style(YAML::Node node) {
+  if (node.IsMap()) {
+    node.SetStyle(YAML::EmitterStyle::Block);
+    for (auto entry : node) use_block_style(entry.second);
+  } else if (node.IsSequence()) {
+    const bool scalars = std::all_of(node.begin(), node.end(),
+                                     [](const YAML::Node& item) { return item.IsScalar(); });
+    node.SetStyle(scalars ? YAML::EmitterStyle::Flow : YAML::EmitterStyle::Block);
+    for (auto item : node) use_block_style(item);
+  }
+}
+
+}  // namespace
+
+nlohmann::json to_json(const ExperimentConfig& c) {
+  nlohmann::json conditions = nlohmann::json::array();
+  for (const auto& d : c.conditions) conditions.push_back(condition_json(d));
+  const nlohmann::json leg_scale =
+      c.leg_scale < 0 ? nlohmann::json("random") : nlohmann::json(c.leg_scale);
+  return {{"name", c.name},
+          {"seed", c.seed},
+          {"env",
+           {{"name", c.env},
+            {"variant", to_string(c.toy_variant)},
+            {"bodies", c.bodies},
+            {"leg_scale", leg_scale}}},
+          {"sac", sac_json(c.sac)},
+          {"budget", c.budget},
+          {"eval_every", c.eval_every},
+          {"pretest_at", c.pretest_at},
+          {"meta",
+           {{"lp_threshold", c.lp_threshold},
+            {"knn", c.knn},
+            {"reward_window", c.in_schedule.reward_window},
+            {"time_period", c.in_schedule.period}}},
+          {"alp_gmm", {{"fit_rate", c.alp_gmm.fit_rate}, {"bootstrap", c.alp_gmm.bootstrap}}},
+          {"classroom",
+           {{"students", c.classroom_students},
+            {"types", c.classroom_types},
+            {"random_ratio", c.classroom_random_ratio},
+            {"budget", c.classroom_budget},
+            {"paired", c.classroom_paired}}},
+          {"history", c.history},
+          {"test", {{"students", c.test_students}, {"types", c.test_types}}},
+          {"report", {{"baseline", c.baseline}}},
+          {"conditions", conditions}};
+}
+
+std::string to_yaml(const ExperimentConfig& config) {
+  // JSON is YAML: parse it, then emit maps and lists of maps as blocks.
+  YAML::Node root = YAML::Load(to_json(config).dump());
+  use_block_style(root);
+  YAML::Emitter out;
+  out << root;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace metaacl

@@ -1,0 +1,73 @@
+#include "metaacl/experiments/yaml_map_reader.hpp"
+
+#include <sstream>
+#include <vector>
+
+namespace metaacl {
+
+MapReader::MapReader(YAML::Node node, std::string source, std::string path)
+    : node_(std::move(node)), source_(std::move(source)), path_(std::move(path)) {
+  if (!node_.IsMap()) fail(path_.empty() ? "the file" : path_, "must be a mapping");
+}
+
+YAML::Node MapReader::child(const std::string& key) {
+  seen_.insert(key);
+  return node_[key];
+}
+
+void MapReader::finish() const {
+  for (const auto& entry : node_) {
+    const auto key = entry.first.as<std::string>();
+    if (!seen_.count(key)) fail(key_path(key), "is not a known key");
+  }
+}
+
+std::string MapReader::key_path(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+void MapReader::fail(const std::string& key, const std::string& what) const {
+  throw InvalidArgument(fmt::format("{}: {} {}", source_, key, what));
+}
+
+namespace {
+
+// Sets parts[i..] below `node` to `value`; a condition is found by its name. Recursive because
+// assigning one YAML::Node to another rebinds the tree, not the variable.
+void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
+              const YAML::Node& value, const std::string& key, const std::string& source) {
+  if (i + 1 == parts.size()) {
+    node[parts[i]] = value;
+    return;
+  }
+  if (parts[i] == "conditions" && node["conditions"].IsSequence()) {
+    YAML::Node conditions = node["conditions"];
+    for (std::size_t c = 0; c < conditions.size(); ++c) {
+      if (conditions[c]["name"] && conditions[c]["name"].as<std::string>() == parts[i + 1]) {
+        if (i + 2 >= parts.size()) break;
+        return set_path(conditions[c], parts, i + 2, value, key, source);
+      }
+    }
+    throw InvalidArgument(
+        fmt::format("--set {}: {} has no condition named '{}'", key, source, parts[i + 1]));
+  }
+  if (!node[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+  set_path(node[parts[i]], parts, i + 1, value, key, source);
+}
+
+}  // namespace
+
+void apply_override(YAML::Node root, const std::string& assignment, const std::string& source) {
+  const auto equals = assignment.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw InvalidArgument(fmt::format("--set '{}': expected key=value", assignment));
+  }
+  const std::string key = assignment.substr(0, equals);
+  const YAML::Node value = YAML::Load(assignment.substr(equals + 1));
+  std::vector<std::string> parts;
+  std::stringstream stream(key);
+  for (std::string part; std::getline(stream, part, '.');) parts.push_back(part);
+  set_path(root, parts, 0, value, key, source);
+}
+
+}  // namespace metaacl

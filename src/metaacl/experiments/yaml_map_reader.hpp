@@ -1,0 +1,79 @@
+// Reading a YAML experiment file key by key: a MapReader reads one mapping, checks types and
+// ranges, and reports unknown keys; every error names the file, the dotted key and the value.
+// apply_override() applies one `--set dotted.key=value` to the tree before it is read.
+#pragma once
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <functional>
+#include <set>
+#include <string>
+
+#include "metaacl/core/error.hpp"
+
+namespace metaacl {
+
+class MapReader {
+ public:
+  // `path`: the dotted key of this mapping ("" for the file itself).
+  MapReader(YAML::Node node, std::string source, std::string path);
+
+  template <class T>
+  void read(const std::string& key, T& value) {
+    seen_.insert(key);
+    const YAML::Node child = node_[key];
+    if (!child) return;
+    try {
+      value = child.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(key_path(key), fmt::format("has the wrong type (value '{}')", YAML::Dump(child)));
+    }
+  }
+  // Reads, then checks `valid`; `expected` says what is allowed ("in [0, 1]").
+  template <class T>
+  void read(const std::string& key, T& value, std::function<bool(const T&)> valid,
+            const std::string& expected) {
+    read(key, value);
+    if (node_[key] && !valid(value))
+      fail(key_path(key), fmt::format("= {} must be {}", YAML::Dump(node_[key]), expected));
+  }
+  // A string key whose value a parser turns into an enum (the parser lists what it accepts).
+  template <class T>
+  void read_parsed(const std::string& key, T& value, T (*parse)(const std::string&)) {
+    seen_.insert(key);
+    const YAML::Node child = node_[key];
+    if (!child) return;
+    try {
+      value = parse(child.as<std::string>());
+    } catch (const YAML::Exception&) {
+      fail(key_path(key), fmt::format("has the wrong type (value '{}')", YAML::Dump(child)));
+    } catch (const InvalidArgument& error) {
+      fail(key_path(key), fmt::format("= {}: {}", YAML::Dump(child), error.what()));
+    }
+  }
+  YAML::Node child(const std::string& key);
+  // Fails on the first key that was never read.
+  void finish() const;
+  std::string key_path(const std::string& key) const;
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+
+ private:
+  YAML::Node node_;
+  std::string source_;
+  std::string path_;
+  std::set<std::string> seen_;
+};
+
+template <class T>
+std::function<bool(const T&)> at_least(T low) {
+  return [low](const T& v) { return v >= low; };
+}
+inline std::function<bool(const double&)> probability() {
+  return [](const double& v) { return v >= 0.0 && v <= 1.0; };
+}
+
+// "a.b.c=value"; a condition is addressed by its name (conditions.AGAIN-R.random_ratio_low=0.05).
+void apply_override(YAML::Node root, const std::string& assignment, const std::string& source);
+
+}  // namespace metaacl

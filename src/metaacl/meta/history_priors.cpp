@@ -1,0 +1,64 @@
+#include "metaacl/meta/history_priors.hpp"
+
+#include "metaacl/core/error.hpp"
+#include "metaacl/meta/priors.hpp"
+
+namespace metaacl {
+
+HistoryPriors::HistoryPriors(History history, HistoryPriorsOptions options,
+                             StudentDescriptor student, int student_id, std::uint64_t seed)
+    : history_(std::move(history)),
+      options_(options),
+      student_(std::move(student)),
+      student_id_(student_id),
+      seed_(seed) {
+  if (history_.size() == 0 && options_.selection != PriorSelection::kSelf)
+    throw InvalidArgument("the history H is empty: no earlier student to take priors from");
+}
+
+bool HistoryPriors::selects_at_pretest() const {
+  return options_.selection == PriorSelection::kKnowledgeComponents;
+}
+
+CurriculumPriors HistoryPriors::chosen(const SelectionOutcome& outcome) {
+  const Trajectory& trajectory = history_.at(outcome.chosen);
+  choice_.selected = trajectory.id;
+  for (int n : outcome.neighbours) choice_.neighbours.push_back(history_.at(n).id);
+  return extract_priors(trajectory, options_.lp_threshold);
+}
+
+// Trying AGAIN: the student's own classroom run, or nothing when it kept no Gaussian.
+std::optional<CurriculumPriors> HistoryPriors::own_priors() {
+  for (std::size_t i = 0; i < history_.size(); ++i) {
+    const Trajectory& trajectory = history_.at(i);
+    if (trajectory.id != student_id_) continue;
+    CurriculumPriors priors = extract_priors(trajectory, options_.lp_threshold);
+    if (priors.empty()) break;
+    choice_.selected = trajectory.id;
+    return priors;
+  }
+  choice_.selected = -1;
+  return std::nullopt;
+}
+
+std::optional<CurriculumPriors> HistoryPriors::priors_before_training() {
+  Rng rng = Rng(seed_).split("selection");
+  switch (options_.selection) {
+    case PriorSelection::kSelf:
+      return own_priors();
+    case PriorSelection::kRandom:
+      return chosen(history_.select_random(rng));
+    case PriorSelection::kGroundTruth:
+      return chosen(history_.select_ground_truth(student_, options_.knn, rng));
+    case PriorSelection::kKnowledgeComponents:
+      break;
+  }
+  throw InvalidArgument("KC-based selection happens at the pre-test, not before training");
+}
+
+CurriculumPriors HistoryPriors::priors_for(const KcVector& pretest_kc) {
+  choice_.pretest_kc = pretest_kc;
+  return chosen(history_.select_by_kc(pretest_kc, options_.pretest_at, options_.knn));
+}
+
+}  // namespace metaacl

@@ -1,0 +1,55 @@
+// The PriorSource of AGAIN and IN over a history H (paper §3 steps 2-4): chooses the earlier
+// student whose curriculum a new student follows, by one of the PriorSelection methods, and
+// returns its curriculum priors C (extract_priors). Keeps what it chose for the run's record.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "metaacl/meta/history.hpp"
+#include "metaacl/teachers/prior_source.hpp"
+
+namespace metaacl {
+
+struct HistoryPriorsOptions {
+  PriorSelection selection = PriorSelection::kKnowledgeComponents;
+  int knn = 5;                // k of the KC and ground-truth selections
+  long long pretest_at = 0;   // K_pre: the step count of the classroom KC vectors compared
+  double lp_threshold = 0.2;  // δ_LP
+};
+
+// What was chosen.
+struct PriorChoice {
+  int selected = -1;            // the chosen trajectory's id, -1: none (self without Gaussians)
+  std::vector<int> neighbours;  // the ids of the k candidates (kc, ground truth)
+  std::optional<KcVector> pretest_kc;
+};
+
+class HistoryPriors : public PriorSource {
+ public:
+  // `history`: the eligible trajectories to choose from (self: the one whose id is
+  // `student_id`); `student`: the new student (ground truth); `seed`: the teacher's seed, for
+  // the random and ground-truth draws. Throws InvalidArgument when `history` is empty.
+  HistoryPriors(History history, HistoryPriorsOptions options, StudentDescriptor student,
+                int student_id, std::uint64_t seed);
+
+  bool selects_at_pretest() const override;
+  std::optional<CurriculumPriors> priors_before_training() override;
+  CurriculumPriors priors_for(const KcVector& pretest_kc) override;
+
+  const PriorChoice& choice() const { return choice_; }
+
+ private:
+  CurriculumPriors chosen(const SelectionOutcome& outcome);
+  std::optional<CurriculumPriors> own_priors();
+
+  History history_;
+  HistoryPriorsOptions options_;
+  StudentDescriptor student_;
+  int student_id_;
+  std::uint64_t seed_;
+  PriorChoice choice_;
+};
+
+}  // namespace metaacl
