@@ -12,6 +12,7 @@
 
 #include "metaacl/envs/toy/toy_env.hpp"
 #include "metaacl/meta/history.hpp"
+#include "metaacl/store/experiment_store.hpp"
 #include "metaacl/students/sac/sac_config.hpp"
 #include "metaacl/teachers/factory.hpp"
 
@@ -91,6 +92,8 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
 
 // The configuration saved in a results folder (to_json's text), read by the same parser.
 ExperimentConfig parse_saved_config(const std::string& json_text, const std::string& source);
+// That of the database at `db`; InvalidArgument when it has none.
+ExperimentConfig read_saved_config(store::ExperimentStore& store, const std::filesystem::path& db);
 
 nlohmann::json to_json(const ExperimentConfig& config);
 std::string to_yaml(const ExperimentConfig& config);

@@ -2,7 +2,11 @@
 // experiment file's; parse_saved_config() reads them back with the file's parser.
 #include <yaml-cpp/yaml.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
+
+#include "metaacl/core/error.hpp"
 
 #include "metaacl/experiments/config.hpp"
 
@@ -82,6 +86,12 @@ nlohmann::json to_json(const ExperimentConfig& c) {
           {"test", {{"students", c.test_students}, {"types", c.test_types}}},
           {"report", {{"baseline", c.baseline}}},
           {"conditions", conditions}};
+}
+
+ExperimentConfig read_saved_config(store::ExperimentStore& store, const std::filesystem::path& db) {
+  const auto json = store.config_json();
+  if (!json) throw InvalidArgument(fmt::format("{}: no saved configuration", db.string()));
+  return parse_saved_config(*json, db.string() + " (saved configuration)");
 }
 
 std::string to_yaml(const ExperimentConfig& config) {

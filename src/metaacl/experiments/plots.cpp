@@ -3,10 +3,10 @@
 #include <fmt/format.h>
 
 #include <map>
-#include <nlohmann/json.hpp>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/envs/box2d/box2d_env.hpp"
+#include "metaacl/experiments/config.hpp"
 #include "metaacl/envs/toy/toy_env.hpp"
 #include "metaacl/plot/figure.hpp"
 #include "metaacl/stats/summary.hpp"
@@ -18,31 +18,26 @@ namespace {
 using plot::Color;
 using plot::Figure;
 
-std::string env_name(const nlohmann::json& config) {
-  return config.contains("env") ? config["env"].value("name", "toy") : "toy";
-}
-
 // The experiment's task space, for the axes of the task-sampling plot (a Box2D world's does not
 // depend on the body).
-TaskSpace task_space_of(const nlohmann::json& config) {
-  const std::string env = env_name(config);
-  if (env == "toy") return ToyEnv::task_space();
-  return box2d::task_space_of(box2d::parse_box2d_spec(env, "walker", 1.0).world);
+TaskSpace task_space_of(const ExperimentConfig& config) {
+  if (!config.box2d()) return ToyEnv::task_space();
+  return box2d::task_space_of(box2d::parse_world(config.env));
 }
 
-std::vector<std::string> condition_names(const nlohmann::json& config) {
+std::vector<std::string> condition_names(const ExperimentConfig& config) {
   std::vector<std::string> names;
-  for (const auto& c : config["conditions"]) names.push_back(c["name"].get<std::string>());
+  for (const auto& c : config.conditions) names.push_back(c.name);
   return names;
 }
 
 std::filesystem::path learning_curves(const std::vector<store::RunRecord>& runs,
-                                      const nlohmann::json& config,
+                                      const ExperimentConfig& config,
                                       const std::filesystem::path& dir) {
   Figure figure(
       1000, 560,
-      fmt::format("{}: learning curves (mean ± sem over test students)", config.value("name", "")),
-      env_name(config) == "toy" ? "episodes" : "env steps", "% mastered");
+      fmt::format("{}: learning curves (mean ± sem over test students)", config.name),
+      config.box2d() ? "env steps" : "episodes", "% mastered");
   const auto names = condition_names(config);
   for (std::size_t c = 0; c < names.size(); ++c) {
     std::map<long long, std::vector<double>> by_step;
@@ -64,7 +59,7 @@ std::filesystem::path learning_curves(const std::vector<store::RunRecord>& runs,
     figure.band(x, low, high, color.with_alpha(0.15));
     figure.line(x, mean, color, names[c], 2.0, (c / 10) % 2 == 1);
   }
-  figure.vertical_line(config.value("pretest_at", 0.0), {0.3, 0.3, 0.3, 0.8},
+  figure.vertical_line(static_cast<double>(config.pretest_at), {0.3, 0.3, 0.3, 0.8},
                        "end of pre-training");
   figure.y_range(0, 100);
   const auto path = dir / "learning_curves.png";
@@ -73,11 +68,11 @@ std::filesystem::path learning_curves(const std::vector<store::RunRecord>& runs,
 }
 
 std::filesystem::path final_scores(const std::vector<store::RunRecord>& runs,
-                                   const nlohmann::json& config, const std::filesystem::path& dir) {
+                                   const ExperimentConfig& config, const std::filesystem::path& dir) {
   const auto names = condition_names(config);
   Figure figure(std::max(600, 70 * static_cast<int>(names.size()) + 120), 560,
                 fmt::format("{}: final scores (points: students; bars: mean ± std)",
-                            config.value("name", "")),
+                            config.name),
                 "", "% mastered at the end");
   figure.x_categories(names);
   for (std::size_t c = 0; c < names.size(); ++c) {
@@ -104,11 +99,11 @@ std::filesystem::path final_scores(const std::vector<store::RunRecord>& runs,
 
 std::optional<std::filesystem::path> kc_pca(store::ExperimentStore& store,
                                             const std::vector<store::RunRecord>& runs,
-                                            const nlohmann::json& config,
+                                            const ExperimentConfig& config,
                                             const std::filesystem::path& dir) {
-  const long long pretest = config.value("pretest_at", 0LL);
+  const long long pretest = config.pretest_at;
   std::vector<Trajectory> classroom;
-  if (config.value("history", std::string("classroom")) == "classroom")
+  if (config.history == "classroom")
     classroom = store.trajectories();
   std::vector<const Trajectory*> with_kc;
   for (const auto& t : classroom) {
@@ -165,12 +160,12 @@ std::optional<std::filesystem::path> kc_pca(store::ExperimentStore& store,
 }
 
 std::optional<std::filesystem::path> task_sampling(store::ExperimentStore& store,
-                                                   const nlohmann::json& config,
+                                                   const ExperimentConfig& config,
                                                    const std::filesystem::path& dir) {
   std::string chosen;
-  for (const auto& c : config["conditions"]) {
-    if (c.value("teacher", "") == "again") {
-      chosen = c["name"].get<std::string>();
+  for (const auto& c : config.conditions) {
+    if (c.teacher.kind == TeacherKind::kAgain) {
+      chosen = c.name;
       break;
     }
   }
@@ -229,11 +224,9 @@ std::optional<std::filesystem::path> task_sampling(store::ExperimentStore& store
 }  // namespace
 
 std::vector<std::filesystem::path> write_experiment_plots(const std::filesystem::path& dir) {
-  store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
-  const auto config_text = store.config_json();
-  if (!config_text)
-    throw InvalidArgument(fmt::format("{}: no experiment configuration", dir.string()));
-  const nlohmann::json config = nlohmann::json::parse(*config_text);
+  const auto db = dir / "experiment.db";
+  store::ExperimentStore store(db, store::Database::Mode::kReadOnly);
+  const ExperimentConfig config = read_saved_config(store, db);
   const auto plots = dir / "plots";
   std::filesystem::create_directories(plots);
   const auto runs = store.runs("test");

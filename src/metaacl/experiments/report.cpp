@@ -5,6 +5,7 @@
 #include <map>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/experiments/config.hpp"
 #include "metaacl/stats/summary.hpp"
 
 namespace metaacl {
@@ -15,21 +16,15 @@ ExperimentReport build_report(const std::filesystem::path& dir, const std::strin
     throw InvalidArgument(fmt::format("{} holds no experiment (no experiment.db)", dir.string()));
   }
   store::ExperimentStore store(db_path, store::Database::Mode::kReadOnly);
-  const auto config_text = store.config_json();
-  if (!config_text)
-    throw InvalidArgument(
-        fmt::format("{}: the experiment has no saved configuration", db_path.string()));
-  const nlohmann::json config = nlohmann::json::parse(*config_text);
+  const ExperimentConfig config = read_saved_config(store, db_path);
 
   ExperimentReport report;
-  report.experiment = config.value("name", dir.filename().string());
-  report.baseline = baseline.empty() ? config["report"].value("baseline", "ALP-GMM") : baseline;
+  report.experiment = config.name.empty() ? dir.filename().string() : config.name;
+  report.baseline = baseline.empty() ? config.baseline : baseline;
   // Per body when the test students cycle through several (the BipedalWalker design).
   std::vector<std::string> groups = {""};
-  const auto bodies = config["env"].value("bodies", std::vector<std::string>{});
-  if (bodies.size() > 1 && config["test"].value("types", std::string("random")) == "each")
-    groups = bodies;
-  const long long students = config["test"].value("students", 0);
+  if (config.bodies.size() > 1 && config.test_types == "each") groups = config.bodies;
+  const long long students = config.test_students;
   report.expected_runs_per_condition =
       (students + static_cast<long long>(groups.size()) - 1) / static_cast<long long>(groups.size());
   std::map<std::pair<std::string, std::string>, std::vector<double>> scores;
@@ -40,9 +35,9 @@ ExperimentReport build_report(const std::filesystem::path& dir, const std::strin
   bool baseline_found = false;
   for (const std::string& group : groups) {
     const std::size_t first = report.conditions.size();
-    for (const auto& condition : config["conditions"]) {
+    for (const auto& condition : config.conditions) {
       ConditionSummary summary;
-      const std::string name = condition["name"].get<std::string>();
+      const std::string& name = condition.name;
       summary.name = group.empty() ? name : fmt::format("{} [{}]", name, group);
       summary.group = group;
       summary.final_scores = scores[{group, name}];

@@ -28,9 +28,7 @@ ExperimentConfig saved_config(const std::filesystem::path& dir) {
   if (!std::filesystem::exists(db))
     throw InvalidArgument(fmt::format("{} holds no experiment (no experiment.db)", dir.string()));
   store::ExperimentStore store(db, store::Database::Mode::kReadOnly);
-  const auto json = store.config_json();
-  if (!json) throw InvalidArgument(fmt::format("{}: no saved configuration", db.string()));
-  return parse_experiment_config(*json, db.string());
+  return read_saved_config(store, db);
 }
 
 // The runs Slurm reports running, from squeue's lines for the latest submission's arrays.
