@@ -42,8 +42,10 @@ class Figure {
   // Throws std::runtime_error naming the path when the PNG cannot be written.
   void save_png(const std::filesystem::path& path) const;
 
- private:
+ // What a figure holds: plot/figure_drawing.hpp, internal to the plot module.
   struct Series;
+
+ private:
   std::vector<Series> series_;
   int width_, height_;
   std::string title_, x_label_, y_label_;
