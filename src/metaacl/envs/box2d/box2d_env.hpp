@@ -14,11 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "metaacl/envs/box2d/agent_body.hpp"
-#include "metaacl/envs/box2d/contact_rules.hpp"
-#include "metaacl/envs/box2d/lidar.hpp"
-#include "metaacl/envs/box2d/scene.hpp"
-#include "metaacl/envs/box2d/track.hpp"
+#include "metaacl/envs/box2d/constants.hpp"
 #include "metaacl/envs/environment.hpp"
 
 namespace metaacl::box2d {
@@ -43,55 +39,38 @@ TaskSpace task_space_of(WorldKind world);
 std::string to_string(WorldKind world);
 std::string to_string(BodyChoice body);
 
+struct Scene;
+class Box2dSimulation;
+
 class Box2dEnv : public Environment {
  public:
   explicit Box2dEnv(Box2dEnvSpec spec);
   ~Box2dEnv() override;
+  Box2dEnv(Box2dEnv&&) noexcept;
+  Box2dEnv& operator=(Box2dEnv&&) noexcept;
 
   std::vector<float> reset(const Task& task, std::uint64_t seed) override;
   StepResult step(std::span<const float> action) override;
 
-  std::string name() const override { return to_string(spec_.world); }
-  int observation_size() const override { return static_cast<int>(layout_.size()); }
-  int action_size() const override { return action_size_; }
-  const std::vector<ObservationEntry>& observation_layout() const override { return layout_; }
-  const TaskSpace& task_space() const override { return task_space_; }
+  std::string name() const override;
+  int observation_size() const override;
+  int action_size() const override;
+  const std::vector<ObservationEntry>& observation_layout() const override;
+  const TaskSpace& task_space() const override;
   RewardRange reward_range() const override { return {-150.0, 350.0}; }
-  BodyDescriptor body() const override { return {to_string(spec_.body), spec_.leg_scale}; }
+  BodyDescriptor body() const override;
   int max_episode_steps() const override { return kMaxEpisodeSteps; }
-  int episode_steps() const override { return episode_steps_; }
+  int episode_steps() const override;
 
-  // Inspection (tests, rendering). Valid after reset().
-  const Box2dEnvSpec& spec() const { return spec_; }
-  const Track& track() const { return track_; }
-  const AgentBody& agent() const { return agent_; }
-  b2World& world() { return *world_; }
-  bool critical_contact() const { return contacts_->critical_contact(); }
+  const Box2dEnvSpec& spec() const;
+  // What a picture of the current state shows (render.hpp); valid after reset().
   Scene scene(bool with_lidar) const;
 
+  // For tests only: the simulation inside (track, body parts, contacts).
+  Box2dSimulation& TEST_simulation() { return *simulation_; }
+
  private:
-  bool parkour() const { return spec_.world == WorldKind::kParkour; }
-  void build_world(const Task& task, std::uint64_t seed);
-  void hang_climber();
-  StepResult advance(std::span<const float> action);
-  std::vector<float> observe() const;
-
-  Box2dEnvSpec spec_;
-  TaskSpace task_space_;
-  std::vector<ObservationEntry> layout_;
-  int action_size_ = 0;
-  double viewport_height_;
-
-  TagStore tags_;
-  std::unique_ptr<ContactRules> contacts_;
-  std::unique_ptr<b2World> world_;
-  Track track_;
-  AgentBody agent_;
-  Lidar lidar_;
-  bool has_prev_shaping_ = false;
-  double prev_shaping_ = 0.0;
-  int episode_steps_ = 0;
-  bool episode_over_ = true;
+  std::unique_ptr<Box2dSimulation> simulation_;
 };
 
 }  // namespace metaacl::box2d

@@ -1,4 +1,5 @@
 #include "metaacl/envs/box2d/box2d_env.hpp"
+#include "metaacl/envs/box2d/box2d_simulation.hpp"
 
 #include <cairo.h>
 #include <gtest/gtest.h>
@@ -88,37 +89,37 @@ TEST(Box2dEnv, ObservationsStayFiniteAndInTheirDocumentedRanges) {
 TEST(Box2dEnv, ParkourWallsAndGatesFollowTheTask) {
   Box2dEnv env = parkour(BodyChoice::kWalker);
   env.reset(task(5.0, 0.0), 3);
-  const std::size_t dense = env.track().obstacles.size();
-  const double first_wall = env.track().obstacles.front().x;
+  const std::size_t dense = env.TEST_simulation().track().obstacles.size();
+  const double first_wall = env.TEST_simulation().track().obstacles.front().x;
   env.reset(task(5.0, 6.0), 3);
-  const std::size_t sparse = env.track().obstacles.size();
+  const std::size_t sparse = env.TEST_simulation().track().obstacles.size();
   EXPECT_GT(dense, 4 * sparse);
   EXPECT_GE(first_wall, 8.0);  // walls start after the start pad
   EXPECT_LT(first_wall, 8.0 + kTerrainStep);
   // Spacing 6 m: a wall every ⌈6 / step⌉ = 13 terrain steps.
-  EXPECT_NEAR(env.track().obstacles[1].x - env.track().obstacles[0].x, 13 * kTerrainStep, 1e-9);
+  EXPECT_NEAR(env.TEST_simulation().track().obstacles[1].x - env.TEST_simulation().track().obstacles[0].x, 13 * kTerrainStep, 1e-9);
 
   // gate_y 5: ground stumps of mean 2.5 (std 0.05), roof stumps of mean 2.5 (std 0.2).
   env.reset(task(5.0, 1.0), 4);
-  EXPECT_NEAR(mean_of(env.track().obstacles, &Obstacle::ground_height), 2.5, 0.05);
-  EXPECT_NEAR(mean_of(env.track().obstacles, &Obstacle::roof_height), 2.5, 0.15);
+  EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::ground_height), 2.5, 0.05);
+  EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::roof_height), 2.5, 0.15);
   // gate_y 7: the gate moves up by 2 m.
   env.reset(task(7.0, 1.0), 4);
-  EXPECT_NEAR(mean_of(env.track().obstacles, &Obstacle::ground_height), 4.5, 0.05);
-  EXPECT_NEAR(mean_of(env.track().obstacles, &Obstacle::roof_height), 0.55, 0.15);
-  for (const Obstacle& wall : env.track().obstacles) EXPECT_GE(wall.roof_height, 0.05);
+  EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::ground_height), 4.5, 0.05);
+  EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::roof_height), 0.55, 0.15);
+  for (const Obstacle& wall : env.TEST_simulation().track().obstacles) EXPECT_GE(wall.roof_height, 0.05);
 }
 
 TEST(Box2dEnv, StumpsFollowTheTask) {
   Box2dEnv env = bipedal(BodyChoice::kWalker);
   env.reset(task(1.0, 0.0), 3);
-  const std::size_t dense = env.track().obstacles.size();
-  EXPECT_NEAR(env.track().obstacles.front().x, kTerrainStartpad * kTerrainStep, 1e-9);
-  EXPECT_NEAR(mean_of(env.track().obstacles, &Obstacle::ground_height), 1.0 * kTerrainStep, 0.02);
+  const std::size_t dense = env.TEST_simulation().track().obstacles.size();
+  EXPECT_NEAR(env.TEST_simulation().track().obstacles.front().x, kTerrainStartpad * kTerrainStep, 1e-9);
+  EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::ground_height), 1.0 * kTerrainStep, 0.02);
   env.reset(task(3.0, 6.0), 3);
-  EXPECT_GT(dense, 5 * env.track().obstacles.size());
-  EXPECT_NEAR(mean_of(env.track().obstacles, &Obstacle::ground_height), 3.0 * kTerrainStep, 0.1);
-  EXPECT_NEAR(env.track().obstacles[1].x - env.track().obstacles[0].x, kTerrainStep + 6.0, 1e-9);
+  EXPECT_GT(dense, 5 * env.TEST_simulation().track().obstacles.size());
+  EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::ground_height), 3.0 * kTerrainStep, 0.1);
+  EXPECT_NEAR(env.TEST_simulation().track().obstacles[1].x - env.TEST_simulation().track().obstacles[0].x, kTerrainStep + 6.0, 1e-9);
 }
 
 TEST(Box2dEnv, ClimberGraspsWhileAskedAndReleasesOtherwise) {
@@ -129,7 +130,7 @@ TEST(Box2dEnv, ClimberGraspsWhileAskedAndReleasesOtherwise) {
   ASSERT_EQ(env.observation_layout()[hand0].name, "hand0_grasping");
   EXPECT_EQ(observation[hand0], 1.0f);
   EXPECT_EQ(observation[hand0 + 2], 1.0f);
-  for (const b2Body* sensor : env.agent().sensors) {
+  for (const b2Body* sensor : env.TEST_simulation().agent().sensors) {
     EXPECT_NE(tag_of(sensor->GetFixtureList()).grasp, nullptr);
   }
   // Keep holding with hand 0, open hand 1.
@@ -137,8 +138,8 @@ TEST(Box2dEnv, ClimberGraspsWhileAskedAndReleasesOtherwise) {
   observation = env.step(action).observation;
   EXPECT_EQ(observation[hand0], 1.0f);
   EXPECT_EQ(observation[hand0 + 2], 0.0f);
-  EXPECT_NE(tag_of(env.agent().sensors[0]->GetFixtureList()).grasp, nullptr);
-  EXPECT_EQ(tag_of(env.agent().sensors[1]->GetFixtureList()).grasp, nullptr);
+  EXPECT_NE(tag_of(env.TEST_simulation().agent().sensors[0]->GetFixtureList()).grasp, nullptr);
+  EXPECT_EQ(tag_of(env.TEST_simulation().agent().sensors[1]->GetFixtureList()).grasp, nullptr);
   // A zero grasp action opens the hand too (grasp only when > 0).
   action[6] = 0.0f;
   observation = env.step(action).observation;
@@ -152,7 +153,7 @@ TEST(Box2dEnv, ClimberThatLetsGoFallsAndEndsWithMinus100) {
   const StepResult result = run_until_done(env, let_go);
   EXPECT_EQ(result.reward, -100.0);
   EXPECT_FALSE(result.truncated);
-  EXPECT_TRUE(env.critical_contact());
+  EXPECT_TRUE(env.TEST_simulation().critical_contact());
   EXPECT_LT(env.episode_steps(), 200);
 }
 
@@ -175,7 +176,7 @@ TEST(Box2dEnv, ParkourWalkerHullIsNotCritical) {
   Box2dEnv env = parkour(BodyChoice::kWalker);
   env.reset(task(3.0, 6.0), 2);
   // Tip the walker over so that its hull lies on the ground.
-  b2Body* hull = env.agent().head;
+  b2Body* hull = env.TEST_simulation().agent().head;
   hull->ApplyAngularImpulse(40.0f, true);
   const std::vector<float> limp(4, 0.0f);
   bool hull_touched = false;
@@ -185,13 +186,13 @@ TEST(Box2dEnv, ParkourWalkerHullIsNotCritical) {
     ASSERT_FALSE(result.done);
   }
   EXPECT_TRUE(hull_touched);
-  EXPECT_FALSE(env.critical_contact());
+  EXPECT_FALSE(env.TEST_simulation().critical_contact());
 }
 
 TEST(Box2dEnv, BipedalWalkerHullContactIsAFall) {
   Box2dEnv env = bipedal(BodyChoice::kWalker);
   env.reset(task(0.0, 6.0), 2);
-  env.agent().head->ApplyAngularImpulse(40.0f, true);
+  env.TEST_simulation().agent().head->ApplyAngularImpulse(40.0f, true);
   const std::vector<float> limp(4, 0.0f);
   const StepResult result = run_until_done(env, limp);
   EXPECT_EQ(result.reward, -100.0);
@@ -202,8 +203,8 @@ TEST(Box2dEnv, BipedalWalkerHullContactIsAFall) {
 TEST(Box2dEnv, PushedWalkerEarnsForwardRewardAndPaysForTorque) {
   Box2dEnv env = parkour(BodyChoice::kWalker);
   env.reset(task(3.0, 6.0), 9);
-  for (b2Body* part : env.agent().parts) part->SetLinearVelocity(b2Vec2(3.0f, 0.0f));
-  const b2Body* hull = env.agent().head;
+  for (b2Body* part : env.TEST_simulation().agent().parts) part->SetLinearVelocity(b2Vec2(3.0f, 0.0f));
+  const b2Body* hull = env.TEST_simulation().agent().head;
   const std::vector<float> action = {0.5f, -1.0f, 2.0f, 0.0f};  // 2.0 is charged as 1
   double shaping_before = 130.0 * hull->GetPosition().x / kScale - 5.0 * std::abs(hull->GetAngle());
   double forward = 0.0;
@@ -231,8 +232,8 @@ TEST(Box2dEnv, EpisodeEndsAtTheEndOfTheTrack) {
   for (const BodyChoice body : {BodyChoice::kWalker, BodyChoice::kShortWalker}) {
     Box2dEnv env = body == BodyChoice::kWalker ? parkour(body) : bipedal(body);
     env.reset(task(env.spec().world == WorldKind::kParkour ? 3.0 : 0.0, 6.0), 1);
-    const float shift = static_cast<float>(kSuccessX + 0.5) - env.agent().head->GetPosition().x;
-    for (b2Body* part : env.agent().parts) {
+    const float shift = static_cast<float>(kSuccessX + 0.5) - env.TEST_simulation().agent().head->GetPosition().x;
+    for (b2Body* part : env.TEST_simulation().agent().parts) {
       part->SetTransform(part->GetPosition() + b2Vec2(shift, 0.0f), part->GetAngle());
     }
     const StepResult result = env.step(std::vector<float>(4, 0.0f));
@@ -264,11 +265,11 @@ TEST(Box2dEnv, SameSeedGivesBitIdenticalEpisodes) {
 
   Box2dEnv env = parkour(BodyChoice::kWalker);
   env.reset(task(5.0, 1.0), 1);
-  const double height = env.track().obstacles[3].ground_height;
+  const double height = env.TEST_simulation().track().obstacles[3].ground_height;
   env.reset(task(5.0, 1.0), 2);
-  EXPECT_NE(env.track().obstacles[3].ground_height, height);  // noise comes from the seed
+  EXPECT_NE(env.TEST_simulation().track().obstacles[3].ground_height, height);  // noise comes from the seed
   env.reset(task(5.0, 1.0), 1);
-  EXPECT_EQ(env.track().obstacles[3].ground_height, height);
+  EXPECT_EQ(env.TEST_simulation().track().obstacles[3].ground_height, height);
 }
 
 TEST(Box2dEnv, RejectsBadInput) {
@@ -302,7 +303,7 @@ TEST(Box2dRender, WritesPngsOfTheViewportSize) {
     EXPECT_EQ(cairo_image_surface_get_height(image), world == WorldKind::kParkour ? 430 : 400);
     // The hull's fill colour (0.5, 0.4, 0.9) is drawn where the hull is.
     const Scene scene = env.scene(false);
-    const b2Vec2 hull = env.agent().head->GetPosition();
+    const b2Vec2 hull = env.TEST_simulation().agent().head->GetPosition();
     const int x = static_cast<int>((hull.x - scene.scroll) * kScale);
     const int y = static_cast<int>((scene.height - hull.y) * kScale);
     const auto* pixel = reinterpret_cast<const std::uint32_t*>(
