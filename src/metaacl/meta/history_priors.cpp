@@ -1,5 +1,6 @@
 #include "metaacl/meta/history_priors.hpp"
 
+#include "metaacl/core/check.hpp"
 #include "metaacl/core/error.hpp"
 #include "metaacl/meta/priors.hpp"
 
@@ -53,7 +54,8 @@ std::optional<CurriculumPriors> HistoryPriors::priors_before_training() {
     case PriorSelection::kKnowledgeComponents:
       break;
   }
-  throw InvalidArgument("KC-based selection happens at the pre-test, not before training");
+  METAACL_CHECK(false, "KC-based selection happens at the pre-test, not before training");
+  return std::nullopt;
 }
 
 CurriculumPriors HistoryPriors::priors_for(const KcVector& pretest_kc) {

@@ -5,6 +5,7 @@
 #include <array>
 #include <utility>
 
+#include "metaacl/core/check.hpp"
 #include "metaacl/core/error.hpp"
 #include "metaacl/teachers/random_teacher.hpp"
 
@@ -90,7 +91,8 @@ std::unique_ptr<Teacher> make_teacher(const TeacherOptions& options, const TaskS
     case TeacherKind::kIn:
       return make_again(options, space, seed, priors);
   }
-  throw InvalidArgument("make_teacher: unknown teacher kind");
+  METAACL_CHECK(false, "make_teacher: a TeacherKind without a case");
+  return nullptr;
 }
 
 }  // namespace metaacl

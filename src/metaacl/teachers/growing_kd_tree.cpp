@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "metaacl/core/check.hpp"
 #include "metaacl/core/error.hpp"
 
 namespace metaacl {
@@ -155,7 +156,7 @@ void GrowingKdTree::search(int node, const double* query, const std::vector<std:
 
 GrowingKdTree::Neighbour GrowingKdTree::nearest(const double* query,
                                                 const std::vector<std::size_t>& priority) const {
-  if (size() == 0) throw InvalidArgument("kd-tree: nearest() on an empty tree");
+  METAACL_CHECK(size() > 0, "kd-tree: nearest() on an empty tree");
   Neighbour best;
   bool found = false;
   search(0, query, priority, best, found);

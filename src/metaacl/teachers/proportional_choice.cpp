@@ -2,12 +2,12 @@
 
 #include <algorithm>
 
-#include "metaacl/core/error.hpp"
+#include "metaacl/core/check.hpp"
 
 namespace metaacl {
 
 int proportional_choice(const std::vector<double>& values, Rng& rng) {
-  if (values.empty()) throw InvalidArgument("proportional choice over an empty set");
+  METAACL_CHECK(!values.empty(), "proportional choice over an empty set");
   double total = 0.0;
   for (double v : values) total += std::max(v, 0.0);
   if (!(total > 0.0)) return static_cast<int>(rng.below(values.size()));
