@@ -27,7 +27,7 @@ struct RunKey {
 
 struct SampledTask {
   float x = 0.f, y = 0.f;
-  std::int8_t origin = 0;  // TaskOriginKind
+  std::int8_t origin = 0;  // a TaskOrigin (teachers/teacher.hpp)
   std::int32_t episode = 0;
 };
 

@@ -36,6 +36,7 @@ std::vector<SampledTask> decode_samples(const std::vector<std::uint8_t>& blob) {
     s.episode = r.get<std::int32_t>();
     samples.push_back(s);
   }
+  if (!r.done()) throw StoreError("corrupted blob: trailing bytes after the sampled tasks");
   return samples;
 }
 

@@ -1,0 +1,75 @@
+#include "metaacl/meta/history_priors.hpp"
+
+#include <gtest/gtest.h>
+
+#include "metaacl/core/error.hpp"
+
+namespace metaacl {
+namespace {
+
+// Classroom student `id` of toy type `type`: one fit whose Gaussian has LP `lp`, a KC vector
+// at step 100 and a score j_s.
+Trajectory student(int id, int type, double lp, Eigen::Vector2d kc, double score) {
+  Trajectory t;
+  t.id = id;
+  t.descriptor = {"toy", "v1", type, 1.0, 0};
+  Eigen::VectorXd mean(3);
+  mean << 0.1 * id, 0.5, lp;
+  t.fits.push_back({250, gmm::GaussianMixture({1.0}, {mean}, {Eigen::MatrixXd::Identity(3, 3) * 0.01})});
+  t.fit_reward_means = {0.5};
+  t.kc_steps = {100};
+  t.kc = {kc};
+  t.score = score;
+  return t;
+}
+
+History classroom() {
+  return History({student(0, 0, 0.5, {0, 0}, 1.0), student(1, 0, 0.5, {0.1, 0}, 3.0),
+                  student(2, 1, 0.5, {5, 5}, 9.0), student(3, 1, 0.05, {5.1, 5}, 2.0)});
+}
+
+TEST(HistoryPriors, KcSelectionChoosesTheBestJsAmongTheKNearestAtThePretest) {
+  HistoryPriors source(classroom(), {PriorSelection::kKnowledgeComponents, 2, 100, 0.2},
+                       {"toy", "v1", 0, 1.0, 0}, -1, 7);
+  EXPECT_TRUE(source.selects_at_pretest());
+  const CurriculumPriors priors = source.priors_for(Eigen::Vector2d(0.02, 0.0));
+  EXPECT_EQ(source.choice().selected, 1);  // nearest: 0 and 1; 1 has the higher j_s
+  EXPECT_EQ(source.choice().neighbours.size(), 2u);
+  ASSERT_TRUE(source.choice().pretest_kc.has_value());
+  ASSERT_EQ(priors.steps.size(), 1u);
+  EXPECT_DOUBLE_EQ(priors.steps[0].niches[0].mean[0], 0.1);  // student 1's Gaussian
+}
+
+TEST(HistoryPriors, GroundTruthKeepsTheStudentsOfTheSameType) {
+  HistoryPriors source(classroom(), {PriorSelection::kGroundTruth, 5, 100, 0.2},
+                       {"toy", "v1", 1, 1.0, 0}, -1, 7);
+  EXPECT_FALSE(source.selects_at_pretest());
+  ASSERT_TRUE(source.priors_before_training().has_value());
+  EXPECT_EQ(source.choice().selected, 2);  // type 1: students 2 (j_s 9) and 3 (j_s 2)
+}
+
+TEST(HistoryPriors, SelfTakesTheStudentsOwnRunOrNothingWithoutGaussians) {
+  HistoryPriors own(classroom(), {PriorSelection::kSelf, 5, 100, 0.2}, {}, 2, 7);
+  ASSERT_TRUE(own.priors_before_training().has_value());
+  EXPECT_EQ(own.choice().selected, 2);
+  HistoryPriors empty(classroom(), {PriorSelection::kSelf, 5, 100, 0.2}, {}, 3, 7);
+  EXPECT_FALSE(empty.priors_before_training().has_value());  // its only Gaussian has LP 0.05
+  EXPECT_EQ(empty.choice().selected, -1);
+}
+
+TEST(HistoryPriors, RandomSelectionIsFixedByTheSeedAndAnEmptyHistoryIsRefused) {
+  auto pick = [](std::uint64_t seed) {
+    HistoryPriors source(classroom(), {PriorSelection::kRandom, 5, 100, 0.2}, {}, -1, seed);
+    source.priors_before_training();
+    return source.choice().selected;
+  };
+  EXPECT_EQ(pick(11), pick(11));
+  std::set<int> seen;
+  for (std::uint64_t s = 0; s < 40; ++s) seen.insert(pick(s));
+  EXPECT_EQ(seen.size(), 4u);
+  EXPECT_THROW(HistoryPriors(History(), {PriorSelection::kRandom, 5, 100, 0.2}, {}, -1, 1),
+               InvalidArgument);
+}
+
+}  // namespace
+}  // namespace metaacl

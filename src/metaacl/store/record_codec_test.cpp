@@ -1,0 +1,81 @@
+#include "metaacl/store/record_codec.hpp"
+
+#include <gtest/gtest.h>
+
+namespace metaacl::store {
+namespace {
+
+RunRecord sample_record() {
+  RunRecord r;
+  r.key = {"test", "AGAIN-R", 7};
+  r.student_type = 3;
+  r.seed = 0xfeedfacecafebeefULL;
+  r.final_score = 87.5;
+  r.episodes = 200000;
+  r.wall_time_s = 1.25;
+  r.curve = {{0, 0.0}, {10000, 12.5}, {200000, 87.5}};
+  r.selected = 42;
+  r.neighbours = {42, 5, 9};
+  r.pretest_kc = Eigen::VectorXd::LinSpaced(4, 0.0, 3.0);
+  r.samples = {{0.25f, 0.5f, 2, 10}, {0.75f, 0.125f, 0, 20}};
+  return r;
+}
+
+TEST(RecordCodec, RoundTripKeepsEveryField) {
+  const RunRecord in = sample_record();
+  const RunRecord out = decode_run_record(encode_run_record(in));
+  EXPECT_EQ(out.key, in.key);
+  EXPECT_EQ(out.student_type, in.student_type);
+  EXPECT_EQ(out.seed, in.seed);
+  EXPECT_EQ(out.final_score, in.final_score);
+  EXPECT_EQ(out.episodes, in.episodes);
+  EXPECT_EQ(out.wall_time_s, in.wall_time_s);
+  EXPECT_EQ(out.curve, in.curve);
+  EXPECT_EQ(out.selected, in.selected);
+  EXPECT_EQ(out.neighbours, in.neighbours);
+  ASSERT_TRUE(out.pretest_kc.has_value());
+  EXPECT_EQ(*out.pretest_kc, *in.pretest_kc);
+  ASSERT_EQ(out.samples.size(), 2u);
+  EXPECT_EQ(out.samples[0].x, 0.25f);
+  EXPECT_EQ(out.samples[0].origin, 2);
+  EXPECT_EQ(out.samples[1].episode, 20);
+  EXPECT_FALSE(out.trajectory.has_value());
+
+  RunRecord bare;
+  bare.key = {"classroom", "ALP-GMM", 0};
+  const RunRecord bare_out = decode_run_record(encode_run_record(bare));
+  EXPECT_FALSE(bare_out.pretest_kc.has_value());
+  EXPECT_EQ(bare_out.selected, -1);
+}
+
+TEST(RecordCodec, RefusesForeignTruncatedAndPaddedBlobs) {
+  const auto good = encode_run_record(sample_record());
+  auto foreign = good;
+  foreign[0] ^= 0x01;
+  EXPECT_THROW(decode_run_record(foreign), StoreError);
+  auto newer = good;
+  newer[8] += 1;  // the version follows the 8-byte magic
+  EXPECT_THROW(decode_run_record(newer), StoreError);
+  for (std::size_t cut = 0; cut < good.size(); cut += 7)
+    EXPECT_THROW(decode_run_record({good.begin(), good.begin() + static_cast<long>(cut)}), StoreError)
+        << cut;
+  auto padded = good;
+  padded.push_back(0);
+  EXPECT_THROW(decode_run_record(padded), StoreError);
+}
+
+TEST(RecordCodec, SampledTasksRoundTripAndRefuseTrailingBytes) {
+  const std::vector<SampledTask> in = {{0.1f, 0.2f, 1, 5}, {0.3f, 0.4f, 2, 6}};
+  const auto blob = encode_samples(in);
+  const auto out = decode_samples(blob);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[1].y, 0.4f);
+  EXPECT_EQ(out[1].origin, 2);
+  auto padded = blob;
+  padded.push_back(1);
+  EXPECT_THROW(decode_samples(padded), StoreError);
+  EXPECT_THROW(decode_samples({blob.begin(), blob.end() - 1}), StoreError);
+}
+
+}  // namespace
+}  // namespace metaacl::store
