@@ -15,7 +15,7 @@
 namespace {
 
 std::string default_script() {
-  return std::string(METAACL_SOURCE_DIR) + "/../shared/bench/sklearn_gmm_bench.py";
+  return std::string(METAACL_SOURCE_DIR) + "/bench/reference/gmm_select.py";
 }
 
 }  // namespace

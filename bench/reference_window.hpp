@@ -1,5 +1,5 @@
-// The synthetic 250 × 3 ALP-GMM window of ../shared/bench/sklearn_gmm_bench.py, rebuilt
-// bit for bit (splitmix64 + Box-Muller), so both sides fit exactly the same points.
+// A synthetic 250 × 3 ALP-GMM window, built from splitmix64 and Box-Muller so that
+// bench/reference/gmm_select.py (scikit-learn's side) builds exactly the same points.
 #pragma once
 
 #include <Eigen/Core>

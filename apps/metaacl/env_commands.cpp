@@ -93,7 +93,7 @@ void render_sheet(const EnvOptions& options, bool body_given) {
   for (int i = 0; i < options.count; ++i) {
     EnvOptions cell = options;
     const bool parkour = options.env == "parkour";
-    if (!body_given) {  // the paper's random embodiments (reference §5.3)
+    if (!body_given) {  // the paper's random embodiments (docs/reference.md §5.3)
       const bool walker = rng.uniform() > 0.5;
       cell.body = parkour ? (walker ? "walker" : "climber") : (walker ? "walker" : "short-walker");
       cell.leg_scale = parkour ? std::round((rng.uniform() / 2 + 0.5) * 100) / 100 : 1.0;

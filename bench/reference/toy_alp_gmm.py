@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""A small Python re-statement of the reference ALP-GMM toy run (reference §1-§2), with
+"""A small Python re-statement of the reference ALP-GMM toy run (docs/reference.md §1-§2), with
 scikit-learn's GaussianMixture and scipy's cKDTree, for side-by-side checks of metaacl's
-scores and speed. Not the authors' code: written from ../shared/reference/original-implementation.md.
+scores and speed. Not the authors' code: written from the facts in docs/reference.md.
 
     /usr/bin/python3 bench/reference/toy_alp_gmm.py --seed 1 [--episodes 200000] [--random-teacher]
 prints one line: seed, student type, final score (% cells mastered), seconds.

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """IN-R on the toy env (v1), re-stated in Python from the reference facts (§3.1 priors and mu_r,
 §3.5 reward-based stepping), to check metaacl's IN-R and its classroom side by side.
-Not the authors' code: written from ../shared/reference/original-implementation.md.
+Not the authors' code: written from the facts in docs/reference.md.
 
 Two sources of curriculum priors:
   --history FILE.json   trajectories exported by `metaacl history DIR --json` (metaacl's classroom)
@@ -72,7 +72,7 @@ def train_classroom_student(seed, episodes):
 
 
 def extract_priors(trajectory):
-    """C and R (reference §3.1): keep Gaussians with mean ALP > delta_LP; drop GMMs left empty."""
+    """C and R (docs/reference.md §3.1): keep Gaussians with mean ALP > delta_LP; drop GMMs left empty."""
     steps = []
     for fit in trajectory['fits']:
         kept = [g for g in fit['gaussians'] if g['mean'][-1] > LP_THRESHOLD]
@@ -83,7 +83,7 @@ def extract_priors(trajectory):
 
 
 def train_in_r(priors, rot, seed, episodes, window):
-    """IN-R alone (reference §3.5): every task from the current GMM's niches, chosen in proportion
+    """IN-R alone (docs/reference.md §3.5): every task from the current GMM's niches, chosen in proportion
     to their ALP; step when the last `window` rewards average >= mu_r, then empty the window.
     A niche's task is drawn from its marginal over the task dimensions (the reference draws the
     3-D Gaussian and drops ALP: the same distribution, with a Cholesky factor instead of numpy's

@@ -24,7 +24,7 @@ StudentDescriptor draw_student(const ExperimentConfig& config, const std::string
   student.variant = config.bodies[student.student_type];
   student.limb_scale = config.leg_scale >= 0
                            ? config.leg_scale
-                           : std::round((rng.uniform() / 2 + 0.5) * 100) / 100;  // reference §5.3
+                           : std::round((rng.uniform() / 2 + 0.5) * 100) / 100;  // docs/reference.md §5.3
   return student;
 }
 

@@ -49,7 +49,7 @@ TEST(GaussianMixtureTest, AicAndBicFollowTheirFormulas) {
   const int k = 3, dim = 3;
   const int parameters = k * dim * (dim + 1) / 2 + k * dim + k - 1;
   EXPECT_EQ(fit.model.parameter_count(), parameters);
-  EXPECT_EQ(parameters, 10 * k - 1);  // reference §1.1: p = 10k − 1 for D = 3
+  EXPECT_EQ(parameters, 10 * k - 1);  // docs/reference.md §1.1: p = 10k − 1 for D = 3
   const double n = static_cast<double>(points.cols());
   const double loglik = fit.model.log_density(points).sum();
   EXPECT_NEAR(fit.model.aic(points), -2.0 * loglik + 2.0 * parameters, 1e-9);

@@ -37,7 +37,7 @@ struct Trajectory {
   double largest_lp() const;
 };
 
-// R_raw (reference §3.1): for the fit t made at episode e_t, the mean reward of the last <= 50
+// R_raw (docs/reference.md §3.1): for the fit t made at episode e_t, the mean reward of the last <= 50
 // tasks of episodes [e_t, e_{t+1}) that were drawn from one of its Gaussians with mean ALP
 // > lp_threshold. When no task of the window qualifies, the mean reward of the whole window
 // (the published code's mean of nothing is NaN, a threshold no student can reach).

@@ -1,4 +1,4 @@
-// DrlStudent: an environment and a SAC learner (reference §5.7, §6).
+// DrlStudent: an environment and a SAC learner (docs/reference.md §5.7, §6).
 //   train_episode(task): one episode with the stochastic policy (uniform random actions during
 //     the first start_steps env steps), every transition into the replay buffer (an episode cut
 //     by the time limit is not terminal), then ceil(length / 10) gradient steps.

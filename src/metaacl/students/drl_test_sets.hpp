@@ -1,4 +1,4 @@
-// The fixed task sets of the DRL experiments (reference §5.7, §5.8):
+// The fixed task sets of the DRL experiments (docs/reference.md §5.7, §5.8):
 //   - the uniform 15 × 15 Parkour grid (gate_y = linspace(2.5, 7.5, 15) varying fastest,
 //     spacing = linspace(0, 6, 15)): the KC / pre-test set and the climbers' test set;
 //   - the Parkour walkers' test set: gate_y = linspace(2.5, 3.6, 10) × spacing linspace(0, 6, 10);

@@ -1,4 +1,4 @@
-// AGAIN, Alp-Gmm And Inferred progress Niches (paper §3 and algorithm 6; reference §3), and
+// AGAIN, Alp-Gmm And Inferred progress Niches (paper §3 and algorithm 6; docs/reference.md §3), and
 // IN alone (use_alp_gmm = false).
 //   1. Pre-training: ALP-GMM with ρ_high until the student's pre-test at K_pre, which the run
 //      loop delivers through observe_kc(); the priors provider then selects an earlier

@@ -1,4 +1,4 @@
-// ALP-GMM (Portelas et al. 2019; reference §1): every `fit_rate` episodes, fit GMMs with
+// ALP-GMM (Portelas et al. 2019; docs/reference.md §1): every `fit_rate` episodes, fit GMMs with
 // k = 2..10 on the last `fit_rate` points [task, ALP] and keep the lowest AIC; sample a task
 // from a Gaussian chosen in proportion to its mean ALP (the last coordinate of its mean),
 // except for a random task with probability ρ_rnd and during the bootstrap.

@@ -1,5 +1,5 @@
 // AgentBody: the Box2D bodies, motors and hand sensors of one agent, with the reference's
-// motor control and motor state (reference §5.3–§5.4, AbstractBody).
+// motor control and motor state (docs/reference.md §5.3–§5.4, AbstractBody).
 #pragma once
 
 #include <box2d/box2d.h>
@@ -44,7 +44,7 @@ struct AgentBody {
 // A fixture of an agent's part: category 0x20, colliding with `mask_bits`, no restitution.
 b2FixtureDef agent_fixture(const b2Shape* shape, float density, unsigned short mask_bits);
 
-// The classic bipedal walker (reference §5.3 "old_classic_bipedal"; §5.8 for the
+// The classic bipedal walker (docs/reference.md §5.3 "old_classic_bipedal"; §5.8 for the
 // BipedalWalker): hull polygon, two legs of two boxes, 4 motors.
 struct WalkerShape {
   double leg_height = 34.0 / 30.0;  // LEG_H: 34/30 · leg_s (Parkour), 17/30 short walker
@@ -54,7 +54,7 @@ struct WalkerShape {
 AgentBody build_walker(b2World& world, TagStore& tags, const WalkerShape& shape, b2Vec2 spawn,
                        float push);
 
-// The two-armed climber (reference §5.3 "climbing_chest_profile_chimpanzee"): head and
+// The two-armed climber (docs/reference.md §5.3 "climbing_chest_profile_chimpanzee"): head and
 // body (both contact-critical), two arms of shoulder, elbow and wrist motors, and a grasping
 // sensor circle welded to each hand.
 AgentBody build_climber(b2World& world, TagStore& tags, double arm_scale, b2Vec2 spawn, float push);

@@ -104,7 +104,7 @@ void Box2dSimulation::build_world(const Task& task, std::uint64_t seed) {
 }
 
 // The climber starts hanging: its hand sensors are moved just under the ceiling (the body
-// follows) and it holds on for 5 steps (reference §5.3, climber reset).
+// follows) and it holds on for 5 steps (docs/reference.md §5.3, climber reset).
 void Box2dSimulation::hang_climber() {
   const float hang_y = static_cast<float>(track_.ceiling_y - 0.01);
   const float shift = hang_y - agent_.sensors.back()->GetPosition().y;

@@ -1,4 +1,4 @@
-// The two-armed climber (reference §5.3, ClimbingChestProfileChimpanzee).
+// The two-armed climber (docs/reference.md §5.3, ClimbingChestProfileChimpanzee).
 #include <array>
 #include <numbers>
 

@@ -1,4 +1,4 @@
-// Constants shared by the Box2D worlds (reference §5.1, §5.8; the gym BipedalWalker family).
+// Constants shared by the Box2D worlds (docs/reference.md §5.1, §5.8; the gym BipedalWalker family).
 #pragma once
 
 namespace metaacl::box2d {

@@ -1,4 +1,4 @@
-// ContactRules: the reference's contact listener (reference §5.3, §5.5).
+// ContactRules: the reference's contact listener (docs/reference.md §5.3, §5.5).
 //   - A hand sensor that begins touching graspable terrain records it (has_contact); the
 //     grasp itself is made after the step (grasping.hpp).
 //   - Otherwise sensor contacts are ignored; a contact-tracking body part sets has_contact,

@@ -1,4 +1,4 @@
-// Grasping (reference §5.3, climbing_dynamics): the climber's hands hold on to graspable
+// Grasping (docs/reference.md §5.3, climbing_dynamics): the climber's hands hold on to graspable
 // terrain through a revolute joint between the hand sensor and the terrain.
 //   before the step: grasp action > 0 marks the sensor ready; ≤ 0 releases its joint;
 //   after the step: a ready sensor that touches graspable terrain and still overlaps the box

@@ -1,6 +1,6 @@
 // Lidar: 10 rays from the head, each reporting the fraction of its range to the closest
 // terrain it hits (1 when nothing). Rays ignore fixtures outside the agent's collision mask
-// and the graspable sensor zones (reference §5.4).
+// and the graspable sensor zones (docs/reference.md §5.4).
 //   ray i at angle θ_i = spread·i/10 + offset from straight down toward forward:
 //   end = origin + R·(sin θ_i, −cos θ_i), R = 160/30.
 #pragma once

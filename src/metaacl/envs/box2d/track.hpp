@@ -1,11 +1,11 @@
 // Tracks: the static terrain of one episode, generated into a Box2D world.
-//   Parkour (reference §5.2): flat ground and a graspable ceiling 10 m above it; from x ≥ 8 m
+//   Parkour (docs/reference.md §5.2): flat ground and a graspable ceiling 10 m above it; from x ≥ 8 m
 //   a wall every max(1, ⌈spacing/step⌉) terrain steps, made of a ground stump of height
 //   max(0.05, N(max(gate_y − 2.5, 0), 0.05)), a graspable roof stump of height
 //   max(0.05, N(max(10 − gate_y − 2.5, 0), 0.2)) and a graspable sensor box around the latter;
 //   a 0.5 m graspable sensor strip runs under the whole ceiling. The gate is the ≈5 m opening
 //   between the two stumps, centred near gate_y.
-//   Stumps (reference §5.8): flat ground with, from the end of the 20-step start pad, stumps
+//   Stumps (docs/reference.md §5.8): flat ground with, from the end of the 20-step start pad, stumps
 //   of width one terrain step and height max(0.05, N(μ_h, 0.1))·step separated by
 //   max(0.01, spacing) metres of ground.
 #pragma once

@@ -1,4 +1,4 @@
-// The classic bipedal walker (reference §5.3, §5.8).
+// The classic bipedal walker (docs/reference.md §5.3, §5.8).
 #include <array>
 
 #include "metaacl/envs/box2d/agent_body.hpp"

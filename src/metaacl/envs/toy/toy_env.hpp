@@ -1,4 +1,4 @@
-// The toy environment of the paper (§4.1; reference §2): the task space [0,1]² is cut into
+// The toy environment of the paper (§4.1; docs/reference.md §2): the task space [0,1]² is cut into
 // 20 × 20 cells. Sampling a task in an unlocked cell increments its count |C| (capped at 100)
 // and returns |C|/100; a locked cell returns 0. A cell with |C| >= 75 unlocks its neighbours;
 // a cell with |C| > 75 counts as mastered. Student types differ by the initially unlocked cell.

@@ -21,7 +21,7 @@ class ReplayBuffer {
  public:
   ReplayBuffer(int observation_size, int action_size, long long capacity);
 
-  // `done` is 1 only for a terminal state: a time-limit cut stores 0 (reference §6).
+  // `done` is 1 only for a terminal state: a time-limit cut stores 0 (docs/reference.md §6).
   void add(std::span<const float> observation, std::span<const float> action, float reward,
            std::span<const float> next_observation, bool done);
   void sample(int batch_size, Rng& rng, TransitionBatch& batch) const;

@@ -1,5 +1,5 @@
 // SacAgent: Soft Actor-Critic with a state-value network, as SpinningUp v0.1 (TF1) runs it
-// for the paper's students (reference §6), on libtorch (CPU).
+// for the paper's students (docs/reference.md §6), on libtorch (CPU).
 //   π: tanh-squashed Gaussian, log σ = −20 + 11·(tanh(·) + 1) ∈ [−20, 2];
 //   losses on a batch (s, a, r, s', d):
 //     q_backup = r + γ(1 − d)·V_targ(s'),  v_backup = min(Q1, Q2)(s, ã) − α·log π(ã|s),

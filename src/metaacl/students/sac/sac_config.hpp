@@ -1,4 +1,4 @@
-// SacConfig: the Soft Actor-Critic settings of the paper's students (reference §6; SpinningUp
+// SacConfig: the Soft Actor-Critic settings of the paper's students (docs/reference.md §6; SpinningUp
 // v0.1 SAC with a V network).
 #pragma once
 
