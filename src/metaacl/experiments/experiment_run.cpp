@@ -6,7 +6,9 @@
 #include <optional>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/core/check.hpp"
 #include "metaacl/experiments/student_factory.hpp"
+#include "metaacl/experiments/student_run.hpp"
 #include "metaacl/experiments/training_loop.hpp"
 #include "metaacl/meta/history_priors.hpp"
 #include "metaacl/teachers/factory.hpp"
@@ -82,7 +84,6 @@ struct RunObserver {
   const RunSpec& spec;
   Student& student;
   const Teacher& teacher;
-  CheckpointSession& session;
   store::RunRecord& record;
   Trajectory trajectory;
   std::vector<double> rewards;
@@ -101,7 +102,6 @@ struct RunObserver {
       };
     }
     hooks.on_update = [this](const Task& task, double reward) { on_update(task, reward); };
-    hooks.at_episode_end = [this](long long steps) { session.at_episode_end(steps); };
     return hooks;
   }
 
@@ -133,36 +133,26 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
   const bool fine_tuned = !spec.load_networks_from.empty();
   std::unique_ptr<Student> owned_student = make_student(config, spec.student, spec.seed, fine_tuned);
   if (fine_tuned) owned_student->load_networks(spec.load_networks_from);
-  // From here on the run sees the student through the session: after a resume it replays the
-  // checkpoint's tape first (run_checkpoint.hpp).
-  CheckpointSession session(*owned_student, checkpoints, run_fingerprint(config, spec));
-  Student& student = session.student();
-  const TaskSpace& space = student.task_space();
   std::unique_ptr<HistoryPriors> priors = history_priors(config, spec, history);
-  // The classroom is ALP-GMM by definition (paper §3): its run keeps the teacher's fits.
-  std::unique_ptr<AlpGmmTeacher> classroom_teacher;
-  std::unique_ptr<Teacher> condition_teacher;
-  if (spec.record_trajectory) {
-    classroom_teacher = std::make_unique<AlpGmmTeacher>(space, spec.condition->teacher.alp_gmm, spec.seed);
-  } else {
-    condition_teacher = make_teacher(spec.condition->teacher, space, spec.seed, priors.get());
-  }
-  Teacher& teacher = classroom_teacher ? *classroom_teacher : *condition_teacher;
-
-  TrainingSchedule schedule{spec.budget, config.eval_every, 0};
-  if (teacher.awaits_pretest()) schedule.pretest_at = config.pretest_at;
-  RunObserver observer{config, spec, student, teacher, session, record, {}, {}, 0};
-  const TrainingResult result = train_student(student, teacher, schedule, observer.hooks());
+  // From here on the run sees the student through the run's checkpoint session: after a
+  // resume it replays the checkpoint's tape first (run_checkpoint.hpp).
+  StudentRun run(*owned_student, spec.condition->teacher, spec.seed, priors.get(), checkpoints,
+                 run_fingerprint(config, spec));
+  RunObserver observer{config, spec, run.student(), run.teacher(), record, {}, {}, 0};
+  const TrainingResult result =
+      run.train(spec.budget, config.eval_every, config.pretest_at, observer.hooks());
   record.final_score = result.final_score;
   record.episodes = result.episodes;
   for (const auto& point : result.curve) record.curve.push_back({point.steps, point.score});
   if (priors) record_choice(priors->choice(), record);
-  if (classroom_teacher) {
-    record.trajectory = classroom_trajectory(config, spec, *classroom_teacher, observer.rewards,
+  if (spec.record_trajectory) {
+    // The classroom is ALP-GMM by definition (paper §3); its fits make the trajectory.
+    METAACL_CHECK(run.alp_gmm() != nullptr, "a classroom run without ALP-GMM");
+    record.trajectory = classroom_trajectory(config, spec, *run.alp_gmm(), observer.rewards,
                                              result, std::move(observer.trajectory));
   }
   if (!spec.save_networks_to.empty()) owned_student->save_networks(spec.save_networks_to);
-  record.wall_time_s = session.wall_time_s();
+  record.wall_time_s = run.wall_time_s();
   return record;
 }
 

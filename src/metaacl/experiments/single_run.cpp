@@ -9,6 +9,7 @@
 #include "metaacl/core/rng.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/experiments/history_export.hpp"
+#include "metaacl/experiments/student_run.hpp"
 #include "metaacl/meta/history_priors.hpp"
 #include "metaacl/students/toy_student.hpp"
 
@@ -23,7 +24,7 @@ namespace {
 // AGAIN and IN: H from the history given, filtered as an experiment's test phase filters it.
 std::unique_ptr<HistoryPriors> single_run_priors(const SingleRunSettings& settings,
                                                  std::uint64_t teacher_seed,
-                                                 TrainingSchedule& schedule) {
+                                                 long long& pretest_at) {
   if (!uses_history(settings.teacher.kind)) return nullptr;
   if (settings.history.empty()) {
     throw InvalidArgument(fmt::format("teacher {} needs --history (an experiment folder or its "
@@ -42,7 +43,7 @@ std::unique_ptr<HistoryPriors> single_run_priors(const SingleRunSettings& settin
           "{}: its pretest_at ({}) must be within the run's {} episodes", loaded.db.string(),
           loaded.pretest_at, settings.schedule.budget));
     }
-    schedule.pretest_at = loaded.pretest_at;
+    pretest_at = loaded.pretest_at;
   }
   StudentDescriptor student{settings.env, to_string(settings.toy_variant), settings.student_type,
                             1.0, teacher_seed};
@@ -65,25 +66,15 @@ SingleRunResult run_single(SingleRunSettings settings, const TrainingHooks& hook
   ToyStudent toy(settings.toy_variant, settings.student_type);
   nlohmann::json fingerprint = to_json(settings);
   if (fingerprint.contains("alp_gmm")) fingerprint["alp_gmm"].erase("threads");  // no effect
-  CheckpointSession session(toy, checkpoints, fingerprint.dump());
-  Student& student = session.student();
   const std::uint64_t teacher_seed = Rng(settings.seed).split("teacher").seed();
-  TrainingSchedule schedule = settings.schedule;
-  const auto priors = single_run_priors(settings, teacher_seed, schedule);
-  const auto teacher =
-      make_teacher(settings.teacher, student.task_space(), teacher_seed, priors.get());
-
-  TrainingHooks all_hooks = hooks;
-  all_hooks.at_episode_end = [&](long long steps) {
-    session.at_episode_end(steps);
-    if (hooks.at_episode_end) hooks.at_episode_end(steps);
-  };
+  long long pretest_at = 0;
+  const auto priors = single_run_priors(settings, teacher_seed, pretest_at);
+  StudentRun run(toy, settings.teacher, teacher_seed, priors.get(), checkpoints, fingerprint.dump());
   SingleRunResult result;
-  result.training = train_student(student, *teacher, schedule, all_hooks);
-  if (const auto* alp_gmm = dynamic_cast<const AlpGmmTeacher*>(teacher.get()))
-    result.gmm_fits = static_cast<int>(alp_gmm->fits().size());
+  result.training = run.train(settings.schedule.budget, settings.schedule.eval_every, pretest_at, hooks);
+  if (run.alp_gmm()) result.gmm_fits = static_cast<int>(run.alp_gmm()->fits().size());
   if (priors) result.selected = priors->choice().selected;
-  result.wall_time_s = session.wall_time_s();
+  result.wall_time_s = run.wall_time_s();
   result.settings = std::move(settings);
   return result;
 }

@@ -1,0 +1,31 @@
+#include "metaacl/experiments/student_run.hpp"
+
+namespace metaacl {
+
+StudentRun::StudentRun(Student& student, const TeacherOptions& teacher,
+                       std::uint64_t teacher_seed, PriorSource* priors,
+                       const CheckpointPolicy& checkpoints, const std::string& fingerprint)
+    : session_(student, checkpoints, fingerprint) {
+  const TaskSpace& space = session_.student().task_space();
+  if (teacher.kind == TeacherKind::kAlpGmm) {
+    auto alp_gmm = std::make_unique<AlpGmmTeacher>(space, teacher.alp_gmm, teacher_seed);
+    alp_gmm_ = alp_gmm.get();
+    teacher_ = std::move(alp_gmm);
+  } else {
+    teacher_ = make_teacher(teacher, space, teacher_seed, priors);
+  }
+}
+
+TrainingResult StudentRun::train(long long budget, long long eval_every, long long pretest_at,
+                                 const TrainingHooks& hooks) {
+  TrainingSchedule schedule{budget, eval_every, 0};
+  if (teacher_->awaits_pretest()) schedule.pretest_at = pretest_at;
+  TrainingHooks all = hooks;
+  all.at_episode_end = [this, &hooks](long long steps) {
+    session_.at_episode_end(steps);
+    if (hooks.at_episode_end) hooks.at_episode_end(steps);
+  };
+  return train_student(session_.student(), *teacher_, schedule, all);
+}
+
+}  // namespace metaacl
