@@ -179,10 +179,10 @@ nlohmann::json rollout_json(const EnvOptions& options) {
 
 void add_env_options(CLI::App* command, EnvOptions& options) {
   command->add_option("--env", options.env, "Environment: parkour or bipedal-walker")
-      ->check(CLI::IsMember({"parkour", "bipedal-walker"}))
+      ->check(CLI::IsMember(box2d::world_names()))
       ->capture_default_str();
   command->add_option("--body", options.body, "Body: walker, climber (parkour), short-walker (bipedal-walker)")
-      ->check(CLI::IsMember({"walker", "climber", "short-walker"}))
+      ->check(CLI::IsMember(box2d::body_names()))
       ->capture_default_str();
   command->add_option("--leg-scale", options.leg_scale, "Parkour limb scale leg_s in [0.5, 1]")
       ->capture_default_str();

@@ -94,7 +94,7 @@ void register_train_command(CLI::App& app) {
   train
       ->add_option("--toy-variant", options->toy_variant,
                    "Toy env variant: v1 (4 student types), v2 (400)")
-      ->check(CLI::IsMember({"v1", "v2"}))
+      ->check(CLI::IsMember(toy_variant_names()))
       ->capture_default_str();
   train
       ->add_option("--student-type", s.student_type,
@@ -159,13 +159,13 @@ void register_train_command(CLI::App& app) {
   train
       ->add_option("--selection", options->selection,
                    "again, in: how the earlier student is chosen (kc: at the history's pretest_at)")
-      ->check(CLI::IsMember({"kc", "random", "ground-truth"}))
+      ->check(CLI::IsMember(prior_selection_names()))
       ->capture_default_str();
   train->add_option("--knn", s.knn, "again, in: k of the KC and ground-truth selections")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   train->add_option("--curriculum", options->curriculum, "again, in: IN's schedule (R, T, P)")
-      ->check(CLI::IsMember({"reward", "time", "pool"}))
+      ->check(CLI::IsMember(curriculum_mode_names()))
       ->capture_default_str();
   train
       ->add_option("--random-ratio-low", again.random_ratio_low,

@@ -50,7 +50,7 @@ void read_env(MapReader& r, ExperimentConfig& c, const std::string& source) {
             return false;
           }
         },
-        "toy, parkour or bipedal-walker");
+        fmt::format("toy or one of {}", fmt::join(box2d::world_names(), ", ")));
     e.read_parsed("variant", c.toy_variant, &parse_toy_variant);
     e.read("bodies", c.bodies);
     std::string leg_scale = "1";

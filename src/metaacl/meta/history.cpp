@@ -11,13 +11,18 @@
 
 namespace metaacl {
 
+const std::vector<std::string>& prior_selection_names() {
+  static const std::vector<std::string> names = {"kc", "random", "ground-truth", "self"};
+  return names;
+}
+
 PriorSelection parse_prior_selection(const std::string& text) {
-  if (text == "kc") return PriorSelection::kKnowledgeComponents;
-  if (text == "random") return PriorSelection::kRandom;
-  if (text == "ground-truth") return PriorSelection::kGroundTruth;
-  if (text == "self") return PriorSelection::kSelf;
-  throw InvalidArgument(
-      fmt::format("selection '{}' is not one of kc, random, ground-truth, self", text));
+  for (PriorSelection selection : {PriorSelection::kKnowledgeComponents, PriorSelection::kRandom,
+                                   PriorSelection::kGroundTruth, PriorSelection::kSelf}) {
+    if (text == to_string(selection)) return selection;
+  }
+  throw InvalidArgument(fmt::format("selection '{}' is not one of {}", text,
+                                    fmt::join(prior_selection_names(), ", ")));
 }
 
 std::string to_string(PriorSelection selection) {

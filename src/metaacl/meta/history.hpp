@@ -23,6 +23,7 @@ enum class PriorSelection { kKnowledgeComponents, kRandom, kGroundTruth, kSelf }
 
 PriorSelection parse_prior_selection(const std::string& text);  // "kc", "random", "ground-truth", "self"
 std::string to_string(PriorSelection selection);
+const std::vector<std::string>& prior_selection_names();  // kc, random, ground-truth, self
 
 // The classroom filter (docs/reference.md §2.5) on one trajectory: it keeps at least one GMM at
 // `lp_threshold`, and its score did not decrease from the first evaluation after 0 to the end.

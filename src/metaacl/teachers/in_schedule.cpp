@@ -8,11 +8,17 @@
 
 namespace metaacl {
 
+const std::vector<std::string>& curriculum_mode_names() {
+  static const std::vector<std::string> names = {"reward", "time", "pool"};
+  return names;
+}
+
 CurriculumMode parse_curriculum_mode(const std::string& text) {
-  if (text == "time" || text == "T") return CurriculumMode::kTime;
-  if (text == "pool" || text == "P") return CurriculumMode::kPool;
-  if (text == "reward" || text == "R") return CurriculumMode::kReward;
-  throw InvalidArgument(fmt::format("curriculum '{}' is not one of reward, time, pool", text));
+  for (CurriculumMode mode : {CurriculumMode::kReward, CurriculumMode::kTime, CurriculumMode::kPool}) {
+    if (text == to_string(mode) || (text.size() == 1 && text[0] == mode_letter(mode))) return mode;
+  }
+  throw InvalidArgument(fmt::format("curriculum '{}' is not one of {}", text,
+                                    fmt::join(curriculum_mode_names(), ", ")));
 }
 
 std::string to_string(CurriculumMode mode) {

@@ -17,6 +17,7 @@ namespace metaacl {
 enum class CurriculumMode { kTime, kPool, kReward };
 
 CurriculumMode parse_curriculum_mode(const std::string& text);  // "time", "pool", "reward"
+const std::vector<std::string>& curriculum_mode_names();
 std::string to_string(CurriculumMode mode);
 char mode_letter(CurriculumMode mode);  // T, P, R
 

@@ -29,6 +29,16 @@ std::string to_string(BodyChoice body) {
   return "?";
 }
 
+const std::vector<std::string>& world_names() {
+  static const std::vector<std::string> names = {"parkour", "bipedal-walker"};
+  return names;
+}
+
+const std::vector<std::string>& body_names() {
+  static const std::vector<std::string> names = {"walker", "climber", "short-walker"};
+  return names;
+}
+
 WorldKind parse_world(const std::string& world) {
   if (world == "parkour") return WorldKind::kParkour;
   if (world == "bipedal-walker") return WorldKind::kBipedalWalker;

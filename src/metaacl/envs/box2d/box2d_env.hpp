@@ -33,6 +33,8 @@ struct Box2dEnvSpec {
 Box2dEnvSpec parse_box2d_spec(const std::string& world, const std::string& body, double leg_scale);
 WorldKind parse_world(const std::string& world);  // parkour | bipedal-walker
 BodyChoice parse_body(const std::string& body);   // walker | climber | short-walker
+const std::vector<std::string>& world_names();
+const std::vector<std::string>& body_names();
 // The task space of a world: parkour (gate_y, wall_spacing), bipedal-walker (stump_height,
 // stump_spacing).
 TaskSpace task_space_of(WorldKind world);

@@ -52,6 +52,11 @@ double inside(double value) {
 
 }  // namespace
 
+const std::vector<std::string>& toy_variant_names() {
+  static const std::vector<std::string> names = {"v1", "v2"};
+  return names;
+}
+
 ToyVariant parse_toy_variant(const std::string& text) {
   if (text == "v1") return ToyVariant::kV1;
   if (text == "v2") return ToyVariant::kV2;

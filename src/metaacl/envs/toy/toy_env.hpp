@@ -20,6 +20,7 @@ namespace metaacl {
 enum class ToyVariant { kV1, kV2 };
 
 ToyVariant parse_toy_variant(const std::string& text);  // "v1" or "v2"
+const std::vector<std::string>& toy_variant_names();
 std::string to_string(ToyVariant variant);
 
 class ToyEnv {
