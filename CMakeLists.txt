@@ -72,6 +72,6 @@ if(METAACL_BUILD_TESTS)
   # A private single-node Slurm (root and Debian's Slurm packages; fails saying why without).
   add_test(NAME slurm COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm_test.sh $<TARGET_FILE:metaacl_cli>)
   add_test(NAME teachers_link COMMAND ${PROJECT_SOURCE_DIR}/tests/teachers_link_test.sh $<TARGET_FILE:own_loop>)
-  set_tests_properties(cli slurm PROPERTIES LABELS integration)
+  set_tests_properties(cli slurm teachers_link PROPERTIES LABELS integration)
   set_tests_properties(slurm PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()

@@ -55,7 +55,8 @@ metaacl_module(envs_box2d DIRS envs/box2d LINK metaacl_envs box2d::box2d PkgConf
 metaacl_module(students SOURCES students/student.cpp students/toy_student.cpp
                students/drl_loader.cpp LINK metaacl_envs_toy ${CMAKE_DL_LIBS})
 target_compile_definitions(metaacl_students PRIVATE
-                           METAACL_DRL_BUILD_PATH="${PROJECT_BINARY_DIR}/libmetaacl_drl.so")
+                           METAACL_DRL_BUILD_PATH="${PROJECT_BINARY_DIR}/libmetaacl_drl.so"
+                           METAACL_DRL_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/libmetaacl_drl.so")
 metaacl_module(experiments DIRS experiments
                LINK metaacl_store metaacl_stats metaacl_plot metaacl_students metaacl_envs_box2d
                     nlohmann_json::nlohmann_json yaml-cpp Threads::Threads)

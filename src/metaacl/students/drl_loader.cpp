@@ -35,6 +35,9 @@ std::vector<std::filesystem::path> candidate_paths() {
     paths.push_back(folder / kDrlLibraryName);
     paths.push_back(folder.parent_path() / "lib" / kDrlLibraryName);
   }
+#ifdef METAACL_DRL_INSTALL_PATH
+  paths.emplace_back(METAACL_DRL_INSTALL_PATH);
+#endif
 #ifdef METAACL_DRL_BUILD_PATH
   paths.emplace_back(METAACL_DRL_BUILD_PATH);
 #endif

@@ -29,8 +29,8 @@ struct DrlStudentRequest {
 std::unique_ptr<Student> make_drl_student(const DrlStudentRequest& request);
 
 // The library's file name, and where it is looked for, in order: $METAACL_DRL_LIBRARY; beside
-// the program (or the Python extension) that contains this code, and ../lib of it; the build
-// folder this copy was built in.
+// the program (or the Python extension) that contains this code, and ../lib of it; the library
+// folder it was configured to be installed in; the build folder this copy was built in.
 inline constexpr const char* kDrlLibraryName = "libmetaacl_drl.so";
 // Both sides check this before exchanging a DrlStudentRequest; bump it when the struct changes.
 inline constexpr int kDrlPluginAbi = 1;
