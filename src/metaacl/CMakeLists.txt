@@ -51,9 +51,13 @@ metaacl_module(plot DIRS plot LINK fmt::fmt PkgConfig::CAIRO)
 metaacl_module(envs DIRS envs LINK metaacl_core)
 metaacl_module(envs_toy DIRS envs/toy LINK metaacl_envs)
 metaacl_module(envs_box2d DIRS envs/box2d LINK metaacl_envs box2d::box2d PkgConfig::CAIRO)
-# The students every program may build: the toy's, and the loader of the DRL ones.
+# The students every program may build: the toy's, the loader of the DRL ones, and the pieces of
+# those that need no libtorch (the replay buffer, the test sets).
 metaacl_module(students SOURCES students/student.cpp students/toy_student.cpp
-               students/drl_loader.cpp LINK metaacl_envs_toy ${CMAKE_DL_LIBS})
+               students/drl_loader.cpp students/drl_test_sets.cpp students/sac/replay_buffer.cpp
+               LINK metaacl_envs_toy ${CMAKE_DL_LIBS})
+set(metaacl_students_tests ${CMAKE_CURRENT_SOURCE_DIR}/students/drl_test_sets_test.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/students/sac/replay_buffer_test.cpp)
 target_compile_definitions(metaacl_students PRIVATE
                            METAACL_DRL_BUILD_PATH="${PROJECT_BINARY_DIR}/libmetaacl_drl.so"
                            METAACL_DRL_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/libmetaacl_drl.so")
@@ -62,9 +66,7 @@ metaacl_module(experiments DIRS experiments
                     nlohmann_json::nlohmann_json yaml-cpp Threads::Threads)
 
 # libmetaacl_drl.so: SAC (students/sac), the DRL student and its test sets.
-file(GLOB sac_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/students/sac/*.cpp)
-list(FILTER sac_sources EXCLUDE REGEX "_test\\.cpp$")
-add_library(metaacl_drl SHARED ${sac_sources} students/drl_student.cpp students/drl_test_sets.cpp
+add_library(metaacl_drl SHARED students/sac/sac_agent.cpp students/drl_student.cpp
             students/drl_plugin.cpp)
 target_include_directories(metaacl_drl PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # libtorch's headers are not warning-clean: include them as system headers.
@@ -82,14 +84,13 @@ metaacl_module_tests(store)
 metaacl_module_tests(plot)
 metaacl_module_tests(envs_toy)
 metaacl_module_tests(envs_box2d)
+metaacl_module_tests(students LINK metaacl_envs_box2d)
 metaacl_module_tests(experiments)
 if(TARGET metaacl_experiments_tests)
   add_dependencies(metaacl_experiments_tests metaacl_drl)  # its DRL tests open the library
 endif()
 if(METAACL_BUILD_TESTS)
-  file(GLOB drl_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/students/*_test.cpp
-       ${CMAKE_CURRENT_SOURCE_DIR}/students/sac/*_test.cpp)
-  add_executable(metaacl_drl_tests ${drl_tests})
+  add_executable(metaacl_drl_tests students/drl_student_test.cpp students/sac/sac_test.cpp)
   target_include_directories(metaacl_drl_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
   target_link_libraries(metaacl_drl_tests PRIVATE metaacl_drl ${TORCH_LIBRARIES} GTest::gtest_main)
   gtest_discover_tests(metaacl_drl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS drl)

@@ -5,7 +5,6 @@
 #include <filesystem>
 
 #include "metaacl/envs/box2d/box2d_env.hpp"
-#include "metaacl/students/drl_test_sets.hpp"
 #include "metaacl/testing/scratch_path.hpp"
 
 namespace metaacl {
@@ -23,24 +22,6 @@ DrlStudent small_student(std::uint64_t seed) {
   config.test_tasks = {Task{{0.0, 6.0}}, Task{{3.0, 0.0}}};
   config.pretest_tasks = {Task{{0.5, 3.0}}, Task{{1.0, 1.0}}, Task{{2.0, 2.0}}};
   return DrlStudent(std::make_unique<Box2dEnv>(spec), std::make_unique<Box2dEnv>(spec), config, seed);
-}
-
-TEST(DrlTestSets, GridsFollowTheReference) {
-  const std::vector<Task> grid = parkour_grid_225();
-  ASSERT_EQ(grid.size(), 225u);
-  EXPECT_EQ(grid[0], (Task{{2.5, 0.0}}));
-  EXPECT_EQ(grid[1][1], 0.0);  // gate_y varies fastest
-  EXPECT_NEAR(grid[1][0], 2.5 + 5.0 / 14, 1e-12);
-  EXPECT_EQ(grid[224], (Task{{7.5, 6.0}}));
-  const std::vector<Task> walkers = parkour_walker_test_set();
-  ASSERT_EQ(walkers.size(), 100u);
-  EXPECT_NEAR(walkers[9][0], 3.6, 1e-12);
-  EXPECT_NEAR(walkers[99][1], 6.0, 1e-12);
-  Box2dEnv env({box2d::WorldKind::kBipedalWalker, box2d::BodyChoice::kWalker, 1.0});
-  const std::vector<Task> bw = bipedal_walker_test_set(env.task_space());
-  ASSERT_EQ(bw.size(), 100u);
-  EXPECT_EQ(bw, bipedal_walker_test_set(env.task_space()));  // fixed for every student
-  for (const Task& t : bw) EXPECT_TRUE(env.task_space().contains(t));
 }
 
 TEST(DrlStudent, TrainsCountsStepsAndUpdatesAtTheEndOfEachEpisode) {
