@@ -116,11 +116,9 @@ TEST_F(CheckpointTest, ToyRunsResumeBitForBitForEveryTeacher) {
   const History history = History(store.trajectories()).eligible(config.lp_threshold);
   ASSERT_GT(history.size(), 0);
   const ExperimentPlan plan = plan_experiment(config, dir_);
-  // The classroom's ALP-GMM and the Oracle (the toy test covers the other teachers).
-  const std::vector<const RunSpec*> specs = {&plan.classroom_runs[0],
-                                             plan.find({"test", "Oracle", 0})};
+  std::vector<const RunSpec*> specs = {&plan.classroom_runs[0]};
+  for (const RunSpec& spec : plan.test_runs) specs.push_back(&spec);
   for (const RunSpec* spec : specs) {
-    ASSERT_NE(spec, nullptr);
     SCOPED_TRACE(spec->key.condition + " " + spec->key.phase);
     const store::RunRecord whole = execute_run(config, *spec, history);
     int restarts = 0;
