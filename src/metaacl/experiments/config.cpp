@@ -278,6 +278,32 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   return c;
 }
 
+TeacherOptions parse_teacher_options(const std::string& kind, const std::string& keys_json,
+                                     const std::string& source) {
+  const YAML::Node keys = load_yaml(keys_json, source);
+  if (!keys.IsMap()) throw InvalidArgument(fmt::format("{}: the options must be a mapping", source));
+  YAML::Node shared(YAML::NodeType::Map), condition(YAML::NodeType::Map);
+  condition["name"] = source;
+  condition["teacher"] = kind;
+  for (const auto& entry : keys) {
+    const auto key = entry.first.as<std::string>();
+    if (key == "fit_rate" || key == "bootstrap") {
+      shared["alp_gmm"][key] = entry.second;
+    } else if (key == "reward_window" || key == "time_period") {
+      shared["meta"][key] = entry.second;
+    } else if (key == "name" || key == "teacher") {
+      throw InvalidArgument(fmt::format("{}: {} is not an option", source, key));
+    } else {
+      condition[key] = entry.second;
+    }
+  }
+  MapReader r(shared, source, "");
+  ExperimentConfig c;
+  read_shared_teacher_settings(r, c, source);
+  r.finish();
+  return read_condition(condition, condition_defaults(c), source, "").teacher;
+}
+
 ExperimentConfig load_experiment_config(const std::filesystem::path& path,
                                         const std::vector<std::string>& overrides) {
   std::ifstream file(path);

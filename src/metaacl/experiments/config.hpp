@@ -90,6 +90,14 @@ ExperimentConfig load_experiment_config(const std::filesystem::path& path,
 ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& source,
                                          const std::vector<std::string>& overrides = {});
 
+// One teacher's options from the keys an experiment file gives a condition (random_ratio,
+// random_ratio_low, curriculum, adr_steps, adr_threshold, adr_queue, adr_boundary_probability,
+// oracle_threshold) and the shared ones (fit_rate, bootstrap, reward_window, time_period), in a
+// JSON object: the same defaults and checks as the file's, errors naming `source` and the key.
+// What the Python package builds its teachers from.
+TeacherOptions parse_teacher_options(const std::string& kind, const std::string& keys_json,
+                                     const std::string& source);
+
 // The configuration saved in a results folder (to_json's text), read by the same parser.
 ExperimentConfig parse_saved_config(const std::string& json_text, const std::string& source);
 // That of the database at `db`; InvalidArgument when it has none.

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <stdexcept>
 
@@ -130,6 +131,32 @@ void save_scene_png(const Scene& scene, const std::filesystem::path& path) {
   draw_scene(cr.get(), scene, 0, 0, kScale);
   cairo_surface_flush(surface.get());
   write_png(surface.get(), path);
+}
+
+RgbImage render_scene_rgb(const Scene& scene) {
+  RgbImage image;
+  image.width = static_cast<int>(std::lround(scene.width * kScale));
+  image.height = static_cast<int>(std::lround(scene.height * kScale));
+  SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, image.width, image.height),
+                     &cairo_surface_destroy);
+  ContextPtr cr(cairo_create(surface.get()), &cairo_destroy);
+  draw_scene(cr.get(), scene, 0, 0, kScale);
+  cairo_surface_flush(surface.get());
+  // RGB24 keeps each pixel as a native-endian 32-bit word 0x00RRGGBB.
+  const unsigned char* data = cairo_image_surface_get_data(surface.get());
+  const int stride = cairo_image_surface_get_stride(surface.get());
+  image.pixels.resize(static_cast<std::size_t>(image.width) * image.height * 3);
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      std::uint32_t word;
+      std::memcpy(&word, data + y * stride + 4 * x, 4);
+      std::uint8_t* out = &image.pixels[(static_cast<std::size_t>(y) * image.width + x) * 3];
+      out[0] = static_cast<std::uint8_t>(word >> 16);
+      out[1] = static_cast<std::uint8_t>(word >> 8);
+      out[2] = static_cast<std::uint8_t>(word);
+    }
+  }
+  return image;
 }
 
 void save_scene_sheet_png(const std::vector<SheetCell>& cells, int columns, double scale,

@@ -2,6 +2,7 @@
 // that follows the agent (600 × 430 px for Parkour, 600 × 400 for the BipedalWalker).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -12,6 +13,13 @@ namespace metaacl::box2d {
 
 // Throws std::runtime_error naming the path when the PNG cannot be written.
 void save_scene_png(const Scene& scene, const std::filesystem::path& path);
+
+// The same picture in memory: height × width × 3 bytes, RGB, row by row.
+struct RgbImage {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> pixels;
+};
+RgbImage render_scene_rgb(const Scene& scene);
 
 // A grid of scenes, each `scale` times the native size, with its caption under it.
 struct SheetCell {

@@ -1,0 +1,39 @@
+# The Python package `metaacl`: the extension module metaacl._metaacl (pybind11) and the pure
+# Python package around it, assembled in build/python/metaacl (PYTHONPATH=build/python) and
+# installed by `cmake --install` into the prefix's site-packages.
+# Debian's interpreter, which has python3-numpy and python3-pytest (another python3 may come
+# first on PATH).
+if(EXISTS /usr/bin/python3 AND NOT Python_EXECUTABLE)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG REQUIRED)
+
+set(package_dir ${PROJECT_BINARY_DIR}/python/metaacl)
+pybind11_add_module(metaacl_python MODULE src/module.cpp src/bind_teachers.cpp
+                    src/bind_history.cpp src/bind_envs.cpp)
+target_link_libraries(metaacl_python PRIVATE metaacl_experiments)
+target_compile_definitions(metaacl_python PRIVATE METAACL_VERSION="${PROJECT_VERSION}")
+set_target_properties(metaacl_python PROPERTIES OUTPUT_NAME _metaacl LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+add_dependencies(metaacl_python metaacl_drl)
+
+# The pure Python files, copied next to the extension at every build.
+file(GLOB package_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/metaacl/*)
+foreach(file IN LISTS package_files)
+  get_filename_component(name ${file} NAME)
+  add_custom_command(TARGET metaacl_python POST_BUILD
+                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${file} ${package_dir}/${name})
+endforeach()
+
+set(METAACL_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+    "Where cmake --install puts the metaacl package, relative to the prefix")
+install(TARGETS metaacl_python LIBRARY DESTINATION ${METAACL_PYTHON_INSTALL_DIR}/metaacl)
+install(FILES ${package_files} DESTINATION ${METAACL_PYTHON_INSTALL_DIR}/metaacl)
+
+if(METAACL_BUILD_TESTS)
+  add_test(NAME python COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+           ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python PROPERTIES LABELS integration
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;METAACL_CLI=$<TARGET_FILE:metaacl_cli>")
+endif()

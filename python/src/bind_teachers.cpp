@@ -1,0 +1,176 @@
+// metaacl._metaacl.Teacher: every teacher, built by the one factory (teachers/factory.hpp) from
+// the experiment files' option names. The Python classes of metaacl.teachers wrap it.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <fmt/format.h>
+
+#include "convert.hpp"
+#include "metaacl/core/error.hpp"
+#include "metaacl/core/reward_range.hpp"
+#include "metaacl/experiments/config.hpp"
+#include "py_history.hpp"
+
+namespace metaacl::python {
+namespace {
+
+class PyTeacher {
+ public:
+  PyTeacher(const std::string& kind, const std::vector<double>& low,
+            const std::vector<double>& high, const std::optional<std::vector<std::string>>& names,
+            std::uint64_t seed, const std::string& options_json,
+            std::optional<std::pair<double, double>> reward_range,
+            std::optional<std::vector<double>> initial_task, std::shared_ptr<PyHistory> history,
+            const std::string& selection, int knn, std::optional<long long> pretest_at,
+            std::optional<int> trajectory, std::optional<int> student_type)
+      : space_(make_task_space(low, high, names)), history_(std::move(history)) {
+    const std::string source = fmt::format("metaacl.teachers ({})", kind);
+    TeacherOptions options = parse_teacher_options(kind, options_json, source);
+    if (initial_task) options.adr.initial_task = Eigen::Map<const Eigen::VectorXd>(
+        initial_task->data(), static_cast<Eigen::Index>(initial_task->size()));
+    if (reward_range) {
+      if (!(reward_range->second > reward_range->first))
+        throw InvalidArgument(fmt::format("{}: reward_range must be (low, high) with low < high", source));
+      range_ = RewardRange{reward_range->first, reward_range->second};
+    }
+    if (uses_history(options.kind)) {
+      if (!history_) throw InvalidArgument(fmt::format("{} needs history= (a metaacl.History)", source));
+      priors_ = make_priors(*history_, selection, knn, pretest_at, trajectory, student_type, seed);
+    }
+    if (options.kind == TeacherKind::kAlpGmm) {
+      auto alp_gmm = std::make_unique<AlpGmmTeacher>(space_, options.alp_gmm, seed);
+      alp_gmm_ = alp_gmm.get();
+      teacher_ = std::move(alp_gmm);
+    } else {
+      teacher_ = make_teacher(options, space_, seed, priors_.get());
+    }
+  }
+
+  Eigen::VectorXd sample() { return teacher_->sample(); }
+  void update(const Eigen::VectorXd& task, double reward) {
+    const double normalised = range_ ? range_->normalise(reward) : reward;
+    if (!range_ && !(reward >= 0.0 && reward <= 1.0)) {
+      throw InvalidArgument(fmt::format(
+          "reward {} is not in [0, 1]: normalise it, or give the teacher reward_range=(low, high)",
+          reward));
+    }
+    teacher_->update(task, normalised);
+    rewards_.push_back(normalised);
+  }
+  void observe_kc(const Eigen::VectorXd& kc) { teacher_->observe_kc(kc); }
+  bool awaits_pretest() const { return teacher_->awaits_pretest(); }
+  std::string name() const { return teacher_->name(); }
+  const TaskSpace& space() const { return space_; }
+
+  py::array_t<std::int8_t> origins() const {
+    const auto& origins = teacher_->origins();
+    py::array_t<std::int8_t> out(static_cast<py::ssize_t>(origins.size()));
+    for (std::size_t i = 0; i < origins.size(); ++i)
+      out.mutable_data()[i] = static_cast<std::int8_t>(origins[i]);
+    return out;
+  }
+
+  py::list fits() const {
+    py::list out;
+    if (!alp_gmm_) return out;
+    for (const AlpGmmFit& fit : alp_gmm_->fits()) {
+      py::dict d;
+      d["episode"] = fit.episode;
+      py::list weights, means, covariances, alps;
+      for (int c = 0; c < fit.gmm.size(); ++c) {
+        const auto& g = fit.gmm.component(c);
+        weights.append(g.weight);
+        means.append(to_numpy(g.mean));
+        covariances.append(py::array(py::cast(Eigen::MatrixXd(g.covariance))));
+        alps.append(fit.mean_alp(c));
+      }
+      d["weights"] = weights;
+      d["means"] = means;
+      d["covariances"] = covariances;
+      d["mean_alps"] = alps;
+      out.append(d);
+    }
+    return out;
+  }
+
+  py::object choice() const {
+    if (!priors_) return py::none();
+    py::dict d;
+    d["selected"] = priors_->choice().selected;
+    d["neighbours"] = priors_->choice().neighbours;
+    return d;
+  }
+
+  const AlpGmmTeacher* alp_gmm() const { return alp_gmm_; }
+  const std::vector<double>& rewards() const { return rewards_; }
+
+ private:
+  TaskSpace space_;
+  std::shared_ptr<PyHistory> history_;
+  std::unique_ptr<HistoryPriors> priors_;
+  std::unique_ptr<Teacher> teacher_;
+  const AlpGmmTeacher* alp_gmm_ = nullptr;
+  std::optional<RewardRange> range_;
+  std::vector<double> rewards_;  // the normalised rewards given (a classroom's R_raw needs them)
+};
+
+}  // namespace
+
+// The trajectory a classroom student trained in Python leaves: its ALP-GMM teacher's fits and
+// R_raw, its KC vectors at K_pre and at the end, j_s and its scores.
+Trajectory trajectory_of(const py::object& teacher, int id, int student_type,
+                         const Eigen::VectorXd& pretest_kc, const Eigen::VectorXd& final_kc,
+                         const std::vector<double>& scores, long long pretest_at,
+                         long long final_step, double lp_threshold) {
+  const PyTeacher& t = teacher.cast<const PyTeacher&>();
+  if (!t.alp_gmm()) throw InvalidArgument("a classroom student's teacher must be metaacl.teachers.AlpGmm");
+  Trajectory trajectory;
+  trajectory.id = id;
+  trajectory.descriptor = {"python", "", student_type, 1.0, 0};
+  trajectory.fits = t.alp_gmm()->fits();
+  trajectory.reward_lp_threshold = lp_threshold;
+  trajectory.fit_reward_means =
+      compute_fit_reward_means(trajectory.fits, t.alp_gmm()->gaussians(), t.rewards(), lp_threshold);
+  trajectory.kc_steps = {pretest_at, final_step};
+  trajectory.kc = {pretest_kc, final_kc};
+  trajectory.score = final_kc.sum();  // j_s
+  trajectory.curve_scores = scores;
+  return trajectory;
+}
+
+void bind_teachers(py::module_& m) {
+  py::class_<PyTeacher>(m, "Teacher", "A teacher of metaacl (use the classes of metaacl.teachers).")
+      .def(py::init<const std::string&, const std::vector<double>&, const std::vector<double>&,
+                    const std::optional<std::vector<std::string>>&, std::uint64_t,
+                    const std::string&, std::optional<std::pair<double, double>>,
+                    std::optional<std::vector<double>>, std::shared_ptr<PyHistory>,
+                    const std::string&, int, std::optional<long long>, std::optional<int>,
+                    std::optional<int>>(),
+           py::arg("kind"), py::arg("low"), py::arg("high"), py::arg("names"), py::arg("seed"),
+           py::arg("options_json"), py::arg("reward_range"), py::arg("initial_task"),
+           py::arg("history"), py::arg("selection"), py::arg("knn"), py::arg("pretest_at"),
+           py::arg("trajectory"), py::arg("student_type"))
+      .def("sample", &PyTeacher::sample, py::call_guard<py::gil_scoped_release>(),
+           "The next task, a float64 array of the task space's dimension.")
+      .def("update", &PyTeacher::update, py::arg("task"), py::arg("reward"),
+           py::call_guard<py::gil_scoped_release>(),
+           "Learn from the episode's return on `task` (in [0, 1], or in reward_range).")
+      .def("observe_kc", &PyTeacher::observe_kc, py::arg("kc"),
+           py::call_guard<py::gil_scoped_release>(),
+           "The student's pre-test KC vector (AGAIN and IN with KC selection choose their "
+           "earlier student from it).")
+      .def_property_readonly("awaits_pretest", &PyTeacher::awaits_pretest,
+                             "True while AGAIN/IN wait for observe_kc().")
+      .def_property_readonly("name", &PyTeacher::name)
+      .def_property_readonly("origins", &PyTeacher::origins,
+                             "Per sampled task: 0 uniform, 1 an ALP-GMM Gaussian, 2 an IN niche.")
+      .def_property_readonly("fits", &PyTeacher::fits,
+                             "ALP-GMM's fits: dicts of episode, weights, means, covariances, mean_alps.")
+      .def_property_readonly("choice", &PyTeacher::choice,
+                             "AGAIN/IN: {'selected': id, 'neighbours': [...]} once chosen.")
+      .def_property_readonly("task_space",
+                             [](const PyTeacher& t) { return describe_task_space(t.space()); });
+  m.def("teacher_kinds", &teacher_kind_names, "The teacher names the factory knows.");
+}
+
+}  // namespace metaacl::python
