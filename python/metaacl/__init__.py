@@ -16,8 +16,9 @@ pre-trains, takes the student's KC vector with `observe_kc`, and follows the cur
 earlier student it chose.
 """
 from . import _metaacl
-from ._metaacl import History, HistoryBuilder, InvalidArgument
+from ._metaacl import History, HistoryBuilder, InvalidArgument, train_seeds
 from . import teachers, envs
 
 __version__ = _metaacl.__version__
-__all__ = ["History", "HistoryBuilder", "InvalidArgument", "teachers", "envs", "__version__"]
+__all__ = ["History", "HistoryBuilder", "InvalidArgument", "train_seeds", "teachers", "envs",
+           "__version__"]

@@ -25,6 +25,12 @@ class Teacher(_metaacl.Teacher):
                  initial_task=None, history=None, selection="kc", knn=5, pretest_at=None,
                  trajectory=None, student_type=None):
         options = {key: value for key, value in (options or {}).items() if value is not None}
+        # What pickling needs to build the same teacher again.
+        self._arguments = dict(low=list(low), high=list(high), names=names, seed=seed,
+                               reward_range=reward_range, options=options,
+                               initial_task=initial_task, history=history, selection=selection,
+                               knn=knn, pretest_at=pretest_at, trajectory=trajectory,
+                               student_type=student_type)
         super().__init__(self._kind, [float(v) for v in low], [float(v) for v in high],
                          None if names is None else list(names), int(seed), _json.dumps(options),
                          None if reward_range is None else tuple(map(float, reward_range)),
@@ -33,6 +39,28 @@ class Teacher(_metaacl.Teacher):
 
     def __repr__(self):
         return "metaacl.teachers.%s(name=%r)" % (type(self).__name__, self.name)
+
+    def __reduce__(self):
+        # A teacher is rebuilt from its arguments and replays its calls: the same state, bit for
+        # bit (the teachers' own state is not serialised; see docs/decisions.md).
+        history = self._arguments["history"]
+        if history is not None and not history.path:
+            raise TypeError("a teacher over a History built in Python cannot be pickled: "
+                            "save the HistoryBuilder to a file and History.load it")
+        arguments = dict(self._arguments,
+                         history=None if history is None else history.path)
+        return (_rebuild, (type(self), arguments, self._log()))
+
+
+def _rebuild(cls, arguments, log):
+    from ._metaacl import History
+    teacher = cls.__new__(cls)
+    if arguments["history"] is not None:
+        arguments = dict(arguments, history=History.load(arguments["history"]))
+    Teacher.__init__(teacher, arguments.pop("low"), arguments.pop("high"), **arguments)
+    calls, tasks, rewards, kcs = log
+    teacher._replay(calls, tasks, rewards, kcs)
+    return teacher
 
 
 class Random(Teacher):

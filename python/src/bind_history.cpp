@@ -35,8 +35,10 @@ std::shared_ptr<PyHistory> make_history(std::vector<Trajectory> trajectories, do
 
 std::shared_ptr<PyHistory> load_history(const std::filesystem::path& path) {
   HistoryExport loaded = load_history_export(path);
-  return make_history(std::move(loaded.trajectories), loaded.lp_threshold, loaded.pretest_at,
-                      loaded.db.string());
+  auto history = make_history(std::move(loaded.trajectories), loaded.lp_threshold,
+                              loaded.pretest_at, loaded.db.string());
+  history->path = loaded.db.string();
+  return history;
 }
 
 py::dict choose(const PyHistory& history, const Eigen::VectorXd& kc, int k,
@@ -175,6 +177,8 @@ void bind_history(py::module_& m) {
       })
       .def_property_readonly("lp_threshold", [](const PyHistory& h) { return h.lp_threshold; })
       .def_property_readonly("pretest_at", [](const PyHistory& h) { return h.pretest_at; })
+      .def_property_readonly("path", [](const PyHistory& h) { return h.path; },
+                             "The database it was loaded from ('' when built in Python).")
       .def("scores", [](const PyHistory& h) {
         std::vector<double> js;
         for (const auto& t : h.trajectories) js.push_back(t.score);

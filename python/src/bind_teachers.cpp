@@ -46,7 +46,10 @@ class PyTeacher {
     }
   }
 
-  Eigen::VectorXd sample() { return teacher_->sample(); }
+  Eigen::VectorXd sample() {
+    calls_.push_back(kSample);
+    return teacher_->sample();
+  }
   void update(const Eigen::VectorXd& task, double reward) {
     const double normalised = range_ ? range_->normalise(reward) : reward;
     if (!range_ && !(reward >= 0.0 && reward <= 1.0)) {
@@ -56,8 +59,43 @@ class PyTeacher {
     }
     teacher_->update(task, normalised);
     rewards_.push_back(normalised);
+    record_update(task, reward);  // only what the teacher accepted
   }
-  void observe_kc(const Eigen::VectorXd& kc) { teacher_->observe_kc(kc); }
+  void observe_kc(const Eigen::VectorXd& kc) {
+    calls_.push_back(kObserveKc);
+    kcs_.push_back(kc);
+    teacher_->observe_kc(kc);
+  }
+
+  // Every call so far (what pickling keeps): a fresh teacher built with the same arguments that
+  // replays them is in the same state, as a checkpoint's replay is (docs/decisions.md).
+  py::tuple log() const {
+    py::array_t<std::int8_t> calls(static_cast<py::ssize_t>(calls_.size()));
+    std::copy(calls_.begin(), calls_.end(), calls.mutable_data());
+    py::list kcs;
+    for (const auto& kc : kcs_) kcs.append(to_numpy(kc));
+    return py::make_tuple(calls, update_tasks_, update_rewards_, kcs);
+  }
+  void replay(const std::vector<std::int8_t>& calls, const std::vector<double>& tasks,
+              const std::vector<double>& rewards, const std::vector<Eigen::VectorXd>& kcs) {
+    if (!calls_.empty()) throw InvalidArgument("replay() needs a teacher that has not been used");
+    const std::size_t dims = static_cast<std::size_t>(space_.size());
+    std::size_t u = 0, k = 0;
+    for (const std::int8_t call : calls) {
+      if (call == kSample) {
+        sample();
+      } else if (call == kUpdate && u < rewards.size() && (u + 1) * dims <= tasks.size()) {
+        update(Eigen::Map<const Eigen::VectorXd>(tasks.data() + u * dims,
+                                                 static_cast<Eigen::Index>(dims)),
+               rewards[u]);
+        ++u;
+      } else if (call == kObserveKc && k < kcs.size()) {
+        observe_kc(kcs[k++]);
+      } else {
+        throw InvalidArgument("replay(): the log is inconsistent");
+      }
+    }
+  }
   bool awaits_pretest() const { return teacher_->awaits_pretest(); }
   std::string name() const { return teacher_->name(); }
   const TaskSpace& space() const { return space_; }
@@ -105,6 +143,14 @@ class PyTeacher {
   const std::vector<double>& rewards() const { return rewards_; }
 
  private:
+  static constexpr std::int8_t kSample = 0, kUpdate = 1, kObserveKc = 2;
+
+  void record_update(const Eigen::VectorXd& task, double reward) {
+    calls_.push_back(kUpdate);
+    update_tasks_.insert(update_tasks_.end(), task.data(), task.data() + task.size());
+    update_rewards_.push_back(reward);
+  }
+
   TaskSpace space_;
   std::shared_ptr<PyHistory> history_;
   std::unique_ptr<HistoryPriors> priors_;
@@ -112,6 +158,10 @@ class PyTeacher {
   const AlpGmmTeacher* alp_gmm_ = nullptr;
   std::optional<RewardRange> range_;
   std::vector<double> rewards_;  // the normalised rewards given (a classroom's R_raw needs them)
+  // The call log.
+  std::vector<std::int8_t> calls_;
+  std::vector<double> update_tasks_, update_rewards_;
+  std::vector<Eigen::VectorXd> kcs_;
 };
 
 }  // namespace
@@ -169,7 +219,10 @@ void bind_teachers(py::module_& m) {
       .def_property_readonly("choice", &PyTeacher::choice,
                              "AGAIN/IN: {'selected': id, 'neighbours': [...]} once chosen.")
       .def_property_readonly("task_space",
-                             [](const PyTeacher& t) { return describe_task_space(t.space()); });
+                             [](const PyTeacher& t) { return describe_task_space(t.space()); })
+      .def("_log", &PyTeacher::log, "The calls so far (pickling keeps them).")
+      .def("_replay", &PyTeacher::replay, py::arg("calls"), py::arg("tasks"), py::arg("rewards"),
+           py::arg("kcs"), "Replay a log on a fresh teacher (unpickling).");
   m.def("teacher_kinds", &teacher_kind_names, "The teacher names the factory knows.");
 }
 

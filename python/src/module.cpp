@@ -5,6 +5,8 @@
 
 #include "convert.hpp"
 #include "metaacl/core/error.hpp"
+#include "metaacl/core/rng.hpp"
+#include "metaacl/experiments/single_run.hpp"
 
 namespace metaacl::python {
 
@@ -44,6 +46,17 @@ PYBIND11_MODULE(_metaacl, m) {
   m.doc() = "metaacl's C++ core: teachers, the history H and environments (see the metaacl package).";
   m.attr("__version__") = METAACL_VERSION;
   pybind11::register_exception<metaacl::InvalidArgument>(m, "InvalidArgument", PyExc_ValueError);
+  m.def(
+      "train_seeds",
+      [](std::uint64_t seed, const std::string& variant) {
+        pybind11::dict out;
+        out["teacher_seed"] = metaacl::Rng(seed).split("teacher").seed();
+        out["student_type"] = metaacl::draw_student_type(metaacl::parse_toy_variant(variant), seed);
+        return out;
+      },
+      pybind11::arg("seed"), pybind11::arg("variant") = "v1",
+      "What `metaacl train --seed SEED` derives from its seed: the teacher's seed and the toy "
+      "student's type (when --student-type is not given).");
   metaacl::python::bind_teachers(m);
   metaacl::python::bind_history(m);
   metaacl::python::bind_envs(m);

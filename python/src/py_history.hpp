@@ -16,6 +16,7 @@ struct PyHistory {
   double lp_threshold = 0.2;             // δ_LP
   long long pretest_at = 0;              // K_pre of the classroom's KC vectors
   std::string source;                    // where it came from, for messages
+  std::string path;                      // the database it was loaded from, else empty
 };
 
 // The PriorSource of AGAIN/IN over `history`. `trajectory` >= 0 follows that classroom student

@@ -1,6 +1,8 @@
 """The paper's whole protocol with students trained in Python: a classroom taught by ALP-GMM
 makes H, a new student's KC pre-test chooses an earlier student, AGAIN follows its curriculum."""
 import os
+import sqlite3
+import struct
 import subprocess
 
 import numpy as np
@@ -101,3 +103,15 @@ def test_an_experiment_file_takes_the_saved_history(classroom, tmp_path):
                              str(tmp_path / "out")], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert "| AGAIN-R |" in result.stdout and "| ALP-GMM |" in result.stdout
+    # The CLI's AGAIN-R chose, for each test student, what History.select chooses from the
+    # same KC vector.
+    database = sqlite3.connect(str(tmp_path / "out" / "experiment.db"))
+    rows = database.execute("SELECT selected, pretest_kc FROM runs WHERE condition = 'AGAIN-R'")
+    history = metaacl.History.load(str(path))
+    checked = 0
+    for selected, blob in rows:
+        (size,) = struct.unpack_from("<I", blob)
+        kc = np.frombuffer(blob, dtype="<f8", offset=4, count=size)
+        assert history.select(kc, k=5)["selected"] == selected
+        checked += 1
+    assert checked == 2

@@ -1,6 +1,11 @@
 """The teachers from Python: the same C++ objects as the CLI's, with the experiment files'
 option names and checks."""
+import csv
 import math
+import os
+import pickle
+import subprocess
+import threading
 
 import numpy as np
 import pytest
@@ -92,3 +97,82 @@ def test_the_oracle_moves_along_its_line():
         oracle.update(oracle.sample(), 1.0)
     end = np.array([oracle.sample() for _ in range(200)]).mean(axis=0)
     assert end == pytest.approx([3.0, 0.0], abs=0.4)
+
+
+@pytest.mark.skipif("METAACL_CLI" not in os.environ, reason="ctest gives the CLI's path")
+def test_a_python_loop_reproduces_metaacl_train_exactly(tmp_path):
+    seed, episodes, every = 3, 30000, 5000
+    subprocess.run([os.environ["METAACL_CLI"], "train", "--teacher", "alp-gmm", "--seed",
+                    str(seed), "--episodes", str(episodes), "--eval-every", str(every), "--out",
+                    str(tmp_path / "cli"), "--quiet"], check=True)
+    with open(tmp_path / "cli" / "progress.csv") as f:
+        cli = [(int(r["episode"]), float(r["score"])) for r in csv.DictReader(f)]
+    seeds = metaacl.train_seeds(seed)
+    teacher = teachers.AlpGmm([0, 0], [1, 1], seed=seeds["teacher_seed"])
+    student = metaacl.envs.Toy("v1", seeds["student_type"])
+    ours = [(0, student.score())]
+    for episode in range(1, episodes + 1):
+        task = teacher.sample()
+        teacher.update(task, student.train_episode(task))
+        if episode % every == 0:
+            ours.append((episode, student.score()))
+    assert ours == cli
+
+
+def test_wrong_shapes_types_and_values_raise_python_errors():
+    teacher = teachers.AlpGmm([0, 0], [1, 1])
+    with pytest.raises(ValueError, match="3 dimensions"):
+        teacher.update(np.zeros(3), 0.5)
+    with pytest.raises(TypeError):
+        teacher.update("a task", 0.5)
+    with pytest.raises(TypeError):
+        teacher.update(np.zeros(2), "high")
+    with pytest.raises(ValueError, match="'x1' = inf is outside"):
+        teacher.update(np.array([0.5, math.inf]), 0.5)
+    with pytest.raises(ValueError, match="unknown teacher"):
+        metaacl._metaacl.Teacher("magic", [0], [1], None, 0, "{}", None, None, None, "kc", 5,
+                                 None, None, None)
+    with pytest.raises(ValueError, match="curriculum"):
+        teachers.In([0, 0], [1, 1], history=None, curriculum="sideways")
+    with pytest.raises(ValueError, match="names has 1 entries"):
+        teachers.Random([0, 0], [1, 1], names=["x"])
+
+
+def test_a_pickled_teacher_continues_exactly():
+    def run(teacher, episodes, start):
+        out = []
+        for i in range(start, start + episodes):
+            task = teacher.sample()
+            teacher.update(task, (i * 37 % 11) / 10)
+            out.append(task)
+        return np.array(out)
+
+    whole = teachers.AlpGmm([0, 0], [1, 1], seed=9)
+    expected = run(whole, 1200, 0)
+    first = teachers.AlpGmm([0, 0], [1, 1], seed=9)
+    run(first, 700, 0)
+    restored = pickle.loads(pickle.dumps(first))
+    assert type(restored) is teachers.AlpGmm
+    assert np.array_equal(run(restored, 500, 700), expected[700:])
+    assert len(restored.fits) == len(whole.fits)
+
+
+def test_updates_release_the_gil():
+    # Two threads each drive their own teacher; both finish (no deadlock) and give the same
+    # tasks as a single-threaded run.
+    def drive(results, index):
+        teacher = teachers.AlpGmm([0, 0], [1, 1], seed=4)
+        tasks = []
+        for i in range(1500):
+            task = teacher.sample()
+            teacher.update(task, (i % 5) / 5)
+            tasks.append(task)
+        results[index] = np.array(tasks)
+
+    results = [None, None]
+    threads = [threading.Thread(target=drive, args=(results, i)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert np.array_equal(results[0], results[1])
