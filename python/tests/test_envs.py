@@ -52,6 +52,21 @@ def test_bipedal_walker_renders_rgb_and_refuses_bad_actions():
     assert env.task_space["names"] == ["stump_height", "stump_spacing"]
 
 
+def test_an_episode_is_truncated_at_the_time_limit_and_observations_keep_their_bounds():
+    env = envs.Parkour(body="walker")  # its hull is not critical: lying still is no failure
+    obs, _ = env.reset(seed=2, options={"task": [2.5, 6.0]})
+    low, high = env.observation_space.low, env.observation_space.high
+    steps, terminated, truncated = 0, False, False
+    while not (terminated or truncated):
+        assert np.all(obs >= low) and np.all(obs <= high)
+        obs, reward, terminated, truncated, _ = env.step(np.zeros(4))  # standing still
+        assert isinstance(reward, float)
+        steps += 1
+    assert truncated and not terminated and steps == env.max_episode_steps == 2000
+    with pytest.raises(ValueError, match="before reset"):
+        env.step(np.zeros(4))  # the episode is over: reset first
+
+
 def test_the_package_says_its_version_and_lists_the_teachers():
     assert metaacl.__version__.count(".") == 2
     assert "again" in metaacl._metaacl.teacher_kinds()
