@@ -15,7 +15,7 @@ const std::vector<std::string>& curriculum_mode_names() {
 
 CurriculumMode parse_curriculum_mode(const std::string& text) {
   for (CurriculumMode mode : {CurriculumMode::kReward, CurriculumMode::kTime, CurriculumMode::kPool}) {
-    if (text == to_string(mode) || (text.size() == 1 && text[0] == mode_letter(mode))) return mode;
+    if (text == to_string(mode)) return mode;
   }
   throw InvalidArgument(fmt::format("curriculum '{}' is not one of {}", text,
                                     fmt::join(curriculum_mode_names(), ", ")));

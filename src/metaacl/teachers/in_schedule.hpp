@@ -16,7 +16,7 @@ namespace metaacl {
 
 enum class CurriculumMode { kTime, kPool, kReward };
 
-CurriculumMode parse_curriculum_mode(const std::string& text);  // "time", "pool", "reward"
+CurriculumMode parse_curriculum_mode(const std::string& text);  // one of curriculum_mode_names()
 const std::vector<std::string>& curriculum_mode_names();
 std::string to_string(CurriculumMode mode);
 char mode_letter(CurriculumMode mode);  // T, P, R
