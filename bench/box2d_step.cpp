@@ -41,6 +41,7 @@ Timing time_steps(const box2d::Box2dEnvSpec& spec, long long steps, std::uint64_
 }  // namespace
 
 int main(int argc, char** argv) {
+  metaacl::bench::report_blas_environment();
   bench::Flags flags(argc, argv, "usage: box2d_step [--steps N] [--repeats R]");
   const long long steps = flags.get("--steps", 100000LL);
   const int repeats = flags.get("--repeats", 3);

@@ -47,6 +47,7 @@ std::unique_ptr<DrlStudent> make_walker(int train_frequency) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  metaacl::bench::report_blas_environment();
   bench::Flags flags(argc, argv,
                      "usage: checkpoint_cost [--fill N] [--steps N] [--every N] [--repeats R] "
                      "[--dir DIR]");

@@ -21,6 +21,7 @@ std::string default_script() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  metaacl::bench::report_blas_environment();
   metaacl::bench::Flags flags(argc, argv,
                               "usage: gmm_select [--reps N] [--sklearn-script PATH] [--no-sklearn]");
   const int reps = flags.get("--reps", 200);

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "flags.hpp"
+#include "timing.hpp"
 #include "metaacl/core/rng.hpp"
 #include "metaacl/experiments/history_export.hpp"
 #include "metaacl/experiments/training_loop.hpp"
@@ -21,6 +22,7 @@
 using namespace metaacl;
 
 int main(int argc, char** argv) {
+  metaacl::bench::report_blas_environment();
   bench::Flags flags(argc, argv,
                      "usage: in_r_prior --history DB [--trajectories a,b,...] [--students M] "
                      "[--episodes N] [--window W] [--stall S]");

@@ -72,10 +72,12 @@ def main():
                         help="episodes of the scikit-learn run (default: --episodes)")
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args()
-    for variable in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE"):
-        if variable in os.environ:
-            print("warning: %s is set (it forces OpenBLAS's AVX2 kernels)" % variable,
-                  file=sys.stderr)
+    forced = [v for v in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE") if v in os.environ]
+    if forced:
+        print("warning: %s set: OpenBLAS is forced to those kernels; unset them to measure what "
+              "a user's machine does" % ", ".join(forced), file=sys.stderr)
+    else:
+        print("openblas: OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE unset", file=sys.stderr)
 
     python_s, score = python_run(args.episodes, args.seed)
     print("python_run_s=%.3f" % python_s)

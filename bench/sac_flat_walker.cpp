@@ -62,6 +62,7 @@ void write_loop_state(const std::filesystem::path& file, const LoopState& state)
 }  // namespace
 
 int main(int argc, char** argv) {
+  metaacl::bench::report_blas_environment();
   bench::Flags flags(argc, argv,
                      "usage: sac_flat_walker [--budget N] [--eval-every E] [--seed S] [--target R] "
                      "[--checkpoint DIR] [--checkpoint-every C]");

@@ -21,6 +21,7 @@
 using namespace metaacl;
 
 int main(int argc, char** argv) {
+  metaacl::bench::report_blas_environment();
   bench::Flags flags(argc, argv, "usage: sac_step [--steps N] [--threads T]");
   const long long steps = flags.get("--steps", 20000LL);
   const int threads = flags.get("--threads", 1);

@@ -5,12 +5,31 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace metaacl::bench {
+
+// Says on stderr whether OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE are set: on these machines they
+// force OpenBLAS's AVX2 kernels (about half the speed of its AVX-512 ones), so a figure measured
+// with them is not what a user's machine does. `env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE`
+// unsets them for one command.
+inline void report_blas_environment() {
+  std::string set;
+  for (const char* name : {"OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE"}) {
+    if (const char* value = std::getenv(name)) set += std::string(set.empty() ? "" : ", ") + name + "=" + value;
+  }
+  if (set.empty()) {
+    std::fprintf(stderr, "openblas: OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE unset (the CPU's own kernels)\n");
+  } else {
+    std::fprintf(stderr, "warning: %s set: OpenBLAS is forced to those kernels; unset them "
+                 "(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE) to measure what a user's machine does\n",
+                 set.c_str());
+  }
+}
 
 inline double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());

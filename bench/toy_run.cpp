@@ -19,6 +19,7 @@
 #include "timing.hpp"
 
 int main(int argc, char** argv) {
+  metaacl::bench::report_blas_environment();
   metaacl::bench::Flags flags(argc, argv,
                               "usage: toy_run [--seeds N] [--episodes N] [--threads T] [--teacher random|alp-gmm|adr]");
   const int seeds = flags.get("--seeds", 5);
