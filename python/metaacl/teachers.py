@@ -38,7 +38,10 @@ class Teacher(_metaacl.Teacher):
                          history, selection, int(knn), pretest_at, trajectory, student_type)
 
     def __repr__(self):
-        return "metaacl.teachers.%s(name=%r)" % (type(self).__name__, self.name)
+        # Python-side fields only: repr must work even when __init__ raised.
+        arguments = getattr(self, "_arguments", {})
+        return "metaacl.teachers.%s(low=%r, high=%r, seed=%r)" % (
+            type(self).__name__, arguments.get("low"), arguments.get("high"), arguments.get("seed"))
 
     def __reduce__(self):
         # A teacher is rebuilt from its arguments and replays its calls: the same state, bit for
@@ -125,9 +128,10 @@ class _FromHistory(Teacher):
                          history=history, selection=selection, knn=knn, pretest_at=pretest_at,
                          trajectory=trajectory, student_type=student_type,
                          options=dict(curriculum=curriculum, random_ratio=random_ratio,
-                                      random_ratio_low=random_ratio_low, fit_rate=fit_rate,
-                                      bootstrap=bootstrap, reward_window=reward_window,
-                                      time_period=time_period))
+                                      # IN never samples uniformly after the selection
+                                      random_ratio_low=None if self._kind == "in" else random_ratio_low,
+                                      fit_rate=fit_rate, bootstrap=bootstrap,
+                                      reward_window=reward_window, time_period=time_period))
 
 
 class Again(_FromHistory):

@@ -10,6 +10,7 @@
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/envs/box2d/box2d_env.hpp"
+#include "metaacl/experiments/config_checks.hpp"
 #include "metaacl/experiments/yaml_map_reader.hpp"
 
 namespace metaacl {
@@ -53,6 +54,8 @@ void read_env(MapReader& r, ExperimentConfig& c, const std::string& source) {
         fmt::format("toy or one of {}", fmt::join(box2d::world_names(), ", ")));
     e.read_parsed("variant", c.toy_variant, &parse_toy_variant);
     e.read("bodies", c.bodies);
+    if (env["bodies"] && c.bodies.empty() && c.box2d())
+      e.fail("env.bodies", "= [] must list at least one body");
     std::string leg_scale = "1";
     if (YAML::Node node = e.child("leg_scale")) leg_scale = node.as<std::string>();
     if (leg_scale == "random") {
@@ -67,6 +70,9 @@ void read_env(MapReader& r, ExperimentConfig& c, const std::string& source) {
   if (c.bodies.empty() && c.env == "bipedal-walker") c.bodies = {"walker"};
   for (std::size_t i = 0; i < c.bodies.size(); ++i) {
     const std::string key = fmt::format("env.bodies[{}]", i);
+    if (std::find(c.bodies.begin(), c.bodies.begin() + static_cast<long>(i), c.bodies[i]) !=
+        c.bodies.begin() + static_cast<long>(i))
+      r.fail(key, fmt::format("= {} is listed twice", c.bodies[i]));
     if (!c.box2d()) r.fail(key, fmt::format("= {}: the {} env has no bodies", c.bodies[i], c.env));
     try {
       box2d::parse_box2d_spec(c.env, c.bodies[i], 1.0);
@@ -152,12 +158,19 @@ ConditionConfig condition_defaults(const ExperimentConfig& c) {
 }
 
 ConditionConfig read_condition(YAML::Node node, ConditionConfig c, const std::string& source,
-                               const std::string& path) {
+                               const std::string& path, bool strict) {
   MapReader r(node, source, path);
   r.read("name", c.name);
   if (c.name.empty()) r.fail(r.key_path("name"), "is required");
+  if (!safe_condition_name(c.name)) {
+    r.fail(r.key_path("name"), fmt::format("= '{}' may hold only letters, digits, spaces and "
+                                           "_ - + % ( ) [ ]", c.name));
+  }
   TeacherOptions& t = c.teacher;
+  if (!node["teacher"])
+    r.fail(r.key_path("teacher"), fmt::format("is required: one of {}", fmt::join(teacher_kind_names(), ", ")));
   r.read_parsed("teacher", t.kind, &parse_teacher_kind);
+  if (strict) refuse_unused_options(node, c, r);
   r.read_parsed("curriculum", t.again.curriculum.mode, &parse_curriculum_mode);
   r.read_parsed("selection", c.selection, &parse_prior_selection);
   r.read("random_ratio", t.alp_gmm.random_ratio, probability(), "in [0, 1]");
@@ -180,7 +193,7 @@ ConditionConfig read_condition(YAML::Node node, ConditionConfig c, const std::st
   return c;
 }
 
-void read_conditions(MapReader& r, ExperimentConfig& c, const std::string& source) {
+void read_conditions(MapReader& r, ExperimentConfig& c, const std::string& source, bool strict) {
   const YAML::Node conditions = r.child("conditions");
   if (!conditions || !conditions.IsSequence() || conditions.size() == 0) {
     r.fail("conditions", "must be a non-empty list");
@@ -189,7 +202,7 @@ void read_conditions(MapReader& r, ExperimentConfig& c, const std::string& sourc
   const ConditionConfig defaults = condition_defaults(c);
   for (std::size_t i = 0; i < conditions.size(); ++i) {
     const std::string path = fmt::format("conditions[{}]", i);
-    ConditionConfig condition = read_condition(conditions[i], defaults, source, path);
+    ConditionConfig condition = read_condition(conditions[i], defaults, source, path, strict);
     if (!names.insert(condition.name).second)
       r.fail(path + ".name", "repeats '" + condition.name + "'");
     c.conditions.push_back(std::move(condition));
@@ -215,8 +228,23 @@ void validate_conditions(const ExperimentConfig& c, const MapReader& r) {
                                        "KC vectors are taken at evaluations)",
                                        c.pretest_at, c.eval_every));
     }
-    if (kc_selection && c.condition_budget(condition) <= c.pretest_at)
-      r.fail(at + ".budget", "must be above pretest_at");
+    if (kc_selection && condition.budget > 0 && condition.budget <= c.pretest_at) {
+      r.fail(at + ".budget", fmt::format("= {} must be above pretest_at = {}", condition.budget,
+                                         c.pretest_at));
+    }
+    if (condition.teacher.kind == TeacherKind::kAdr) {
+      const TaskSpace space = c.box2d() ? box2d::task_space_of(box2d::parse_world(c.env))
+                                        : ToyEnv::task_space();
+      const auto& steps = condition.teacher.adr.step_sizes;
+      for (int d = 0; d < space.size() && d < static_cast<int>(steps.size()); ++d) {
+        const double width = space.highs()[d] - space.lows()[d];
+        if (!(steps[d] > 0.0 && steps[d] < width)) {
+          r.fail(fmt::format("{}.adr_steps[{}]", at, d),
+                 fmt::format("= {} must be in (0, {}) (the width of {})", steps[d], width,
+                             space.dimensions()[d].name));
+        }
+      }
+    }
   }
 }
 
@@ -238,25 +266,15 @@ void validate_experiment(const ExperimentConfig& c, const MapReader& r) {
     r.fail("report.baseline", fmt::format("= '{}' is not a condition name", c.baseline));
 }
 
-YAML::Node load_yaml(const std::string& yaml_text, const std::string& source) {
-  try {
-    return YAML::Load(yaml_text);
-  } catch (const YAML::Exception& error) {
-    throw InvalidArgument(fmt::format("{}: not valid YAML: {}", source, error.what()));
-  }
-}
-
-}  // namespace
-
-ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& source,
-                                         const std::vector<std::string>& overrides) {
-  YAML::Node root = load_yaml(yaml_text, source);
+ExperimentConfig parse_config(const std::string& yaml_text, const std::string& source,
+                              const std::vector<std::string>& overrides, bool strict) {
+  YAML::Node root = load_yaml_document(yaml_text, source);
   for (const auto& assignment : overrides) apply_override(root, assignment, source);
 
   MapReader r(root, source, "");
   ExperimentConfig c;
   r.read("name", c.name);
-  r.read("seed", c.seed);
+  read_seed(r, c.seed);
   r.read("jobs", c.jobs, at_least(0), ">= 0");
   r.read<long long>("checkpoint_every", c.checkpoint_every, at_least(0LL), ">= 0 (0: off)");
   r.read<long long>("budget", c.budget, at_least(1LL), ">= 1");
@@ -268,7 +286,7 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   read_sac(r, c.sac, source);
   read_shared_teacher_settings(r, c, source);
   read_phases(r, c, source);
-  read_conditions(r, c, source);
+  read_conditions(r, c, source, strict);
   r.finish();
 
   apply_scale(c);
@@ -278,12 +296,19 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   return c;
 }
 
+}  // namespace
+
+ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& source,
+                                         const std::vector<std::string>& overrides) {
+  return parse_config(yaml_text, source, overrides, true);
+}
+
 TeacherOptions parse_teacher_options(const std::string& kind, const std::string& keys_json,
                                      const std::string& source) {
-  const YAML::Node keys = load_yaml(keys_json, source);
+  const YAML::Node keys = load_yaml_document(keys_json, source);
   if (!keys.IsMap()) throw InvalidArgument(fmt::format("{}: the options must be a mapping", source));
   YAML::Node shared(YAML::NodeType::Map), condition(YAML::NodeType::Map);
-  condition["name"] = source;
+  condition["name"] = kind;  // a name the checks accept; errors name `source`
   condition["teacher"] = kind;
   for (const auto& entry : keys) {
     const auto key = entry.first.as<std::string>();
@@ -301,7 +326,7 @@ TeacherOptions parse_teacher_options(const std::string& kind, const std::string&
   ExperimentConfig c;
   read_shared_teacher_settings(r, c, source);
   r.finish();
-  return read_condition(condition, condition_defaults(c), source, "").teacher;
+  return read_condition(condition, condition_defaults(c), source, "", true).teacher;
 }
 
 ExperimentConfig load_experiment_config(const std::filesystem::path& path,
@@ -319,7 +344,8 @@ ExperimentConfig load_experiment_config(const std::filesystem::path& path,
 }
 
 ExperimentConfig parse_saved_config(const std::string& json_text, const std::string& source) {
-  return parse_experiment_config(json_text, source);  // JSON is YAML
+  // JSON is YAML. The saved file lists every condition option, used or not.
+  return parse_config(json_text, source, {}, false);
 }
 
 }  // namespace metaacl

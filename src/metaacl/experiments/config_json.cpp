@@ -9,6 +9,7 @@
 #include "metaacl/core/error.hpp"
 
 #include "metaacl/experiments/config.hpp"
+#include "metaacl/experiments/config_checks.hpp"
 
 namespace metaacl {
 namespace {
@@ -95,8 +96,23 @@ ExperimentConfig read_saved_config(store::ExperimentStore& store, const std::fil
 }
 
 std::string to_yaml(const ExperimentConfig& config) {
-  // JSON is YAML: parse it, then emit maps and lists of maps as blocks.
-  YAML::Node root = YAML::Load(to_json(config).dump());
+  // JSON is YAML: parse it, then emit maps and lists of maps as blocks. Each condition shows the
+  // options its teacher uses (the saved JSON keeps them all), so the file runs as it is.
+  nlohmann::json json = to_json(config);
+  for (std::size_t i = 0; i < config.conditions.size(); ++i) {
+    const auto& used = keys_of(config.conditions[i].teacher.kind);
+    nlohmann::json& condition = json["conditions"][i];
+    for (auto it = condition.begin(); it != condition.end();) {
+      const std::string& key = it.key();
+      const bool common = key == "name" || key == "teacher" || key == "budget" || key == "fine_tune";
+      if (common || std::find(used.begin(), used.end(), key) != used.end()) {
+        ++it;
+      } else {
+        it = condition.erase(it);
+      }
+    }
+  }
+  YAML::Node root = YAML::Load(json.dump());
   use_block_style(root);
   YAML::Emitter out;
   out << root;

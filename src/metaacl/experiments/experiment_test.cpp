@@ -209,6 +209,58 @@ TEST(ConfigTest, MalformedFilesNameFileKeyAndValue) {
   expect_config_error("budget: [1\n", "not valid YAML");
 }
 
+TEST(ConfigTest, RefusesWhatUsedToBeAcceptedSilently) {
+  const std::string conditions = "conditions:\n  - {name: ALP-GMM, teacher: alp-gmm}\n";
+  // Duplicate keys (the first used to win) and several documents (the later ignored).
+  expect_config_error("budget: 100\nbudget: 200\n" + conditions, "budget is given twice");
+  expect_config_error("conditions:\n  - {name: A, teacher: random, teacher: adr}\n"
+                      "report: {baseline: A}\n", "conditions[0].teacher is given twice");
+  expect_config_error(conditions + "---\nbudget: 5\n", "holds 2 YAML documents");
+  // A condition without a teacher (it used to become ALP-GMM).
+  expect_config_error("conditions:\n  - {name: A}\nreport: {baseline: A}\n",
+                      "conditions[0].teacher is required: one of random, alp-gmm");
+  // Bodies: none, or one twice.
+  expect_config_error("env: {name: parkour, bodies: []}\n" + conditions,
+                      "env.bodies = [] must list at least one body");
+  expect_config_error("env: {name: parkour, bodies: [walker, walker]}\n" + conditions,
+                      "env.bodies[1] = walker is listed twice");
+  // NaN and infinity in any number.
+  expect_config_error("scale: .inf\n" + conditions, "scale = .inf must be a finite number");
+  expect_config_error("sac: {learning_rate: .inf}\n" + conditions,
+                      "sac.learning_rate = .inf must be a finite number");
+  expect_config_error("conditions:\n  - {name: A, teacher: adr, adr_steps: [.nan, -5]}\n"
+                      "report: {baseline: A}\n", "conditions[0].adr_steps = [.nan, -5] must be a finite number");
+  // ADR steps positive and below the space's width.
+  expect_config_error("conditions:\n  - {name: A, teacher: adr, adr_steps: [0.05, 2]}\n"
+                      "report: {baseline: A}\n", "conditions[0].adr_steps[1] = 2 must be in (0, 1)");
+  expect_config_error("conditions:\n  - {name: A, teacher: adr, adr_steps: [0, 0.1]}\n"
+                      "report: {baseline: A}\n", "conditions[0].adr_steps[0] = 0 must be in (0, 1)");
+  // Options of another teacher.
+  expect_config_error("conditions:\n  - {name: A, teacher: random, adr_steps: [0.1, 0.1]}\n"
+                      "report: {baseline: A}\n",
+                      "conditions[0].adr_steps is not an option of teacher random");
+  expect_config_error("conditions:\n  - {name: A, teacher: in, random_ratio_low: 0.1}\n"
+                      "report: {baseline: A}\nclassroom: {students: 2}\n",
+                      "conditions[0].random_ratio_low is not an option of teacher in");
+  // Seeds outside [0, 2^64).
+  expect_config_error("seed: -1\n" + conditions, "seed = -1 must be an integer in [0, 2^64)");
+  expect_config_error("seed: 18446744073709551616\n" + conditions,
+                      "seed = 18446744073709551616 must be an integer in [0, 2^64)");
+  // Names that would break the table, file names or --set.
+  expect_config_error("conditions:\n  - {name: A.B, teacher: random}\nreport: {baseline: A.B}\n",
+                      "conditions[0].name = 'A.B' may hold only letters, digits");
+  expect_config_error("conditions:\n  - {name: \"A/B\", teacher: random}\n", "may hold only");
+  // A budget at or below pretest_at names the key that was written.
+  expect_config_error("budget: 30000\npretest_at: 20000\neval_every: 10000\nclassroom: {students: 2}\n"
+                      "conditions:\n  - {name: A, teacher: again, budget: 20000}\nreport: {baseline: A}\n",
+                      "conditions[0].budget = 20000 must be above pretest_at = 20000");
+  expect_config_error("budget: 20000\npretest_at: 20000\n" + conditions,
+                      "pretest_at = 20000 must be below budget = 20000");
+  // The largest seed is accepted.
+  EXPECT_EQ(parse_experiment_config("seed: 18446744073709551615\n" + conditions, "ok.yaml").seed,
+            18446744073709551615ULL);
+}
+
 TEST(ConfigTest, SetOverridesKeysAndConditions) {
   const ExperimentConfig config = parse_experiment_config(
       kSmallExperiment, "small.yaml",

@@ -8,6 +8,11 @@ namespace metaacl {
 MapReader::MapReader(YAML::Node node, std::string source, std::string path)
     : node_(std::move(node)), source_(std::move(source)), path_(std::move(path)) {
   if (!node_.IsMap()) fail(path_.empty() ? "the file" : path_, "must be a mapping");
+  std::set<std::string> keys;
+  for (const auto& entry : node_) {
+    const auto key = entry.first.as<std::string>();
+    if (!keys.insert(key).second) fail(key_path(key), "is given twice");
+  }
 }
 
 YAML::Node MapReader::child(const std::string& key) {
@@ -56,6 +61,20 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_
 }
 
 }  // namespace
+
+YAML::Node load_yaml_document(const std::string& yaml_text, const std::string& source) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(yaml_text);
+  } catch (const YAML::Exception& error) {
+    throw InvalidArgument(fmt::format("{}: not valid YAML: {}", source, error.what()));
+  }
+  if (documents.size() > 1) {
+    throw InvalidArgument(fmt::format("{}: holds {} YAML documents (separated by ---); an "
+                                      "experiment file is one", source, documents.size()));
+  }
+  return documents.empty() ? YAML::Node() : documents[0];
+}
 
 void apply_override(YAML::Node root, const std::string& assignment, const std::string& source) {
   const auto equals = assignment.find('=');

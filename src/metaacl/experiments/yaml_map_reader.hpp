@@ -6,7 +6,11 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
+#include <type_traits>
+#include <vector>
 #include <set>
 #include <string>
 
@@ -29,6 +33,8 @@ class MapReader {
     } catch (const YAML::Exception&) {
       fail(key_path(key), fmt::format("has the wrong type (value '{}')", YAML::Dump(child)));
     }
+    if (!all_finite(value))
+      fail(key_path(key), fmt::format("= {} must be a finite number", YAML::Dump(child)));
   }
   // Reads, then checks `valid`; `expected` says what is allowed ("in [0, 1]").
   template <class T>
@@ -59,6 +65,17 @@ class MapReader {
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
 
  private:
+  template <class T>
+  static bool all_finite(const T& value) {
+    if constexpr (std::is_floating_point_v<T>) {
+      return std::isfinite(value);
+    } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+      return std::all_of(value.begin(), value.end(), [](double v) { return std::isfinite(v); });
+    } else {
+      return true;
+    }
+  }
+
   YAML::Node node_;
   std::string source_;
   std::string path_;
@@ -72,6 +89,10 @@ std::function<bool(const T&)> at_least(T low) {
 inline std::function<bool(const double&)> probability() {
   return [](const double& v) { return v >= 0.0 && v <= 1.0; };
 }
+
+// The one YAML document of a file: InvalidArgument naming `source` when the text is not YAML
+// or holds several documents.
+YAML::Node load_yaml_document(const std::string& yaml_text, const std::string& source);
 
 // "a.b.c=value"; a condition is addressed by its name (conditions.AGAIN-R.random_ratio_low=0.05).
 void apply_override(YAML::Node root, const std::string& assignment, const std::string& source);

@@ -1,0 +1,27 @@
+// Internal to experiments/config.cpp: the checks of an experiment file that are more than a
+// type and a range.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "metaacl/experiments/config.hpp"
+#include "metaacl/experiments/yaml_map_reader.hpp"
+
+namespace metaacl {
+
+// seed: an integer in [0, 2^64), refused by name rather than wrapped or clamped.
+void read_seed(MapReader& r, std::uint64_t& seed);
+
+// Condition names appear in tables, file names and --set keys (conditions.NAME.key): letters,
+// digits, spaces and _ - + % ( ) [ ].
+bool safe_condition_name(const std::string& name);
+
+// The condition keys each teacher uses (besides name, teacher, budget and fine_tune).
+const std::vector<std::string>& keys_of(TeacherKind kind);
+
+// An option given to a teacher that does not use it is a mistake (adr_steps on random).
+void refuse_unused_options(const YAML::Node& node, const ConditionConfig& c, const MapReader& r);
+
+}  // namespace metaacl
