@@ -1,5 +1,7 @@
 #include "metaacl/experiments/yaml_map_reader.hpp"
 
+#include <algorithm>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -39,8 +41,28 @@ namespace {
 
 // Sets parts[i..] below `node` to `value`; a condition is found by its name. Recursive because
 // assigning one YAML::Node to another rebinds the tree, not the variable.
+// A list element is addressed by its index: sac.hidden_sizes.0=256.
+std::optional<std::size_t> list_index(const YAML::Node& node, const std::string& part,
+                                      const std::string& key) {
+  if (!node.IsSequence()) return std::nullopt;
+  const bool digits = !part.empty() && part.size() < 10 &&
+                      std::all_of(part.begin(), part.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+  if (!digits || std::stoul(part) >= node.size()) {
+    throw InvalidArgument(fmt::format("--set {}: '{}' is not an index of that list (0 to {})", key,
+                                      part, node.size() == 0 ? 0 : node.size() - 1));
+  }
+  return std::stoul(part);
+}
+
 void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
               const YAML::Node& value, const std::string& key, const std::string& source) {
+  if (const auto index = list_index(node, parts[i], key)) {
+    if (i + 1 == parts.size()) {
+      node[*index] = value;
+      return;
+    }
+    return set_path(node[*index], parts, i + 1, value, key, source);
+  }
   if (i + 1 == parts.size()) {
     node[parts[i]] = value;
     return;
