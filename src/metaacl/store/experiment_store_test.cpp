@@ -40,6 +40,45 @@ TEST(ExperimentStore, SavesAndReadsBackRunsCurvesAndConfig) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(ExperimentStore, AClosedStoreIsOneFileThatReadersLeaveAlone) {
+  const auto dir = testing::scratch_path("store_one_file");
+  std::filesystem::create_directories(dir);
+  const auto db = dir / "experiment.db";
+  {
+    ExperimentStore store(db);
+    store.save_config_json("{}");
+    RunRecord r;
+    r.key = {"test", "A", 0};
+    r.final_score = 12.5;
+    store.save(r);
+    EXPECT_TRUE(std::filesystem::exists(dir / "experiment.db-wal"));  // WAL while it writes
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "experiment.db-wal"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "experiment.db-shm"));
+  // The file alone, copied into a read-only folder, is read there without creating files.
+  const auto copy_dir = dir / "copy";
+  std::filesystem::create_directories(copy_dir);
+  std::filesystem::copy_file(db, copy_dir / "experiment.db");
+  std::filesystem::permissions(copy_dir / "experiment.db", std::filesystem::perms::owner_read,
+                               std::filesystem::perm_options::replace);
+  {
+    ExperimentStore reader(copy_dir / "experiment.db", Database::Mode::kReadOnly);
+    ASSERT_EQ(reader.runs("test").size(), 1u);
+    EXPECT_EQ(reader.runs("test")[0].final_score, 12.5);
+  }
+  EXPECT_FALSE(std::filesystem::exists(copy_dir / "experiment.db-wal"));
+  EXPECT_FALSE(std::filesystem::exists(copy_dir / "experiment.db-shm"));
+  {
+    ExperimentStore reopened(db);  // the next writer is in WAL mode again
+    RunRecord r;
+    r.key = {"test", "A", 1};
+    reopened.save(r);
+    EXPECT_TRUE(std::filesystem::exists(dir / "experiment.db-wal"));
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "experiment.db-wal"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ExperimentStore, RefusesAFileThatIsNotAMetaaclDatabase) {
   const auto dir = testing::scratch_path("store_foreign");
   std::filesystem::create_directories(dir);

@@ -50,6 +50,9 @@ class Database {
  public:
   enum class Mode { kReadWrite, kReadOnly };
   Database(const std::filesystem::path& path, Mode mode);
+  // A writer leaves the database in rollback-journal mode when it closes, so that the .db file
+  // alone holds everything: no -wal or -shm is left for a copy, and readers of a finished,
+  // possibly read-only folder create none. The next writer switches back to WAL.
   ~Database();
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
@@ -61,6 +64,7 @@ class Database {
  private:
   sqlite3* db_ = nullptr;
   std::filesystem::path path_;
+  Mode mode_;
 };
 
 // Commits on commit(), rolls back when destroyed without it.
