@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/experiments/folder_lock.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/experiments/executor.hpp"
 #include "metaacl/experiments/experiment_plan.hpp"
@@ -135,6 +136,12 @@ std::unique_ptr<store::ExperimentStore> open_experiment(const ExperimentConfig& 
 
 ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::filesystem::path& dir,
                                  const ExperimentOptions& options) {
+  if (needs_history(config) && config.history != "classroom" &&
+      !std::filesystem::exists(config.history)) {
+    throw InvalidArgument(
+        fmt::format("history: {} does not exist", config.history));  // before writing anything
+  }
+  const FolderLock lock = FolderLock::take(dir);  // one writer per folder
   const std::unique_ptr<store::ExperimentStore> opened = open_experiment(config, dir);
   store::ExperimentStore& store = *opened;
   const ExperimentPlan plan = plan_experiment(config, dir);

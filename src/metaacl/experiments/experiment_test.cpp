@@ -1,11 +1,13 @@
 #include "metaacl/experiments/experiment.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/experiments/folder_lock.hpp"
 #include "metaacl/experiments/report.hpp"
 #include "metaacl/testing/scratch_path.hpp"
 
@@ -175,6 +177,28 @@ TEST(ExperimentTest, ACorruptedDatabaseIsAClearError) {
   } catch (const std::exception& error) {
     EXPECT_NE(std::string(error.what()).find("experiment.db"), std::string::npos) << error.what();
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ExperimentTest, ASecondWriterIsRefusedNamingTheFirstAndAStaleLockIsTakenOver) {
+  const ExperimentConfig config = parse_experiment_config(kSmallExperiment, "small.yaml");
+  const auto dir = fresh_dir("locked");
+  {
+    const FolderLock held = FolderLock::take(dir);  // another writer, as far as the run can tell
+    try {
+      run_experiment(config, dir, {});
+      FAIL() << "a second writer ran";
+    } catch (const InvalidArgument& error) {
+      const std::string message = error.what();
+      EXPECT_NE(message.find("is being written by process " + std::to_string(::getpid())),
+                std::string::npos) << message;
+    }
+    EXPECT_FALSE(FolderLock::try_take(dir).has_value());
+    EXPECT_FALSE(std::filesystem::exists(dir / "experiment.db"));  // nothing was written
+  }
+  // The holder is gone (its lock file stays): the lock is free again.
+  EXPECT_TRUE(std::filesystem::exists(dir / ".metaacl.lock"));
+  EXPECT_TRUE(FolderLock::try_take(dir).has_value());
   std::filesystem::remove_all(dir);
 }
 

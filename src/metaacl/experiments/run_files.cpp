@@ -5,6 +5,7 @@
 #include <map>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/experiments/folder_lock.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/store/codec.hpp"
 #include "metaacl/store/record_codec.hpp"
@@ -150,6 +151,9 @@ std::vector<Trajectory> read_history_files(const std::filesystem::path& dir) {
 
 int import_record_files(const std::filesystem::path& dir) {
   if (!std::filesystem::is_directory(dir / "records")) return 0;
+  // While another process writes the folder, it is the one to import.
+  const std::optional<FolderLock> lock = FolderLock::try_take(dir);
+  if (!lock) return 0;
   store::ExperimentStore store(dir / "experiment.db");
   return import_record_files(dir, store);
 }

@@ -10,6 +10,7 @@
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/experiments/experiment.hpp"
+#include "metaacl/experiments/folder_lock.hpp"
 #include "metaacl/experiments/experiment_plan.hpp"
 #include "metaacl/experiments/run_files.hpp"
 #include "metaacl/experiments/shell_command.hpp"
@@ -191,6 +192,7 @@ store::RunKey read_task(const std::filesystem::path& task_list, int index) {
 SlurmSubmission submit_to_slurm(const ExperimentConfig& config, const std::filesystem::path& dir,
                                 const SlurmOptions& options) {
   check_options(options);
+  const FolderLock lock = FolderLock::take(dir);  // no local run writes the folder meanwhile
   const std::unique_ptr<store::ExperimentStore> store = open_experiment(config, dir);
   const std::filesystem::path root = std::filesystem::absolute(dir);
   const ExperimentPlan plan = plan_experiment(config, root);
