@@ -112,20 +112,37 @@ void run_and_commit(const ExperimentConfig& config, const std::filesystem::path&
 
 }  // namespace
 
+std::filesystem::path history_database(const ExperimentConfig& config) {
+  const std::filesystem::path path(config.history);
+  return std::filesystem::is_directory(path) ? path / "experiment.db" : path;
+}
+
+void check_history_source(const ExperimentConfig& config) {
+  if (!needs_history(config) || config.history == "classroom") return;
+  const std::filesystem::path db = history_database(config);
+  if (!std::filesystem::exists(db)) {
+    throw InvalidArgument(fmt::format("history: {} does not exist (an experiment folder or its "
+                                      "experiment.db)", db.string()));
+  }
+  try {
+    store::ExperimentStore other(db, store::Database::Mode::kReadOnly);
+    if (other.trajectories().empty())
+      throw InvalidArgument(fmt::format("history: {} holds no classroom trajectory", db.string()));
+  } catch (const store::StoreError& error) {
+    throw InvalidArgument(fmt::format("history: {}", error.what()));
+  }
+}
+
 std::vector<Trajectory> history_trajectories(const ExperimentConfig& config,
                                              store::ExperimentStore& own_store) {
   if (config.history == "classroom") return own_store.trajectories();
-  store::ExperimentStore other(config.history, store::Database::Mode::kReadOnly);
+  store::ExperimentStore other(history_database(config), store::Database::Mode::kReadOnly);
   return other.trajectories();
 }
 
 std::unique_ptr<store::ExperimentStore> open_experiment(const ExperimentConfig& config,
                                                         const std::filesystem::path& dir) {
-  if (needs_history(config) && config.history != "classroom" &&
-      !std::filesystem::exists(config.history)) {
-    throw InvalidArgument(
-        fmt::format("history: {} does not exist", config.history));  // before writing anything
-  }
+  check_history_source(config);  // before writing anything
   std::filesystem::create_directories(dir);
   auto store = std::make_unique<store::ExperimentStore>(dir / "experiment.db");
   check_same_config(*store, config, dir);
@@ -136,11 +153,7 @@ std::unique_ptr<store::ExperimentStore> open_experiment(const ExperimentConfig& 
 
 ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::filesystem::path& dir,
                                  const ExperimentOptions& options) {
-  if (needs_history(config) && config.history != "classroom" &&
-      !std::filesystem::exists(config.history)) {
-    throw InvalidArgument(
-        fmt::format("history: {} does not exist", config.history));  // before writing anything
-  }
+  check_history_source(config);  // before writing anything
   const FolderLock lock = FolderLock::take(dir);  // one writer per folder
   const std::unique_ptr<store::ExperimentStore> opened = open_experiment(config, dir);
   store::ExperimentStore& store = *opened;

@@ -52,6 +52,12 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
 void run_experiment_task(const ExperimentConfig& config, const std::filesystem::path& dir,
                          const store::RunKey& key, const std::atomic<bool>* interrupt = nullptr);
 
+// The database `history:` names: the file, or experiment.db in the folder it names.
+std::filesystem::path history_database(const ExperimentConfig& config);
+// Refuses a `history:` that is missing, not a metaacl database or without a classroom, naming
+// it: called before anything is written.
+void check_history_source(const ExperimentConfig& config);
+
 // The trajectories H is drawn from: the experiment's own classroom or the `history:` database.
 std::vector<Trajectory> history_trajectories(const ExperimentConfig& config,
                                              store::ExperimentStore& own_store);

@@ -82,10 +82,32 @@ TEST(ExperimentTest, HistoryFromAnotherExperimentsDatabase) {
   int with_selection = 0;
   for (const auto& run : store.runs("test")) with_selection += run.selected >= 0;
   EXPECT_EQ(with_selection, 2 * 2);  // AGAIN-R and IN-T_GT chose from the other classroom
-  config.history = (source / "missing.db").string();
-  const auto refused = fresh_dir("history_missing");
-  EXPECT_THROW(run_experiment(config, refused), InvalidArgument);
-  EXPECT_FALSE(std::filesystem::exists(refused));  // refused before writing anything
+  // The folder itself works as history:, as `metaacl history DIR` does.
+  config.history = source.string();
+  const auto from_folder = fresh_dir("history_folder");
+  EXPECT_TRUE(run_experiment(config, from_folder).complete);
+  // A bad history: is refused by name before --out is created, so the corrected command works
+  // in the same folder.
+  const auto refused = fresh_dir("history_refused");
+  const auto not_sqlite = fresh_dir("history_text") / "notes.db";
+  std::filesystem::create_directories(not_sqlite.parent_path());
+  std::ofstream(not_sqlite) << "not a database";
+  const auto empty_folder = fresh_dir("history_empty_folder");
+  std::filesystem::create_directories(empty_folder);
+  for (const std::string& bad : {(source / "missing.db").string(), not_sqlite.string(),
+                                 empty_folder.string()}) {
+    config.history = bad;
+    try {
+      run_experiment(config, refused);
+      ADD_FAILURE() << "accepted history: " << bad;
+    } catch (const InvalidArgument& error) {
+      EXPECT_NE(std::string(error.what()).find("history: "), std::string::npos) << error.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(refused)) << bad;  // nothing written
+  }
+  std::filesystem::remove_all(from_folder);
+  std::filesystem::remove_all(not_sqlite.parent_path());
+  std::filesystem::remove_all(empty_folder);
   std::filesystem::remove_all(source);
   std::filesystem::remove_all(reuse);
 }
