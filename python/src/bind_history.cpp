@@ -14,12 +14,6 @@
 #include "py_history.hpp"
 
 namespace metaacl::python {
-
-Trajectory trajectory_of(const py::object& teacher, int id, int student_type,
-                         const Eigen::VectorXd& pretest_kc, const Eigen::VectorXd& final_kc,
-                         const std::vector<double>& scores, long long pretest_at,
-                         long long final_step, double lp_threshold);
-
 namespace {
 
 std::shared_ptr<PyHistory> make_history(std::vector<Trajectory> trajectories, double lp_threshold,

@@ -37,13 +37,7 @@ class PyTeacher {
       if (!history_) throw InvalidArgument(fmt::format("{} needs history= (a metaacl.History)", source));
       priors_ = make_priors(*history_, selection, knn, pretest_at, trajectory, student_type, seed);
     }
-    if (options.kind == TeacherKind::kAlpGmm) {
-      auto alp_gmm = std::make_unique<AlpGmmTeacher>(space_, options.alp_gmm, seed);
-      alp_gmm_ = alp_gmm.get();
-      teacher_ = std::move(alp_gmm);
-    } else {
-      teacher_ = make_teacher(options, space_, seed, priors_.get());
-    }
+    teacher_ = make_teacher(options, space_, seed, priors_.get(), &alp_gmm_);
   }
 
   Eigen::VectorXd sample() {
@@ -166,8 +160,6 @@ class PyTeacher {
 
 }  // namespace
 
-// The trajectory a classroom student trained in Python leaves: its ALP-GMM teacher's fits and
-// R_raw, its KC vectors at K_pre and at the end, j_s and its scores.
 Trajectory trajectory_of(const py::object& teacher, int id, int student_type,
                          const Eigen::VectorXd& pretest_kc, const Eigen::VectorXd& final_kc,
                          const std::vector<double>& scores, long long pretest_at,
@@ -177,14 +169,10 @@ Trajectory trajectory_of(const py::object& teacher, int id, int student_type,
   Trajectory trajectory;
   trajectory.id = id;
   trajectory.descriptor = {"python", "", student_type, 1.0, 0};
-  trajectory.fits = t.alp_gmm()->fits();
-  trajectory.reward_lp_threshold = lp_threshold;
-  trajectory.fit_reward_means =
-      compute_fit_reward_means(trajectory.fits, t.alp_gmm()->gaussians(), t.rewards(), lp_threshold);
   trajectory.kc_steps = {pretest_at, final_step};
   trajectory.kc = {pretest_kc, final_kc};
-  trajectory.score = final_kc.sum();  // j_s
   trajectory.curve_scores = scores;
+  complete_trajectory(trajectory, *t.alp_gmm(), t.rewards(), lp_threshold);
   return trajectory;
 }
 

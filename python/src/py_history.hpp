@@ -1,6 +1,8 @@
 // The Python side's history H: the trajectories of a classroom and the eligible ones.
 #pragma once
 
+#include <pybind11/pybind11.h>
+
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,5 +27,12 @@ std::unique_ptr<HistoryPriors> make_priors(const PyHistory& history, const std::
                                            int knn, std::optional<long long> pretest_at,
                                            std::optional<int> trajectory,
                                            std::optional<int> student_type, std::uint64_t seed);
+
+// The trajectory a classroom student trained in Python leaves (HistoryBuilder.add): its
+// teacher, which must be an AlpGmm, gives C_raw and R_raw (bind_teachers.cpp).
+Trajectory trajectory_of(const pybind11::object& teacher, int id, int student_type,
+                         const Eigen::VectorXd& pretest_kc, const Eigen::VectorXd& final_kc,
+                         const std::vector<double>& scores, long long pretest_at,
+                         long long final_step, double lp_threshold);
 
 }  // namespace metaacl::python

@@ -233,8 +233,7 @@ void validate_conditions(const ExperimentConfig& c, const MapReader& r) {
                                          c.pretest_at));
     }
     if (condition.teacher.kind == TeacherKind::kAdr) {
-      const TaskSpace space = c.box2d() ? box2d::task_space_of(box2d::parse_world(c.env))
-                                        : ToyEnv::task_space();
+      const TaskSpace space = task_space_of(c);
       const auto& steps = condition.teacher.adr.step_sizes;
       for (int d = 0; d < space.size() && d < static_cast<int>(steps.size()); ++d) {
         const double width = space.highs()[d] - space.lows()[d];
@@ -327,6 +326,11 @@ TeacherOptions parse_teacher_options(const std::string& kind, const std::string&
   read_shared_teacher_settings(r, c, source);
   r.finish();
   return read_condition(condition, condition_defaults(c), source, "", true).teacher;
+}
+
+TaskSpace task_space_of(const ExperimentConfig& config) {
+  if (!config.box2d()) return ToyEnv::task_space();
+  return box2d::task_space_of(box2d::parse_world(config.env));  // the same for every body
 }
 
 ExperimentConfig load_experiment_config(const std::filesystem::path& path,

@@ -103,6 +103,9 @@ ExperimentConfig parse_saved_config(const std::string& json_text, const std::str
 // That of the database at `db`; InvalidArgument when it has none.
 ExperimentConfig read_saved_config(store::ExperimentStore& store, const std::filesystem::path& db);
 
+// The experiment's task space (a Box2D world's does not depend on the body).
+TaskSpace task_space_of(const ExperimentConfig& config);
+
 nlohmann::json to_json(const ExperimentConfig& config);
 std::string to_yaml(const ExperimentConfig& config);
 

@@ -49,12 +49,17 @@ const std::vector<std::string>& keys_of(TeacherKind kind) {
   return none;
 }
 
+bool condition_uses_key(TeacherKind kind, const std::string& key) {
+  if (key == "name" || key == "teacher" || key == "budget" || key == "fine_tune") return true;
+  const auto& used = keys_of(kind);
+  return std::find(used.begin(), used.end(), key) != used.end();
+}
+
 void refuse_unused_options(const YAML::Node& node, const ConditionConfig& c, const MapReader& r) {
   const auto& used = keys_of(c.teacher.kind);
   for (const auto& entry : node) {
     const auto key = entry.first.as<std::string>();
-    if (key == "name" || key == "teacher" || key == "budget" || key == "fine_tune") continue;
-    if (std::find(used.begin(), used.end(), key) == used.end()) {
+    if (!condition_uses_key(c.teacher.kind, key)) {
       r.fail(r.key_path(key), fmt::format("is not an option of teacher {} (its options: {})",
                                           to_string(c.teacher.kind),
                                           used.empty() ? "none" : fmt::format("{}", fmt::join(used, ", "))));

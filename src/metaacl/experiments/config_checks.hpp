@@ -21,6 +21,10 @@ bool safe_condition_name(const std::string& name);
 // The condition keys each teacher uses (besides name, teacher, budget and fine_tune).
 const std::vector<std::string>& keys_of(TeacherKind kind);
 
+// Whether a condition of this teacher takes `key`: its own options, and name, teacher, budget
+// and fine_tune, which every condition takes.
+bool condition_uses_key(TeacherKind kind, const std::string& key);
+
 // An option given to a teacher that does not use it is a mistake (adr_steps on random).
 void refuse_unused_options(const YAML::Node& node, const ConditionConfig& c, const MapReader& r);
 

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <iterator>
 
 #include "metaacl/core/error.hpp"
 
@@ -100,17 +101,10 @@ std::string to_yaml(const ExperimentConfig& config) {
   // options its teacher uses (the saved JSON keeps them all), so the file runs as it is.
   nlohmann::json json = to_json(config);
   for (std::size_t i = 0; i < config.conditions.size(); ++i) {
-    const auto& used = keys_of(config.conditions[i].teacher.kind);
+    const TeacherKind kind = config.conditions[i].teacher.kind;
     nlohmann::json& condition = json["conditions"][i];
-    for (auto it = condition.begin(); it != condition.end();) {
-      const std::string& key = it.key();
-      const bool common = key == "name" || key == "teacher" || key == "budget" || key == "fine_tune";
-      if (common || std::find(used.begin(), used.end(), key) != used.end()) {
-        ++it;
-      } else {
-        it = condition.erase(it);
-      }
-    }
+    for (auto it = condition.begin(); it != condition.end();)
+      it = condition_uses_key(kind, it.key()) ? std::next(it) : condition.erase(it);
   }
   YAML::Node root = YAML::Load(json.dump());
   use_block_style(root);

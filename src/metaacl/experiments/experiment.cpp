@@ -6,7 +6,6 @@
 #include <mutex>
 
 #include "metaacl/core/error.hpp"
-#include "metaacl/experiments/folder_lock.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/experiments/executor.hpp"
 #include "metaacl/experiments/experiment_plan.hpp"
@@ -140,23 +139,20 @@ std::vector<Trajectory> history_trajectories(const ExperimentConfig& config,
   return other.trajectories();
 }
 
-std::unique_ptr<store::ExperimentStore> open_experiment(const ExperimentConfig& config,
-                                                        const std::filesystem::path& dir) {
+OpenedExperiment open_experiment(const ExperimentConfig& config, const std::filesystem::path& dir) {
   check_history_source(config);  // before writing anything
-  std::filesystem::create_directories(dir);
+  FolderLock lock = FolderLock::take(dir);  // creates DIR
   auto store = std::make_unique<store::ExperimentStore>(dir / "experiment.db");
   check_same_config(*store, config, dir);
   write_file_atomically(dir / "config.resolved.yaml", to_yaml(config));
   import_record_files(dir, *store);
-  return store;
+  return {std::move(lock), std::move(store)};
 }
 
 ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::filesystem::path& dir,
                                  const ExperimentOptions& options) {
-  check_history_source(config);  // before writing anything
-  const FolderLock lock = FolderLock::take(dir);  // one writer per folder
-  const std::unique_ptr<store::ExperimentStore> opened = open_experiment(config, dir);
-  store::ExperimentStore& store = *opened;
+  const OpenedExperiment opened = open_experiment(config, dir);
+  store::ExperimentStore& store = *opened.store;
   const ExperimentPlan plan = plan_experiment(config, dir);
   const std::set<store::RunKey> finished = store.finished();
   LocalExecutor executor(options.jobs > 0 ? options.jobs : config.jobs);

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "metaacl/experiments/config.hpp"
+#include "metaacl/experiments/folder_lock.hpp"
 #include "metaacl/store/experiment_store.hpp"
 
 namespace metaacl {
@@ -36,11 +37,17 @@ struct ExperimentOutcome {
   bool complete = false;
 };
 
-// Opens (or creates) DIR/experiment.db for `config`: refuses a folder holding another
-// configuration, writes config.resolved.yaml and imports the runs finished elsewhere (record
-// files). Validates the history first, so that nothing is written for a bad one.
-std::unique_ptr<store::ExperimentStore> open_experiment(const ExperimentConfig& config,
-                                                        const std::filesystem::path& dir);
+// The folder as this process writes it: its lock (held as long as this lives) and its store.
+struct OpenedExperiment {
+  FolderLock lock;
+  std::unique_ptr<store::ExperimentStore> store;
+};
+
+// Opens (or creates) DIR/experiment.db for `config` as the folder's one writer: refuses a
+// folder another process writes or that holds another configuration, writes
+// config.resolved.yaml and imports the runs finished elsewhere (record files). Validates the
+// history first, so that nothing is written for a bad one.
+OpenedExperiment open_experiment(const ExperimentConfig& config, const std::filesystem::path& dir);
 
 ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::filesystem::path& dir,
                                  const ExperimentOptions& options = {});

@@ -62,11 +62,7 @@ Trajectory classroom_trajectory(const ExperimentConfig& config, const RunSpec& s
                                 const TrainingResult& result, Trajectory trajectory) {
   trajectory.id = spec.key.student;
   trajectory.descriptor = describe_student(spec);
-  trajectory.fits = teacher.fits();
-  trajectory.reward_lp_threshold = config.lp_threshold;
-  trajectory.fit_reward_means = compute_fit_reward_means(trajectory.fits, teacher.gaussians(),
-                                                         rewards, config.lp_threshold);
-  trajectory.score = trajectory.kc.back().sum();  // j_s
+  complete_trajectory(trajectory, teacher, rewards, config.lp_threshold);
   for (const auto& point : result.curve) trajectory.curve_scores.push_back(point.score);
   return trajectory;
 }

@@ -5,9 +5,7 @@
 #include <map>
 
 #include "metaacl/core/error.hpp"
-#include "metaacl/envs/box2d/box2d_env.hpp"
 #include "metaacl/experiments/config.hpp"
-#include "metaacl/envs/toy/toy_env.hpp"
 #include "metaacl/plot/figure.hpp"
 #include "metaacl/stats/summary.hpp"
 #include "metaacl/store/experiment_store.hpp"
@@ -17,13 +15,6 @@ namespace {
 
 using plot::Color;
 using plot::Figure;
-
-// The experiment's task space, for the axes of the task-sampling plot (a Box2D world's does not
-// depend on the body).
-TaskSpace task_space_of(const ExperimentConfig& config) {
-  if (!config.box2d()) return ToyEnv::task_space();
-  return box2d::task_space_of(box2d::parse_world(config.env));
-}
 
 std::vector<std::string> condition_names(const ExperimentConfig& config) {
   std::vector<std::string> names;

@@ -10,7 +10,6 @@
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/experiments/experiment.hpp"
-#include "metaacl/experiments/folder_lock.hpp"
 #include "metaacl/experiments/experiment_plan.hpp"
 #include "metaacl/experiments/run_files.hpp"
 #include "metaacl/experiments/shell_command.hpp"
@@ -192,8 +191,8 @@ store::RunKey read_task(const std::filesystem::path& task_list, int index) {
 SlurmSubmission submit_to_slurm(const ExperimentConfig& config, const std::filesystem::path& dir,
                                 const SlurmOptions& options) {
   check_options(options);
-  const FolderLock lock = FolderLock::take(dir);  // no local run writes the folder meanwhile
-  const std::unique_ptr<store::ExperimentStore> store = open_experiment(config, dir);
+  const OpenedExperiment opened = open_experiment(config, dir);  // no local run writes meanwhile
+  const std::unique_ptr<store::ExperimentStore>& store = opened.store;
   const std::filesystem::path root = std::filesystem::absolute(dir);
   const ExperimentPlan plan = plan_experiment(config, root);
   const std::set<store::RunKey> finished = store->finished();

@@ -6,14 +6,8 @@ StudentRun::StudentRun(Student& student, const TeacherOptions& teacher,
                        std::uint64_t teacher_seed, PriorSource* priors,
                        const CheckpointPolicy& checkpoints, const std::string& fingerprint)
     : session_(student, checkpoints, fingerprint) {
-  const TaskSpace& space = session_.student().task_space();
-  if (teacher.kind == TeacherKind::kAlpGmm) {
-    auto alp_gmm = std::make_unique<AlpGmmTeacher>(space, teacher.alp_gmm, teacher_seed);
-    alp_gmm_ = alp_gmm.get();
-    teacher_ = std::move(alp_gmm);
-  } else {
-    teacher_ = make_teacher(teacher, space, teacher_seed, priors);
-  }
+  teacher_ = make_teacher(teacher, session_.student().task_space(), teacher_seed, priors,
+                          &alp_gmm_);
 }
 
 TrainingResult StudentRun::train(long long budget, long long eval_every, long long pretest_at,

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <utility>
+
 #include "metaacl/core/error.hpp"
 
 namespace metaacl {
@@ -49,6 +51,12 @@ const StudentTape::Entry& TapedStudent::replay(StudentTape::Call call) {
   return entry;
 }
 
+const StudentTape::Entry& TapedStudent::append(StudentTape::Entry entry) {
+  tape_.entries.push_back(std::move(entry));
+  next_ = tape_.entries.size();  // recording: nothing is left to replay
+  return tape_.entries.back();
+}
+
 double TapedStudent::train_episode(const Task& task) {
   if (replaying()) {
     const std::size_t position = next_;
@@ -69,9 +77,7 @@ double TapedStudent::train_episode(const Task& task) {
   entry.task = task;
   entry.value = inner_.train_episode(task);
   entry.steps = inner_.steps();
-  tape_.entries.push_back(entry);
-  next_ = tape_.entries.size();
-  return entry.value;
+  return append(std::move(entry)).value;
 }
 
 long long TapedStudent::steps() const { return replaying() ? replayed_steps_ : inner_.steps(); }
@@ -82,9 +88,7 @@ double TapedStudent::score() {
   StudentTape::Entry entry;
   entry.call = StudentTape::Call::kScore;
   entry.value = inner_.score();
-  tape_.entries.push_back(entry);
-  next_ = tape_.entries.size();
-  return entry.value;
+  return append(std::move(entry)).value;
 }
 
 KcVector TapedStudent::kc() {
@@ -93,9 +97,7 @@ KcVector TapedStudent::kc() {
   StudentTape::Entry entry;
   entry.call = StudentTape::Call::kKc;
   entry.kc = inner_.kc();
-  tape_.entries.push_back(entry);
-  next_ = tape_.entries.size();
-  return entry.kc;
+  return append(std::move(entry)).kc;
 }
 
 }  // namespace metaacl

@@ -59,6 +59,8 @@ class TapedStudent : public Student {
  private:
   // The next entry of the tape, which must be a `call`; checks the student at the tape's end.
   const StudentTape::Entry& replay(StudentTape::Call call);
+  // Records a call made to the student (not replaying).
+  const StudentTape::Entry& append(StudentTape::Entry entry);
 
   Student& inner_;
   StudentTape tape_;

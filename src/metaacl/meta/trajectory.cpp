@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "metaacl/core/check.hpp"
+
 namespace metaacl {
 
 const KcVector* Trajectory::kc_at(long long steps) const {
@@ -47,6 +49,16 @@ std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
     }
   }
   return means;
+}
+
+void complete_trajectory(Trajectory& trajectory, const AlpGmmTeacher& teacher,
+                         const std::vector<double>& rewards, double lp_threshold) {
+  METAACL_CHECK(!trajectory.kc.empty(), "a trajectory without its final KC vector");
+  trajectory.fits = teacher.fits();
+  trajectory.reward_lp_threshold = lp_threshold;
+  trajectory.fit_reward_means =
+      compute_fit_reward_means(trajectory.fits, teacher.gaussians(), rewards, lp_threshold);
+  trajectory.score = trajectory.kc.back().sum();  // j_s
 }
 
 }  // namespace metaacl

@@ -46,4 +46,10 @@ std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
                                              const std::vector<double>& rewards,
                                              double lp_threshold, int last_tasks = 50);
 
+// What an ALP-GMM run gives H once its KC vectors are in `trajectory`: C_raw (the teacher's
+// fits), R_raw from the normalised rewards it was given (one per update) at `lp_threshold`, and
+// j_s, the sum of the final KC vector.
+void complete_trajectory(Trajectory& trajectory, const AlpGmmTeacher& teacher,
+                         const std::vector<double>& rewards, double lp_threshold);
+
 }  // namespace metaacl

@@ -77,12 +77,17 @@ const std::vector<std::string>& teacher_kind_names() {
 bool uses_history(TeacherKind kind) { return kind == TeacherKind::kAgain || kind == TeacherKind::kIn; }
 
 std::unique_ptr<Teacher> make_teacher(const TeacherOptions& options, const TaskSpace& space,
-                                      std::uint64_t seed, PriorSource* priors) {
+                                      std::uint64_t seed, PriorSource* priors,
+                                      const AlpGmmTeacher** alp_gmm) {
+  if (alp_gmm != nullptr) *alp_gmm = nullptr;
   switch (options.kind) {
     case TeacherKind::kRandom:
       return std::make_unique<RandomTeacher>(space, seed);
-    case TeacherKind::kAlpGmm:
-      return std::make_unique<AlpGmmTeacher>(space, options.alp_gmm, seed);
+    case TeacherKind::kAlpGmm: {
+      auto teacher = std::make_unique<AlpGmmTeacher>(space, options.alp_gmm, seed);
+      if (alp_gmm != nullptr) *alp_gmm = teacher.get();
+      return teacher;
+    }
     case TeacherKind::kAdr:
       return make_adr(options.adr, space, seed);
     case TeacherKind::kOracle:
