@@ -52,7 +52,6 @@ class PyTeacher {
           reward));
     }
     teacher_->update(task, normalised);
-    rewards_.push_back(normalised);
     record_update(task, reward);  // only what the teacher accepted
   }
   void observe_kc(const Eigen::VectorXd& kc) {
@@ -134,7 +133,13 @@ class PyTeacher {
   }
 
   const AlpGmmTeacher* alp_gmm() const { return alp_gmm_; }
-  const std::vector<double>& rewards() const { return rewards_; }
+  // The normalised rewards the teacher was given, one per update (a classroom's R_raw).
+  std::vector<double> rewards() const {
+    std::vector<double> normalised;
+    for (double reward : update_rewards_)
+      normalised.push_back(range_ ? range_->normalise(reward) : reward);
+    return normalised;
+  }
 
  private:
   static constexpr std::int8_t kSample = 0, kUpdate = 1, kObserveKc = 2;
@@ -151,7 +156,6 @@ class PyTeacher {
   std::unique_ptr<Teacher> teacher_;
   const AlpGmmTeacher* alp_gmm_ = nullptr;
   std::optional<RewardRange> range_;
-  std::vector<double> rewards_;  // the normalised rewards given (a classroom's R_raw needs them)
   // The call log.
   std::vector<std::int8_t> calls_;
   std::vector<double> update_tasks_, update_rewards_;
