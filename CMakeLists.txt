@@ -27,6 +27,13 @@ endif()
 if(METAACL_WERROR)
   add_compile_options(-Werror)
 endif()
+# `make test-sanitize`: every test under AddressSanitizer and UndefinedBehaviorSanitizer, in a
+# build folder of its own. Any report stops the test that triggered it (no recovery).
+option(METAACL_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(METAACL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(METAACL_ARCH STREQUAL "auto")
   set(METAACL_ARCH "")
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND EXISTS /proc/cpuinfo)

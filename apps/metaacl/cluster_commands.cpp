@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_checks.hpp"
 #include "interrupt.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/experiments/experiment.hpp"
@@ -77,7 +78,7 @@ void register_cluster_commands(CLI::App& app) {
       ->check(CLI::ExistingFile);
   run_task->add_option("--index", task->index, "Line of the task list (from 0)")
       ->required()
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegativeInteger);
   run_task->add_option("--checkpoint-every", task->checkpoint_every,
                        "Budget units between two checkpoints (default: the experiment's)");
   run_task->callback([task] { run_task_command(*task); });

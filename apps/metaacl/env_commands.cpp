@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli_checks.hpp"
 #include "metaacl/core/error.hpp"
 #include "metaacl/envs/box2d/box2d_env.hpp"
 #include "metaacl/envs/box2d/render.hpp"
@@ -190,7 +191,9 @@ void add_env_options(CLI::App* command, EnvOptions& options) {
 
 void add_episode_options(CLI::App* command, EnvOptions& options) {
   command->add_option("--task", options.task_text, "Task as comma-separated values, e.g. 5,3 (see env info)");
-  command->add_option("--seed", options.seed, "Seed of the terrain noise and of the policy")->capture_default_str();
+  command->add_option("--seed", options.seed, "Seed of the terrain noise and of the policy")
+      ->check(kSeed)
+      ->capture_default_str();
   command->add_option("--policy", options.policy, "Actions: random (uniform in [-1,1]) or zero")
       ->check(CLI::IsMember({"random", "zero"}))
       ->capture_default_str();
@@ -204,7 +207,7 @@ void register_env_commands(CLI::App& app) {
   add_env_options(render_command, *options);
   add_episode_options(render_command, *options);
   render_command->add_option("--steps", options->steps, "Steps of the policy before drawing")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegativeInteger)
       ->capture_default_str();
   render_command->add_flag("--lidar", options->lidar, "Draw the lidar rays");
   render_command->add_flag("--sheet", options->sheet,

@@ -10,6 +10,7 @@
 #include "metaacl/experiments/history_export.hpp"
 #include "metaacl/experiments/plots.hpp"
 #include "metaacl/experiments/report.hpp"
+#include "cli_checks.hpp"
 #include "interrupt.hpp"
 #include "metaacl/experiments/run_files.hpp"
 #include "metaacl/experiments/slurm.hpp"
@@ -130,7 +131,7 @@ void register_experiment_commands(CLI::App& app) {
       ->required();
   run->add_option("--jobs", run_options->jobs,
                   "Runs in parallel (0: the file's jobs, or all cores)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegativeInteger)
       ->capture_default_str();
   run->add_option("--set", run_options->overrides,
                   "Override a key: --set budget=50000 --set conditions.IN-R.random_ratio=0.2");
@@ -144,7 +145,7 @@ void register_experiment_commands(CLI::App& app) {
   run->add_option("--slurm-partition", slurm.partition, "sbatch --partition");
   run->add_option("--slurm-time", slurm.time, "sbatch --time of each run's task (HH:MM:SS)");
   run->add_option("--slurm-cpus-per-task", slurm.cpus_per_task, "sbatch --cpus-per-task")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositiveInteger)
       ->capture_default_str();
   run->add_option("--slurm-mem", slurm.mem, "sbatch --mem of each task (e.g. 4G)");
   run->add_option("--slurm-account", slurm.account, "sbatch --account");

@@ -6,6 +6,7 @@
 #include <exception>
 #include <string>
 
+#include "cli_checks.hpp"
 #include "cluster_commands.hpp"
 #include "env_commands.hpp"
 #include "interrupt.hpp"
@@ -22,6 +23,10 @@ int main(int argc, char** argv) {
   metaacl::cli::register_experiment_commands(app);
   metaacl::cli::register_env_commands(app);
   metaacl::cli::register_cluster_commands(app);
+  if (const std::string unknown = metaacl::cli::unknown_subcommand(app, argc, argv); !unknown.empty()) {
+    fmt::print(stderr, "error: {}\n", unknown);
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

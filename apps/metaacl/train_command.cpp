@@ -9,23 +9,12 @@
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/single_run.hpp"
 #include "metaacl/teachers/factory.hpp"
+#include "cli_checks.hpp"
 #include "interrupt.hpp"
 #include "progress.hpp"
 
 namespace metaacl::cli {
 namespace {
-
-// An integer > 0, with a plain message ("must be a positive integer, got -3").
-const CLI::Validator kPositiveInteger(
-    [](std::string& text) -> std::string {
-      try {
-        std::size_t used = 0;
-        if (std::stoll(text, &used) > 0 && used == text.size()) return {};
-      } catch (const std::exception&) {
-      }
-      return "must be a positive integer, got " + text;
-    },
-    "POSITIVE");
 
 struct TrainOptions {
   SingleRunSettings settings;
@@ -99,7 +88,7 @@ void register_train_command(CLI::App& app) {
   train
       ->add_option("--student-type", s.student_type,
                    "Student type (v1: 0-3, v2: 0-399); default: drawn from the seed")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegativeInteger);
   train->add_option("--teacher", options->teacher, "Teacher")
       ->required()
       ->check(CLI::IsMember(teacher_kind_names()));
@@ -107,6 +96,7 @@ void register_train_command(CLI::App& app) {
       ->check(kPositiveInteger)
       ->capture_default_str();
   train->add_option("--seed", s.seed, "Seed: the same seed gives the same results")
+      ->check(kSeed)
       ->capture_default_str();
   train
       ->add_option("--eval-every", s.schedule.eval_every,
@@ -120,7 +110,7 @@ void register_train_command(CLI::App& app) {
       ->add_option("--checkpoint-every", options->checkpoint_every,
                    "Episodes between two checkpoints in --out/checkpoint (0: off); the same "
                    "command resumes from the latest one, with identical results")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegativeInteger)
       ->capture_default_str();
   train->add_flag("--quiet", options->quiet, "No progress output");
   auto& alp = s.teacher.alp_gmm;
@@ -135,7 +125,7 @@ void register_train_command(CLI::App& app) {
       ->check(CLI::Range(2, 1000000))
       ->capture_default_str();
   train->add_option("--bootstrap", alp.bootstrap, "ALP-GMM: random episodes before the first fit")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegativeInteger)
       ->capture_default_str();
   train
       ->add_option("--k-max", alp.selection.k_max,
@@ -148,7 +138,7 @@ void register_train_command(CLI::App& app) {
   train
       ->add_option("--threads", options->threads,
                    "Threads for the GMM fits (0: all cores); results do not change")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegativeInteger)
       ->capture_default_str();
   auto& again = s.teacher.again;
   train

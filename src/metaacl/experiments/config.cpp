@@ -268,7 +268,10 @@ void validate_experiment(const ExperimentConfig& c, const MapReader& r) {
 ExperimentConfig parse_config(const std::string& yaml_text, const std::string& source,
                               const std::vector<std::string>& overrides, bool strict) {
   YAML::Node root = load_yaml_document(yaml_text, source);
-  for (const auto& assignment : overrides) apply_override(root, assignment, source);
+  std::vector<YAML::Node> set_values;
+  for (const auto& assignment : overrides)
+    set_values.push_back(apply_override(root, assignment, source));
+  const OverriddenValues named_in_errors(std::move(set_values), overrides);
 
   MapReader r(root, source, "");
   ExperimentConfig c;

@@ -23,7 +23,7 @@ void read_seed(MapReader& r, std::uint64_t& seed) {
       fits = false;
     }
   }
-  if (!fits) r.fail("seed", fmt::format("= {} must be an integer in [0, 2^64)", text));
+  if (!fits) r.fail_value("seed", node, fmt::format("= {} must be an integer in [0, 2^64)", text));
 }
 
 bool safe_condition_name(const std::string& name) {

@@ -93,7 +93,7 @@ nlohmann::json to_json(const ExperimentConfig& c) {
 ExperimentConfig read_saved_config(store::ExperimentStore& store, const std::filesystem::path& db) {
   const auto json = store.config_json();
   if (!json) throw InvalidArgument(fmt::format("{}: no saved configuration", db.string()));
-  return parse_saved_config(*json, db.string() + " (saved configuration)");
+  return parse_saved_config(*json, db.string() + ", table config, row 'resolved'");
 }
 
 std::string to_yaml(const ExperimentConfig& config) {

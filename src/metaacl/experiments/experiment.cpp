@@ -22,7 +22,12 @@ void check_same_config(store::ExperimentStore& store, const ExperimentConfig& co
     store.save_config_json(current.dump());
     return;
   }
-  nlohmann::json previous = nlohmann::json::parse(*saved);
+  nlohmann::json previous = nlohmann::json::parse(*saved, nullptr, /*allow_exceptions=*/false);
+  if (previous.is_discarded()) {
+    throw InvalidArgument(fmt::format(
+        "{}: table config, row 'resolved' is not JSON; the database was changed by hand or is "
+        "damaged", (dir / "experiment.db").string()));
+  }
   if (previous == current) return;
   // A folder written by an earlier version lacks the keys added since: read its configuration
   // back (JSON is YAML), so that they take their defaults, and compare again.

@@ -37,7 +37,7 @@ HistoryExport load_history_export(const std::filesystem::path& dir_or_db) {
   store::ExperimentStore store(db, store::Database::Mode::kReadOnly);
   HistoryExport history{db, 0.2, 0, store.trajectories()};
   if (const auto config_text = store.config_json()) {
-    const ExperimentConfig config = parse_saved_config(*config_text, db.string() + " (config)");
+    const ExperimentConfig config = parse_saved_config(*config_text, db.string() + ", table config, row 'resolved'");
     history.lp_threshold = config.lp_threshold;
     history.pretest_at = config.pretest_at;
   }

@@ -37,6 +37,34 @@ void MapReader::fail(const std::string& key, const std::string& what) const {
   throw InvalidArgument(fmt::format("{}: {} {}", source_, key, what));
 }
 
+void MapReader::fail_value(const std::string& key, const YAML::Node& value,
+                           const std::string& what) const {
+  if (const std::string* assignment = OverriddenValues::assignment_of(value))
+    throw InvalidArgument(fmt::format("--set {}: {} {}", *assignment, key_path(key), what));
+  fail(key_path(key), what);
+}
+
+namespace {
+thread_local const OverriddenValues* current_overrides = nullptr;
+}  // namespace
+
+OverriddenValues::OverriddenValues(std::vector<YAML::Node> values,
+                                   std::vector<std::string> assignments)
+    : values_(std::move(values)), assignments_(std::move(assignments)),
+      previous_(current_overrides) {
+  current_overrides = this;
+}
+
+OverriddenValues::~OverriddenValues() { current_overrides = previous_; }
+
+const std::string* OverriddenValues::assignment_of(const YAML::Node& value) {
+  if (current_overrides == nullptr) return nullptr;
+  const auto& values = current_overrides->values_;
+  for (std::size_t i = values.size(); i-- > 0;)  // the last --set of a key is the one kept
+    if (values[i].is(value)) return &current_overrides->assignments_[i];
+  return nullptr;
+}
+
 namespace {
 
 // Sets parts[i..] below `node` to `value`; a condition is found by its name. Recursive because
@@ -54,24 +82,27 @@ std::optional<std::size_t> list_index(const YAML::Node& node, const std::string&
   return std::stoul(part);
 }
 
-void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
+YAML::Node set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
               const YAML::Node& value, const std::string& key, const std::string& source) {
   if (const auto index = list_index(node, parts[i], key)) {
     if (i + 1 == parts.size()) {
       node[*index] = value;
-      return;
+      return node[*index];
     }
     return set_path(node[*index], parts, i + 1, value, key, source);
   }
   if (i + 1 == parts.size()) {
     node[parts[i]] = value;
-    return;
+    return node[parts[i]];
   }
   if (parts[i] == "conditions" && node["conditions"].IsSequence()) {
     YAML::Node conditions = node["conditions"];
     for (std::size_t c = 0; c < conditions.size(); ++c) {
       if (conditions[c]["name"] && conditions[c]["name"].as<std::string>() == parts[i + 1]) {
-        if (i + 2 >= parts.size()) break;
+        if (i + 2 >= parts.size()) {
+          throw InvalidArgument(fmt::format(
+              "--set {}: name a key of the condition (conditions.{}.KEY=VALUE)", key, parts[i + 1]));
+        }
         return set_path(conditions[c], parts, i + 2, value, key, source);
       }
     }
@@ -79,7 +110,7 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_
         fmt::format("--set {}: {} has no condition named '{}'", key, source, parts[i + 1]));
   }
   if (!node[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
-  set_path(node[parts[i]], parts, i + 1, value, key, source);
+  return set_path(node[parts[i]], parts, i + 1, value, key, source);
 }
 
 }  // namespace
@@ -98,17 +129,26 @@ YAML::Node load_yaml_document(const std::string& yaml_text, const std::string& s
   return documents.empty() ? YAML::Node() : documents[0];
 }
 
-void apply_override(YAML::Node root, const std::string& assignment, const std::string& source) {
+YAML::Node apply_override(YAML::Node root, const std::string& assignment,
+                          const std::string& source) {
   const auto equals = assignment.find('=');
   if (equals == std::string::npos || equals == 0) {
     throw InvalidArgument(fmt::format("--set '{}': expected key=value", assignment));
   }
   const std::string key = assignment.substr(0, equals);
-  const YAML::Node value = YAML::Load(assignment.substr(equals + 1));
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(equals + 1));
+  } catch (const YAML::Exception& error) {
+    throw InvalidArgument(fmt::format("--set {}: the value is not valid YAML ({})", assignment,
+                                      error.msg));
+  }
   std::vector<std::string> parts;
   std::stringstream stream(key);
   for (std::string part; std::getline(stream, part, '.');) parts.push_back(part);
-  set_path(root, parts, 0, value, key, source);
+  if (key.back() == '.' || std::find(parts.begin(), parts.end(), "") != parts.end())
+    throw InvalidArgument(fmt::format("--set {}: a key has an empty part", assignment));
+  return set_path(root, parts, 0, value, key, source);
 }
 
 }  // namespace metaacl

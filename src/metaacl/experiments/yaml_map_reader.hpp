@@ -31,10 +31,10 @@ class MapReader {
     try {
       value = child.as<T>();
     } catch (const YAML::Exception&) {
-      fail(key_path(key), fmt::format("has the wrong type (value '{}')", YAML::Dump(child)));
+      fail_value(key, child, fmt::format("has the wrong type (value '{}')", YAML::Dump(child)));
     }
     if (!all_finite(value))
-      fail(key_path(key), fmt::format("= {} must be a finite number", YAML::Dump(child)));
+      fail_value(key, child, fmt::format("= {} must be a finite number", YAML::Dump(child)));
   }
   // Reads, then checks `valid`; `expected` says what is allowed ("in [0, 1]").
   template <class T>
@@ -42,7 +42,7 @@ class MapReader {
             const std::string& expected) {
     read(key, value);
     if (node_[key] && !valid(value))
-      fail(key_path(key), fmt::format("= {} must be {}", YAML::Dump(node_[key]), expected));
+      fail_value(key, node_[key], fmt::format("= {} must be {}", YAML::Dump(node_[key]), expected));
   }
   // A string key whose value a parser turns into an enum (the parser lists what it accepts).
   template <class T>
@@ -53,9 +53,9 @@ class MapReader {
     try {
       value = parse(child.as<std::string>());
     } catch (const YAML::Exception&) {
-      fail(key_path(key), fmt::format("has the wrong type (value '{}')", YAML::Dump(child)));
+      fail_value(key, child, fmt::format("has the wrong type (value '{}')", YAML::Dump(child)));
     } catch (const InvalidArgument& error) {
-      fail(key_path(key), fmt::format("= {}: {}", YAML::Dump(child), error.what()));
+      fail_value(key, child, fmt::format("= {}: {}", YAML::Dump(child), error.what()));
     }
   }
   YAML::Node child(const std::string& key);
@@ -63,6 +63,9 @@ class MapReader {
   void finish() const;
   std::string key_path(const std::string& key) const;
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  // fail() for the value `value` of `key`; names the --set that gave the value, if one did.
+  [[noreturn]] void fail_value(const std::string& key, const YAML::Node& value,
+                               const std::string& what) const;
 
  private:
   template <class T>
@@ -94,7 +97,27 @@ inline std::function<bool(const double&)> probability() {
 // or holds several documents.
 YAML::Node load_yaml_document(const std::string& yaml_text, const std::string& source);
 
-// "a.b.c=value"; a condition is addressed by its name (conditions.AGAIN-R.random_ratio_low=0.05).
-void apply_override(YAML::Node root, const std::string& assignment, const std::string& source);
+// "a.b.c=value"; a condition is addressed by its name (conditions.AGAIN-R.random_ratio_low=0.05),
+// a list element by its index (sac.hidden_sizes.0=256); the value is YAML (a flow list
+// [256, 256] too). Returns the node set in the tree.
+YAML::Node apply_override(YAML::Node root, const std::string& assignment,
+                          const std::string& source);
+
+// While one lives, the MapReaders of this thread name the --set assignment of a value that came
+// from one (`values[i]` was set by `assignments[i]`) in their errors, instead of the file.
+class OverriddenValues {
+ public:
+  OverriddenValues(std::vector<YAML::Node> values, std::vector<std::string> assignments);
+  ~OverriddenValues();
+  OverriddenValues(const OverriddenValues&) = delete;
+  OverriddenValues& operator=(const OverriddenValues&) = delete;
+  // The assignment that set `value`, or nullptr.
+  static const std::string* assignment_of(const YAML::Node& value);
+
+ private:
+  std::vector<YAML::Node> values_;
+  std::vector<std::string> assignments_;
+  const OverriddenValues* previous_;
+};
 
 }  // namespace metaacl

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cstring>
 
 #include "metaacl/store/codec.hpp"
@@ -14,16 +15,37 @@ std::string join_ints(const std::vector<int>& values) {
   return fmt::format("{}", fmt::join(values, ","));
 }
 
+// A stored neighbour list "3,17,4": anything else is an error naming the text.
 std::vector<int> split_ints(const std::string& text) {
   std::vector<int> values;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const auto comma = text.find(',', start);
-    values.push_back(std::stoi(text.substr(start, comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
+  const char* at = text.data();
+  const char* end = text.data() + text.size();
+  while (at < end) {
+    int value = 0;
+    const auto [next, error] = std::from_chars(at, end, value);
+    if (error != std::errc() || (next != end && *next != ',') || next + 1 == end) {
+      throw StoreError(fmt::format("column neighbours holds '{}', not a comma-separated list of "
+                                   "integers",
+                                   text));
+    }
+    values.push_back(value);
+    at = next + 1;
   }
   return values;
+}
+
+// Reads one row with read(); a stored value that does not parse becomes an error naming the
+// database, the table and the row (by rowid, which `sqlite3 DB "SELECT * FROM t WHERE rowid=N"`
+// shows).
+template <class Read>
+void read_row(const Database& db, const char* table, const Statement& row, int rowid_column,
+              Read&& read) {
+  try {
+    read();
+  } catch (const StoreError& error) {
+    throw StoreError(fmt::format("{}: table {}, row {}: {}", db.path().string(), table,
+                                 row.column_int(rowid_column), error.what()));
+  }
 }
 
 }  // namespace
@@ -60,9 +82,11 @@ void ExperimentStore::create_schema() {
 
 std::optional<std::string> ExperimentStore::config_json() {
   std::lock_guard lock(mutex_);
-  auto statement = db_.prepare("SELECT value FROM config WHERE key = 'resolved'");
+  auto statement = db_.prepare("SELECT value, rowid FROM config WHERE key = 'resolved'");
   if (!statement.step()) return std::nullopt;
-  return statement.column_text(0);
+  std::string json;
+  read_row(db_, "config", statement, 1, [&] { json = statement.column_text(0); });
+  return json;
 }
 
 void ExperimentStore::save_config_json(const std::string& json) {
@@ -75,10 +99,12 @@ void ExperimentStore::save_config_json(const std::string& json) {
 std::set<RunKey> ExperimentStore::finished() {
   std::lock_guard lock(mutex_);
   std::set<RunKey> keys;
-  auto statement = db_.prepare("SELECT phase, condition, student FROM runs");
+  auto statement = db_.prepare("SELECT phase, condition, student, rowid FROM runs");
   while (statement.step()) {
-    keys.insert({statement.column_text(0), statement.column_text(1),
-                 static_cast<int>(statement.column_int(2))});
+    read_row(db_, "runs", statement, 3, [&] {
+      keys.insert({statement.column_text(0), statement.column_text(1),
+                   static_cast<int>(statement.column_int(2))});
+    });
   }
   return keys;
 }
@@ -134,31 +160,35 @@ std::vector<RunRecord> ExperimentStore::runs(const std::string& phase) {
   auto statement = db_.prepare(
       "SELECT condition, student, student_type, seed, final_score, episodes, wall_time_s, "
       "selected, neighbours, "
-      "pretest_kc FROM runs WHERE phase = ? ORDER BY condition, student");
+      "pretest_kc, rowid FROM runs WHERE phase = ? ORDER BY condition, student");
   statement.bind(1, phase);
   while (statement.step()) {
     RunRecord r;
-    r.key = {phase, statement.column_text(0), static_cast<int>(statement.column_int(1))};
-    r.student_type = static_cast<int>(statement.column_int(2));
-    r.seed = static_cast<std::uint64_t>(statement.column_int(3));
-    r.final_score = statement.column_double(4);
-    r.episodes = statement.column_int(5);
-    r.wall_time_s = statement.column_double(6);
-    if (!statement.column_is_null(7)) r.selected = static_cast<int>(statement.column_int(7));
-    if (!statement.column_is_null(8)) r.neighbours = split_ints(statement.column_text(8));
-    if (!statement.column_is_null(9)) r.pretest_kc = decode_vector(statement.column_blob(9));
+    read_row(db_, "runs", statement, 10, [&] {
+      r.key = {phase, statement.column_text(0), static_cast<int>(statement.column_int(1))};
+      r.student_type = static_cast<int>(statement.column_int(2));
+      r.seed = static_cast<std::uint64_t>(statement.column_int(3));
+      r.final_score = statement.column_double(4);
+      r.episodes = statement.column_int(5);
+      r.wall_time_s = statement.column_double(6);
+      if (!statement.column_is_null(7)) r.selected = static_cast<int>(statement.column_int(7));
+      if (!statement.column_is_null(8)) r.neighbours = split_ints(statement.column_text(8));
+      if (!statement.column_is_null(9)) r.pretest_kc = decode_vector(statement.column_blob(9));
+    });
     records.push_back(std::move(r));
   }
   auto curve = db_.prepare(
-      "SELECT condition, student, step, score FROM curves WHERE phase = ? ORDER BY condition, "
-      "student, step");
+      "SELECT condition, student, step, score, rowid FROM curves WHERE phase = ? ORDER BY "
+      "condition, student, step");
   curve.bind(1, phase);
   std::size_t at = 0;
   while (curve.step()) {
-    const RunKey key{phase, curve.column_text(0), static_cast<int>(curve.column_int(1))};
-    while (at < records.size() && records[at].key < key) ++at;
-    if (at < records.size() && records[at].key == key)
-      records[at].curve.push_back({curve.column_int(2), curve.column_double(3)});
+    read_row(db_, "curves", curve, 4, [&] {
+      const RunKey key{phase, curve.column_text(0), static_cast<int>(curve.column_int(1))};
+      while (at < records.size() && records[at].key < key) ++at;
+      if (at < records.size() && records[at].key == key)
+        records[at].curve.push_back({curve.column_int(2), curve.column_double(3)});
+    });
   }
   return records;
 }
@@ -166,14 +196,17 @@ std::vector<RunRecord> ExperimentStore::runs(const std::string& phase) {
 std::vector<Trajectory> ExperimentStore::trajectories() {
   std::lock_guard lock(mutex_);
   std::vector<Trajectory> trajectories;
-  auto statement = db_.prepare("SELECT student, data FROM trajectories ORDER BY student");
+  auto statement =
+      db_.prepare("SELECT student, data, rowid FROM trajectories ORDER BY student");
   while (statement.step()) {
-    try {
-      trajectories.push_back(decode_trajectory(statement.column_blob(1)));
-    } catch (const StoreError& error) {
-      throw StoreError(fmt::format("{}: trajectory of classroom student {}: {}",
-                                   db_.path().string(), statement.column_int(0), error.what()));
-    }
+    read_row(db_, "trajectories", statement, 2, [&] {
+      Trajectory trajectory = decode_trajectory(statement.column_blob(1));
+      if (trajectory.id != statement.column_int(0)) {
+        throw StoreError(fmt::format("the trajectory of classroom student {} says it is student {}",
+                                     statement.column_int(0), trajectory.id));
+      }
+      trajectories.push_back(std::move(trajectory));
+    });
   }
   return trajectories;
 }
@@ -181,20 +214,25 @@ std::vector<Trajectory> ExperimentStore::trajectories() {
 std::vector<SampledTask> ExperimentStore::samples(const RunKey& key) {
   std::lock_guard lock(mutex_);
   auto statement =
-      db_.prepare("SELECT data FROM samples WHERE phase = ? AND condition = ? AND student = ?");
+      db_.prepare("SELECT data, rowid FROM samples WHERE phase = ? AND condition = ? AND student = ?");
   statement.bind(1, key.phase).bind(2, key.condition).bind(3, std::int64_t{key.student});
   if (!statement.step()) return {};
-  return decode_samples(statement.column_blob(0));
+  std::vector<SampledTask> samples;
+  read_row(db_, "samples", statement, 1, [&] { samples = decode_samples(statement.column_blob(0)); });
+  return samples;
 }
 
 std::vector<RunKey> ExperimentStore::sampled_runs() {
   std::lock_guard lock(mutex_);
   std::vector<RunKey> keys;
   auto statement = db_.prepare(
-      "SELECT phase, condition, student FROM samples ORDER BY phase, condition, student");
-  while (statement.step())
-    keys.push_back({statement.column_text(0), statement.column_text(1),
-                    static_cast<int>(statement.column_int(2))});
+      "SELECT phase, condition, student, rowid FROM samples ORDER BY phase, condition, student");
+  while (statement.step()) {
+    read_row(db_, "samples", statement, 3, [&] {
+      keys.push_back({statement.column_text(0), statement.column_text(1),
+                      static_cast<int>(statement.column_int(2))});
+    });
+  }
   return keys;
 }
 

@@ -79,6 +79,63 @@ TEST(ExperimentStore, AClosedStoreIsOneFileThatReadersLeaveAlone) {
   std::filesystem::remove_all(dir);
 }
 
+// Writes a valid run, then replaces one stored value with `update`; reading it back must fail
+// with a message naming the database, the table, the row and `expected`.
+void expect_row_error(const std::string& name, const std::string& update,
+                      const std::string& expected, bool read_trajectories = false) {
+  const auto dir = testing::scratch_path(name);
+  std::filesystem::create_directories(dir);
+  const auto db = dir / "experiment.db";
+  {
+    ExperimentStore store(db);
+    store.save_config_json("{}");
+    RunRecord r;
+    r.key = {"test", "A", 0};
+    r.final_score = 1.0;
+    r.curve = {{0, 1.0}};
+    r.neighbours = {2, 3};
+    store.save(r);
+  }
+  {
+    Database raw(db, Database::Mode::kReadWrite);
+    raw.execute(update);
+  }
+  ExperimentStore store(db, Database::Mode::kReadOnly);
+  try {
+    if (read_trajectories) {
+      store.trajectories();
+    } else {
+      store.runs("test");
+    }
+    ADD_FAILURE() << "no error for " << update;
+  } catch (const StoreError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find(db.string()), std::string::npos) << message;
+    EXPECT_NE(message.find("row 1"), std::string::npos) << message;
+    EXPECT_NE(message.find(expected), std::string::npos) << message;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ExperimentStore, AStoredValueThatDoesNotParseNamesTheDatabaseTableAndRow) {
+  expect_row_error("row_score_text", "UPDATE runs SET final_score = 'abc'",
+                   "table runs, row 1: column final_score holds text 'abc', not a number");
+  expect_row_error("row_neighbours", "UPDATE runs SET neighbours = '2,,3'",
+                   "column neighbours holds '2,,3'");
+  expect_row_error("row_neighbours_end", "UPDATE runs SET neighbours = '2,'",
+                   "column neighbours holds '2,'");
+  expect_row_error("row_student_real", "UPDATE runs SET student = 1.5",
+                   "column student holds a real number '1.5', not an integer");
+  expect_row_error("row_selected_text", "UPDATE runs SET selected = 'x'",
+                   "column selected holds text 'x', not an integer");
+  expect_row_error("row_kc_text", "UPDATE runs SET pretest_kc = 'x'",
+                   "column pretest_kc holds text 'x', not a blob");
+  expect_row_error("row_curve", "UPDATE curves SET score = 'high'", "table curves, row 1");
+  expect_row_error("row_trajectory",
+                   "INSERT INTO trajectories (student, data) VALUES (1, x'00010203')",
+                   "table trajectories, row 1", true);
+}
+
 TEST(ExperimentStore, RefusesAFileThatIsNotAMetaaclDatabase) {
   const auto dir = testing::scratch_path("store_foreign");
   std::filesystem::create_directories(dir);

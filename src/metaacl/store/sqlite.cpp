@@ -50,17 +50,54 @@ void Statement::reset() {
   sqlite3_clear_bindings(statement_);
 }
 
+namespace {
+
+const char* storage_name(int type) {
+  switch (type) {
+    case SQLITE_INTEGER: return "an integer";
+    case SQLITE_FLOAT: return "a real number";
+    case SQLITE_TEXT: return "text";
+    case SQLITE_BLOB: return "a blob";
+    default: return "NULL";
+  }
+}
+
+}  // namespace
+
+void Statement::require(int index, bool accepted, const char* expected) const {
+  if (accepted) return;
+  const int type = sqlite3_column_type(statement_, index);
+  std::string shown;
+  if (type == SQLITE_TEXT || type == SQLITE_INTEGER || type == SQLITE_FLOAT) {
+    shown = reinterpret_cast<const char*>(sqlite3_column_text(statement_, index));
+    if (shown.size() > 40) shown = shown.substr(0, 40) + "...";
+    shown = fmt::format(" '{}'", shown);
+  }
+  throw StoreError(fmt::format("column {} holds {}{}, not {}",
+                               sqlite3_column_name(statement_, index), storage_name(type), shown,
+                               expected));
+}
+
+// SQLite converts between types silently ('abc' reads as 0): each getter takes only the storage
+// classes that mean the value asked for, and names the column otherwise.
 std::int64_t Statement::column_int(int index) const {
+  require(index, sqlite3_column_type(statement_, index) == SQLITE_INTEGER, "an integer");
   return sqlite3_column_int64(statement_, index);
 }
 double Statement::column_double(int index) const {
+  const int type = sqlite3_column_type(statement_, index);
+  require(index, type == SQLITE_FLOAT || type == SQLITE_INTEGER, "a number");
   return sqlite3_column_double(statement_, index);
 }
 std::string Statement::column_text(int index) const {
+  require(index, sqlite3_column_type(statement_, index) == SQLITE_TEXT, "text");
   const auto* text = sqlite3_column_text(statement_, index);
-  return text ? std::string(reinterpret_cast<const char*>(text)) : std::string();
+  const int size = sqlite3_column_bytes(statement_, index);
+  return std::string(reinterpret_cast<const char*>(text), static_cast<std::size_t>(size));
 }
 std::vector<std::uint8_t> Statement::column_blob(int index) const {
+  const int type = sqlite3_column_type(statement_, index);
+  require(index, type == SQLITE_BLOB, "a blob");
   const auto* data = static_cast<const std::uint8_t*>(sqlite3_column_blob(statement_, index));
   const int size = sqlite3_column_bytes(statement_, index);
   return data ? std::vector<std::uint8_t>(data, data + size) : std::vector<std::uint8_t>();

@@ -34,6 +34,7 @@ class Statement {
   void run();   // step to completion
   void reset();
 
+  // Each throws StoreError naming the column when it holds another type (or NULL).
   std::int64_t column_int(int index) const;
   double column_double(int index) const;
   std::string column_text(int index) const;
@@ -41,6 +42,7 @@ class Statement {
   bool column_is_null(int index) const;
 
  private:
+  void require(int index, bool accepted, const char* expected) const;
   sqlite3* db_;
   sqlite3_stmt* statement_ = nullptr;
   std::string sql_;

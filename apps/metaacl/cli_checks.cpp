@@ -1,0 +1,57 @@
+#include "cli_checks.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdint>
+#include <string>
+
+namespace metaacl::cli {
+namespace {
+
+// The whole text is a decimal integer in [low, 2^63) (or [0, 2^64) when unsigned_64).
+bool integer_at_least(const std::string& text, long long low, bool unsigned_64 = false) {
+  const char* end = text.data() + text.size();
+  if (unsigned_64) {
+    std::uint64_t value = 0;
+    const auto [next, error] = std::from_chars(text.data(), end, value);
+    return error == std::errc() && next == end;
+  }
+  long long value = 0;
+  const auto [next, error] = std::from_chars(text.data(), end, value);
+  return error == std::errc() && next == end && value >= low;
+}
+
+CLI::Validator integer_validator(long long low, const std::string& allowed, const char* name) {
+  return CLI::Validator(
+      [low, allowed](std::string& text) -> std::string {
+        return integer_at_least(text, low) ? std::string() : "must be " + allowed + ", got " + text;
+      },
+      name);
+}
+
+}  // namespace
+
+const CLI::Validator kPositiveInteger = integer_validator(1, "a positive integer", "POSITIVE");
+const CLI::Validator kNonNegativeInteger =
+    integer_validator(0, "an integer >= 0", "NONNEGATIVE");
+const CLI::Validator kSeed(
+    [](std::string& text) -> std::string {
+      return integer_at_least(text, 0, true)
+                 ? std::string()
+                 : "must be an integer in [0, 18446744073709551615], got " + text;
+    },
+    "SEED");
+
+std::string unknown_subcommand(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return {};
+  const std::string word = argv[1];
+  const auto commands = app.get_subcommands([](const CLI::App*) { return true; });
+  const bool known = std::any_of(commands.begin(), commands.end(),
+                                 [&](const CLI::App* command) { return command->check_name(word); });
+  if (known) return {};
+  std::string names;
+  for (const CLI::App* command : commands) names += (names.empty() ? "" : ", ") + command->get_name();
+  return "'" + word + "' is not a metaacl command (" + names + "); see metaacl --help";
+}
+
+}  // namespace metaacl::cli
