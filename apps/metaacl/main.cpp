@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    return app.exit(error);
+    // --help and --version exit 0; a wrong flag or value exits 2, as other errors of the input.
+    return app.exit(error) == 0 ? 0 : 2;
   } catch (const metaacl::RunInterrupted& error) {
     std::string command;
     for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);

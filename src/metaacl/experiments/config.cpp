@@ -268,6 +268,8 @@ void validate_experiment(const ExperimentConfig& c, const MapReader& r) {
 ExperimentConfig parse_config(const std::string& yaml_text, const std::string& source,
                               const std::vector<std::string>& overrides, bool strict) {
   YAML::Node root = load_yaml_document(yaml_text, source);
+  if (!root || root.IsNull())
+    throw InvalidArgument(fmt::format("{}: the file is empty; an experiment needs conditions:", source));
   std::vector<YAML::Node> set_values;
   for (const auto& assignment : overrides)
     set_values.push_back(apply_override(root, assignment, source));

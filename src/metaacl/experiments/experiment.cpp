@@ -14,14 +14,12 @@
 namespace metaacl {
 namespace {
 
-void check_same_config(store::ExperimentStore& store, const ExperimentConfig& config,
+// Refuses a folder whose saved configuration differs from `config` in anything that decides
+// results; `saved` is empty for a new experiment.
+void check_same_config(const std::optional<std::string>& saved, const ExperimentConfig& config,
                        const std::filesystem::path& dir) {
-  const auto saved = store.config_json();
+  if (!saved) return;
   const nlohmann::json current = to_json(config);  // everything that decides results (not `jobs`)
-  if (!saved) {
-    store.save_config_json(current.dump());
-    return;
-  }
   nlohmann::json previous = nlohmann::json::parse(*saved, nullptr, /*allow_exceptions=*/false);
   if (previous.is_discarded()) {
     throw InvalidArgument(fmt::format(
@@ -145,10 +143,19 @@ std::vector<Trajectory> history_trajectories(const ExperimentConfig& config,
 }
 
 OpenedExperiment open_experiment(const ExperimentConfig& config, const std::filesystem::path& dir) {
-  check_history_source(config);  // before writing anything
+  // Before writing anything: the history, and the configuration of an existing folder (read
+  // only, so a refused command leaves the folder byte for byte as it was).
+  check_history_source(config);
+  const auto db = dir / "experiment.db";
+  if (std::filesystem::exists(db)) {
+    store::ExperimentStore existing(db, store::Database::Mode::kReadOnly);
+    check_same_config(existing.config_json(), config, dir);
+  }
   FolderLock lock = FolderLock::take(dir);  // creates DIR
-  auto store = std::make_unique<store::ExperimentStore>(dir / "experiment.db");
-  check_same_config(*store, config, dir);
+  auto store = std::make_unique<store::ExperimentStore>(db);
+  const auto saved = store->config_json();  // again, now that this process is the only writer
+  check_same_config(saved, config, dir);
+  if (!saved) store->save_config_json(to_json(config).dump());
   write_file_atomically(dir / "config.resolved.yaml", to_yaml(config));
   import_record_files(dir, *store);
   return {std::move(lock), std::move(store)};

@@ -88,14 +88,11 @@ std::filesystem::path final_scores(const std::vector<store::RunRecord>& runs,
   return path;
 }
 
-std::optional<std::filesystem::path> kc_pca(store::ExperimentStore& store,
+std::optional<std::filesystem::path> kc_pca(const std::vector<Trajectory>& classroom,
                                             const std::vector<store::RunRecord>& runs,
                                             const ExperimentConfig& config,
                                             const std::filesystem::path& dir) {
   const long long pretest = config.pretest_at;
-  std::vector<Trajectory> classroom;
-  if (config.history == "classroom")
-    classroom = store.trajectories();
   std::vector<const Trajectory*> with_kc;
   for (const auto& t : classroom) {
     if (t.kc_at(pretest)) with_kc.push_back(&t);
@@ -150,18 +147,17 @@ std::optional<std::filesystem::path> kc_pca(store::ExperimentStore& store,
   return path;
 }
 
-std::optional<std::filesystem::path> task_sampling(store::ExperimentStore& store,
+// The condition whose first test student's tasks are drawn: the first AGAIN one ("" if none).
+std::string sampled_condition(const ExperimentConfig& config) {
+  for (const auto& c : config.conditions)
+    if (c.teacher.kind == TeacherKind::kAgain) return c.name;
+  return "";
+}
+
+std::optional<std::filesystem::path> task_sampling(const std::vector<store::SampledTask>& samples,
+                                                   const std::string& chosen,
                                                    const ExperimentConfig& config,
                                                    const std::filesystem::path& dir) {
-  std::string chosen;
-  for (const auto& c : config.conditions) {
-    if (c.teacher.kind == TeacherKind::kAgain) {
-      chosen = c.name;
-      break;
-    }
-  }
-  if (chosen.empty()) return std::nullopt;
-  const auto samples = store.samples({"test", chosen, 0});
   if (samples.empty()) return std::nullopt;
   const double last_episode = std::max(1, samples.back().episode);
   const int stride = samples.size() > 1 ? samples[1].episode - samples[0].episode : 1;
@@ -217,17 +213,25 @@ std::optional<std::filesystem::path> task_sampling(store::ExperimentStore& store
 std::vector<std::filesystem::path> write_experiment_plots(const std::filesystem::path& dir) {
   const auto db = dir / "experiment.db";
   store::ExperimentStore store(db, store::Database::Mode::kReadOnly);
+  // Everything is read before the first plot is written: a damaged database leaves the plots
+  // folder as it was.
   const ExperimentConfig config = read_saved_config(store, db);
+  const auto runs = store.runs("test");
+  const std::vector<Trajectory> classroom =
+      config.history == "classroom" ? store.trajectories() : std::vector<Trajectory>{};
+  const std::string sampled = sampled_condition(config);
+  const auto samples =
+      sampled.empty() ? std::vector<store::SampledTask>{} : store.samples({"test", sampled, 0});
+
   const auto plots = dir / "plots";
   std::filesystem::create_directories(plots);
-  const auto runs = store.runs("test");
   std::vector<std::filesystem::path> written;
   if (!runs.empty()) {
     written.push_back(learning_curves(runs, config, plots));
     written.push_back(final_scores(runs, config, plots));
   }
-  if (auto path = kc_pca(store, runs, config, plots)) written.push_back(*path);
-  if (auto path = task_sampling(store, config, plots)) written.push_back(*path);
+  if (auto path = kc_pca(classroom, runs, config, plots)) written.push_back(*path);
+  if (auto path = task_sampling(samples, sampled, config, plots)) written.push_back(*path);
   return written;
 }
 

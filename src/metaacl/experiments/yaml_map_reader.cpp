@@ -12,7 +12,11 @@ MapReader::MapReader(YAML::Node node, std::string source, std::string path)
   if (!node_.IsMap()) fail(path_.empty() ? "the file" : path_, "must be a mapping");
   std::set<std::string> keys;
   for (const auto& entry : node_) {
-    const auto key = entry.first.as<std::string>();
+    if (!entry.first.IsScalar()) {
+      fail(path_.empty() ? "the file" : path_,
+           fmt::format("has a key that is not a plain name ({})", YAML::Dump(entry.first)));
+    }
+    const auto key = entry.first.Scalar();
     if (!keys.insert(key).second) fail(key_path(key), "is given twice");
   }
 }
@@ -24,7 +28,7 @@ YAML::Node MapReader::child(const std::string& key) {
 
 void MapReader::finish() const {
   for (const auto& entry : node_) {
-    const auto key = entry.first.as<std::string>();
+    const auto key = entry.first.Scalar();
     if (!seen_.count(key)) fail(key_path(key), "is not a known key");
   }
 }
@@ -42,6 +46,11 @@ void MapReader::fail_value(const std::string& key, const YAML::Node& value,
   if (const std::string* assignment = OverriddenValues::assignment_of(value))
     throw InvalidArgument(fmt::format("--set {}: {} {}", *assignment, key_path(key), what));
   fail(key_path(key), what);
+}
+
+std::string describe(const YAML::Exception& error) {
+  if (error.mark.is_null()) return error.msg;
+  return fmt::format("line {}, column {}: {}", error.mark.line + 1, error.mark.column + 1, error.msg);
 }
 
 namespace {
@@ -110,6 +119,10 @@ YAML::Node set_path(YAML::Node node, const std::vector<std::string>& parts, std:
         fmt::format("--set {}: {} has no condition named '{}'", key, source, parts[i + 1]));
   }
   if (!node[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+  if (!node[parts[i]].IsMap() && !node[parts[i]].IsSequence()) {
+    throw InvalidArgument(fmt::format("--set {}: '{}' holds the value '{}', which has no keys",
+                                      key, parts[i], YAML::Dump(node[parts[i]])));
+  }
   return set_path(node[parts[i]], parts, i + 1, value, key, source);
 }
 
@@ -120,7 +133,7 @@ YAML::Node load_yaml_document(const std::string& yaml_text, const std::string& s
   try {
     documents = YAML::LoadAll(yaml_text);
   } catch (const YAML::Exception& error) {
-    throw InvalidArgument(fmt::format("{}: not valid YAML: {}", source, error.what()));
+    throw InvalidArgument(fmt::format("{}: not valid YAML at {}", source, describe(error)));
   }
   if (documents.size() > 1) {
     throw InvalidArgument(fmt::format("{}: holds {} YAML documents (separated by ---); an "

@@ -93,6 +93,9 @@ inline std::function<bool(const double&)> probability() {
   return [](const double& v) { return v >= 0.0 && v <= 1.0; };
 }
 
+// A YAML error as "line L, column C: what" (without yaml-cpp's own prefix).
+std::string describe(const YAML::Exception& error);
+
 // The one YAML document of a file: InvalidArgument naming `source` when the text is not YAML
 // or holds several documents.
 YAML::Node load_yaml_document(const std::string& yaml_text, const std::string& source);

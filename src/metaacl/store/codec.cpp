@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
+#include "metaacl/core/error.hpp"
 #include "metaacl/store/sqlite.hpp"
 
 namespace metaacl::store {
@@ -9,6 +12,51 @@ namespace {
 constexpr std::uint32_t kTrajectoryMagic = 0x4a415254;  // "TRAJ"
 constexpr std::uint32_t kTrajectoryVersion = 1;
 constexpr std::uint32_t kMaxCount = 1u << 28;
+
+// One fit of C_raw: a GMM over (task, ALP) whose weights are positive and whose numbers are
+// finite; anything else is a damaged blob, not a GMM a teacher could sample from.
+AlpGmmFit decode_fit(Reader& r, std::uint32_t index) {
+  const auto episode = r.get<std::int64_t>();
+  const auto components = r.get<std::uint32_t>();
+  if (components == 0 || components > 10000)
+    throw StoreError("corrupted blob: bad component count");
+  std::vector<double> weights;
+  std::vector<Eigen::VectorXd> means;
+  std::vector<Eigen::MatrixXd> covariances;
+  for (std::uint32_t c = 0; c < components; ++c) {
+    weights.push_back(r.get<double>());
+    means.push_back(r.get_vector());
+    covariances.push_back(r.get_matrix());
+    if (!(weights.back() > 0.0 && std::isfinite(weights.back())) || !means.back().allFinite() ||
+        !covariances.back().allFinite() || means.back().size() < 2) {
+      throw StoreError(fmt::format("corrupted blob: fit {}, Gaussian {} is not a GMM component "
+                                   "over (task, ALP) with finite numbers", index, c));
+    }
+  }
+  try {
+    return AlpGmmFit{episode, gmm::GaussianMixture(weights, means, covariances)};
+  } catch (const InvalidArgument& error) {
+    throw StoreError(fmt::format("corrupted blob: fit {}: {}", index, error.what()));
+  }
+}
+
+// The shapes every user of a trajectory relies on: all fits over the same space, one R_raw
+// value per fit, one step per KC vector, all KC vectors of one size.
+void check_shapes(const Trajectory& t) {
+  for (const auto& fit : t.fits) {
+    if (fit.gmm.dimension() != t.fits[0].gmm.dimension())
+      throw StoreError("corrupted blob: the fits have different dimensions");
+  }
+  if (!t.fit_reward_means.empty() && t.fit_reward_means.size() != t.fits.size()) {
+    throw StoreError(fmt::format("corrupted blob: {} reward means for {} fits",
+                                 t.fit_reward_means.size(), t.fits.size()));
+  }
+  for (const auto& kc : t.kc) {
+    if (kc.size() != t.kc[0].size() || !kc.allFinite())
+      throw StoreError("corrupted blob: the KC vectors differ in size or are not finite");
+  }
+}
+
 }  // namespace
 
 void Writer::put_string(const std::string& text) {
@@ -124,21 +172,7 @@ Trajectory decode_trajectory(const std::vector<std::uint8_t>& blob) {
   t.descriptor.seed = r.get<std::uint64_t>();
   const auto fits = r.get<std::uint32_t>();
   if (fits > kMaxCount) throw StoreError("corrupted blob: too many fits");
-  for (std::uint32_t f = 0; f < fits; ++f) {
-    const auto episode = r.get<std::int64_t>();
-    const auto components = r.get<std::uint32_t>();
-    if (components == 0 || components > 10000)
-      throw StoreError("corrupted blob: bad component count");
-    std::vector<double> weights;
-    std::vector<Eigen::VectorXd> means;
-    std::vector<Eigen::MatrixXd> covariances;
-    for (std::uint32_t c = 0; c < components; ++c) {
-      weights.push_back(r.get<double>());
-      means.push_back(r.get_vector());
-      covariances.push_back(r.get_matrix());
-    }
-    t.fits.push_back(AlpGmmFit{episode, gmm::GaussianMixture(weights, means, covariances)});
-  }
+  for (std::uint32_t f = 0; f < fits; ++f) t.fits.push_back(decode_fit(r, f));
   const auto reward_means = r.get<std::uint32_t>();
   if (reward_means > kMaxCount) throw StoreError("corrupted blob: too many reward means");
   for (std::uint32_t i = 0; i < reward_means; ++i) t.fit_reward_means.push_back(r.get<double>());
@@ -154,6 +188,7 @@ Trajectory decode_trajectory(const std::vector<std::uint8_t>& blob) {
   if (curve > kMaxCount) throw StoreError("corrupted blob: curve too long");
   for (std::uint32_t i = 0; i < curve; ++i) t.curve_scores.push_back(r.get<double>());
   if (!r.done()) throw StoreError("corrupted blob: trailing bytes after the trajectory");
+  check_shapes(t);
   return t;
 }
 

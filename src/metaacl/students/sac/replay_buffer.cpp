@@ -88,18 +88,27 @@ void ReplayBuffer::load(const std::filesystem::path& path) {
     throw InvalidArgument(fmt::format("{} is not a metaacl replay buffer", path.string()));
   }
   if (header.observation_size != observation_size_ || header.action_size != action_size_ ||
-      header.capacity != capacity_ || header.size < 0 || header.size > capacity_ ||
-      header.next < 0 || header.next >= capacity_) {
+      header.capacity != capacity_) {
     throw InvalidArgument(fmt::format(
         "{}: replay buffer of obs {}, act {}, capacity {} does not fit obs {}, act {}, capacity {}",
         path.string(), header.observation_size, header.action_size, header.capacity,
         observation_size_, action_size_, capacity_));
+  }
+  // Until the buffer is full, rows are appended: the next row is the one after the last.
+  const bool full = header.size == capacity_;
+  if (header.size < 0 || header.size > capacity_ || header.next < 0 ||
+      header.next >= capacity_ || (!full && header.next != header.size)) {
+    throw InvalidArgument(fmt::format("{}: damaged replay buffer header (size {}, next row {}, "
+                                      "capacity {})",
+                                      path.string(), header.size, header.next, capacity_));
   }
   std::vector<float> rows(static_cast<std::size_t>(header.size) * row_size());
   if (!in.read(reinterpret_cast<char*>(rows.data()),
                static_cast<std::streamsize>(rows.size() * sizeof(float)))) {
     throw InvalidArgument(fmt::format("{}: truncated replay buffer", path.string()));
   }
+  if (in.peek() != std::char_traits<char>::eof())
+    throw InvalidArgument(fmt::format("{}: trailing bytes after the replay buffer", path.string()));
   rows_ = std::move(rows);
   size_ = header.size;
   next_ = header.next;

@@ -64,5 +64,35 @@ TEST(ReplayBuffer, SavesLoadsAndRejectsForeignFiles) {
   std::filesystem::remove(path);
 }
 
+// A header whose next row is not after the last one, before the buffer is full, would make
+// add() write past the rows read; trailing bytes mean another layout. Both are refused.
+TEST(ReplayBuffer, RefusesAnInconsistentHeaderAndTrailingBytes) {
+  ReplayBuffer buffer(2, 1, 4);
+  const float observation[2] = {1, 2}, action[1] = {3};
+  buffer.add(observation, action, 1.0f, observation, false);
+  const auto path = temp_path("replay_header.bin");
+  buffer.save(path);
+  const auto expect_refused = [&](const std::string& fragment) {
+    ReplayBuffer loaded(2, 1, 4);
+    try {
+      loaded.load(path);
+      ADD_FAILURE() << "accepted";
+    } catch (const InvalidArgument& error) {
+      EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
+    }
+  };
+  {
+    std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
+    const std::int64_t next = 3;  // size 1, not full: the next row must be 1
+    file.seekp(8 + 4 * sizeof(std::int64_t));
+    file.write(reinterpret_cast<const char*>(&next), sizeof(next));
+  }
+  expect_refused("damaged replay buffer header (size 1, next row 3, capacity 4)");
+  buffer.save(path);
+  std::ofstream(path, std::ios::app | std::ios::binary) << "x";
+  expect_refused("trailing bytes");
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace metaacl
