@@ -24,9 +24,10 @@ namespace {
 using namespace metaacl;
 using Bytes = std::vector<std::uint8_t>;
 
-constexpr long long kPretestAt = 2000;  // the saved configuration's pretest_at
+// The seed corpus comes from a classroom of this configuration (KC vectors every 200 episodes).
+constexpr long long kPretestAt = 200;  // the saved configuration's pretest_at
 const char* const kConfig = R"json({"name": "fuzz", "env": {"name": "toy", "variant": "v1"},
-  "budget": 4000, "eval_every": 1000, "pretest_at": 2000, "meta": {"lp_threshold": 0.2},
+  "budget": 1000, "eval_every": 200, "pretest_at": 200, "meta": {"lp_threshold": 0.01},
   "conditions": [{"name": "A", "teacher": "again"}], "report": {"baseline": "A"}})json";
 
 std::vector<Bytes> blobs_of(const std::uint8_t* data, std::size_t size) {
@@ -56,16 +57,16 @@ std::filesystem::path write_database(const std::vector<Bytes>& blobs) {
   return db;
 }
 
-// A toy student of type 0 taught by `kind` with priors from `history`, for a few thousand
-// episodes with its pre-test.
+// A toy student of type 0 taught by `kind` with priors from `history`, for 800 episodes with its
+// pre-test (ALP-GMM fits at 250, 500 and 750).
 void teach(TeacherKind kind, const History& history) {
   ToyEnv env(ToyVariant::kV1, 0);
-  HistoryPriors priors(history, {PriorSelection::kKnowledgeComponents, 3, kPretestAt, 0.2},
+  HistoryPriors priors(history, {PriorSelection::kKnowledgeComponents, 3, kPretestAt, 0.01},
                        {"toy", "v1", 0, 1.0, 7}, 0, 7);
   TeacherOptions options;
   options.kind = kind;
   const auto teacher = make_teacher(options, ToyEnv::task_space(), 7, &priors);
-  for (long long episode = 0; episode < 3000; ++episode) {
+  for (long long episode = 0; episode < 800; ++episode) {
     if (episode == kPretestAt && teacher->awaits_pretest()) teacher->observe_kc(env.kc());
     const Task task = teacher->sample();
     teacher->update(task, env.train(task));

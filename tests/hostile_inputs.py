@@ -66,6 +66,12 @@ def config_cases():
     add(("a list as a key", "[a, b]: 1\n" + CONDITIONS, "key"))
     add(("an undefined alias", "budget: *nowhere\n" + CONDITIONS, "not valid YAML"))
     add(("binary garbage", "\x01\x02\x03: \x04\x05\n", "fuzz"))
+    # Found by fuzz/config_fuzz.
+    add(("a lone comma (yaml-cpp's LoadAll loops on it)", ",\n", "not valid YAML (no document in it)"))
+    add(("a comma after a comment", "# experiment\n,\n", "not valid YAML"))
+    add(("a name that is not UTF-8", tiny().replace("name: tiny", "name: tiny").encode().replace(b"name: tiny", b"name: ti\xc0\x80ny"),
+         "name must be UTF-8 text"))
+    add(("a condition that is a scalar", "conditions:\n  - just-a-name\nreport: {baseline: A}\n", "conditions"))
     add(("a map where a number goes", tiny({"budget": "budget: {a: 1}"}), "budget has the wrong type"))
     add(("a list where a map goes", tiny({"env": "env: [toy]"}), "env"))
     # Numbers.
@@ -173,8 +179,14 @@ def set_cases():
 
 def cli_cases(work, cfg, finished):
     out = os.path.join(work, "cli_out")
+    scalar = os.path.join(work, "scalar.yaml")
+    open(scalar, "w").write("hello\n")
+    scalar_condition = os.path.join(work, "scalar_condition.yaml")
+    open(scalar_condition, "w").write("conditions:\n  - A\nreport: {baseline: A}\n")
     return [  # (name, argv, expected)
         ("unknown command", ["frobnicate"], "'frobnicate' is not a metaacl command"),
+        ("--set on a file that is a scalar", ["run", scalar, "--out", out, "--set", "budget=3"], "must be a mapping"),
+        ("--set into a condition that is a scalar", ["run", scalar_condition, "--out", out, "--set", "conditions.A.budget=3"], "conditions"),
         ("run a missing file", ["run", os.path.join(work, "nope.yaml"), "--out", out], "nope.yaml"),
         ("run a folder as file", ["run", work, "--out", out], "file"),
         ("run --jobs -1", ["run", cfg, "--out", out, "--jobs", "-1"], "--jobs: must be an integer >= 0, got -1"),
@@ -303,7 +315,7 @@ def main():
         cases = []  # (name, argv, expected, watched folders)
         for name, text, expected in config_cases() + history_cases(work):
             path = os.path.join(work, f"case_{len(cases)}.yaml")
-            open(path, "w").write(text)
+            open(path, "wb").write(text if isinstance(text, bytes) else text.encode())
             out = os.path.join(work, f"out_{len(cases)}")
             cases.append((name, ["run", path, "--out", out], expected.replace("fuzz", "case_"), [out]))
         for name, assignments, expected in set_cases():

@@ -94,4 +94,13 @@ if(METAACL_BUILD_TESTS)
   target_include_directories(metaacl_drl_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
   target_link_libraries(metaacl_drl_tests PRIVATE metaacl_drl ${TORCH_LIBRARIES} GTest::gtest_main)
   gtest_discover_tests(metaacl_drl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS drl)
+  # Three SAC updates recomputed by an independent PyTorch implementation (python3-torch).
+  add_executable(sac_trace ${PROJECT_SOURCE_DIR}/tests/sac_trace.cpp)
+  target_link_libraries(sac_trace PRIVATE metaacl_drl nlohmann_json::nlohmann_json)
+  set_target_properties(sac_trace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  # Debian's interpreter, which has python3-torch (another python3 may come first on PATH).
+  find_program(METAACL_TEST_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  add_test(NAME sac_reference
+           COMMAND ${METAACL_TEST_PYTHON} ${PROJECT_SOURCE_DIR}/tests/sac_reference.py $<TARGET_FILE:sac_trace>)
+  set_tests_properties(sac_reference PROPERTIES LABELS drl)
 endif()

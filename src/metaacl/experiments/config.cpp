@@ -270,6 +270,7 @@ ExperimentConfig parse_config(const std::string& yaml_text, const std::string& s
   YAML::Node root = load_yaml_document(yaml_text, source);
   if (!root || root.IsNull())
     throw InvalidArgument(fmt::format("{}: the file is empty; an experiment needs conditions:", source));
+  if (!root.IsMap()) throw InvalidArgument(fmt::format("{}: the file must be a mapping of keys", source));
   std::vector<YAML::Node> set_values;
   for (const auto& assignment : overrides)
     set_values.push_back(apply_override(root, assignment, source));

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <vector>
 
+#include <yaml-cpp/eventhandler.h>
+
 namespace metaacl {
 
 MapReader::MapReader(YAML::Node node, std::string source, std::string path)
@@ -31,6 +33,26 @@ void MapReader::finish() const {
     const auto key = entry.first.Scalar();
     if (!seen_.count(key)) fail(key_path(key), "is not a known key");
   }
+}
+
+// Well-formed UTF-8 (RFC 3629): the saved configuration is JSON, which holds nothing else.
+bool MapReader::valid_utf8(const std::string& text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    const int length = byte < 0x80 ? 1 : (byte >> 5) == 0x6 ? 2 : (byte >> 4) == 0xe ? 3 : (byte >> 3) == 0x1e ? 4 : 0;
+    if (length == 0 || i + length > text.size()) return false;
+    std::uint32_t code = length == 1 ? byte : byte & (0x7f >> length);
+    for (int k = 1; k < length; ++k) {
+      const auto next = static_cast<unsigned char>(text[i + k]);
+      if ((next >> 6) != 0x2) return false;
+      code = (code << 6) | (next & 0x3f);
+    }
+    const std::uint32_t smallest[5] = {0, 0, 0x80, 0x800, 0x10000};
+    if (code < smallest[length] || code > 0x10ffff || (code >= 0xd800 && code <= 0xdfff)) return false;
+    i += length;
+  }
+  return true;
 }
 
 std::string MapReader::key_path(const std::string& key) const {
@@ -107,7 +129,9 @@ YAML::Node set_path(YAML::Node node, const std::vector<std::string>& parts, std:
   if (parts[i] == "conditions" && node["conditions"].IsSequence()) {
     YAML::Node conditions = node["conditions"];
     for (std::size_t c = 0; c < conditions.size(); ++c) {
-      if (conditions[c]["name"] && conditions[c]["name"].as<std::string>() == parts[i + 1]) {
+      const YAML::Node condition = conditions[c];
+      if (condition.IsMap() && condition["name"] && condition["name"].IsScalar() &&
+          condition["name"].Scalar() == parts[i + 1]) {
         if (i + 2 >= parts.size()) {
           throw InvalidArgument(fmt::format(
               "--set {}: name a key of the condition (conditions.{}.KEY=VALUE)", key, parts[i + 1]));
@@ -128,18 +152,70 @@ YAML::Node set_path(YAML::Node node, const std::vector<std::string>& parts, std:
 
 }  // namespace
 
+namespace {
+
+// Counts the documents of a YAML stream without building them. yaml-cpp 0.7's LoadAll loops
+// forever on a stream such as "," (its parser keeps reporting an empty document: yaml-cpp issue
+// 1040); a document of nothing but a null ends the count here.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  bool empty() const { return empty_; }
+  void OnDocumentStart(const YAML::Mark&) override { empty_ = true; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override { empty_ = false; }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {
+    empty_ = false;
+  }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    empty_ = false;
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    empty_ = false;
+  }
+  void OnMapEnd() override {}
+
+ private:
+  bool empty_ = true;
+};
+
+int count_documents(const std::string& yaml_text) {
+  std::istringstream in(yaml_text);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  int documents = 0;
+  while (parser.HandleNextDocument(counter) && !counter.empty()) ++documents;
+  return documents;
+}
+
+// Whether any line holds more than blanks and a comment.
+bool has_content(const std::string& text) {
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first != std::string::npos && line[first] != '#') return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 YAML::Node load_yaml_document(const std::string& yaml_text, const std::string& source) {
-  std::vector<YAML::Node> documents;
   try {
-    documents = YAML::LoadAll(yaml_text);
+    const int documents = count_documents(yaml_text);
+    if (documents > 1) {
+      throw InvalidArgument(fmt::format("{}: holds {} YAML documents (separated by ---); an "
+                                        "experiment file is one", source, documents));
+    }
+    if (documents == 0 && has_content(yaml_text))
+      throw InvalidArgument(fmt::format("{}: not valid YAML (no document in it)", source));
+    return documents == 0 ? YAML::Node() : YAML::Load(yaml_text);
   } catch (const YAML::Exception& error) {
     throw InvalidArgument(fmt::format("{}: not valid YAML at {}", source, describe(error)));
   }
-  if (documents.size() > 1) {
-    throw InvalidArgument(fmt::format("{}: holds {} YAML documents (separated by ---); an "
-                                      "experiment file is one", source, documents.size()));
-  }
-  return documents.empty() ? YAML::Node() : documents[0];
 }
 
 YAML::Node apply_override(YAML::Node root, const std::string& assignment,

@@ -35,6 +35,9 @@ class MapReader {
     }
     if (!all_finite(value))
       fail_value(key, child, fmt::format("= {} must be a finite number", YAML::Dump(child)));
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (!valid_utf8(value)) fail_value(key, child, "must be UTF-8 text");
+    }
   }
   // Reads, then checks `valid`; `expected` says what is allowed ("in [0, 1]").
   template <class T>
@@ -78,6 +81,8 @@ class MapReader {
       return true;
     }
   }
+
+  static bool valid_utf8(const std::string& text);
 
   YAML::Node node_;
   std::string source_;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "metaacl/core/error.hpp"
@@ -42,6 +43,17 @@ TEST(TrajectoryTest, RewardMeansUseTheLastFiftyTasksOfKeptGaussians) {
   EXPECT_DOUBLE_EQ(means[0], 50.0);
   // The second fit keeps no Gaussian: the whole window's mean.
   EXPECT_DOUBLE_EQ(means[1], 2.0);
+}
+
+TEST(TrajectoryTest, RewardMeansKeepOnlyTheLastFiftyOfManyKeptTasks) {
+  // One fit; 150 tasks of its kept Gaussian, rewarded by their episode: the last 50 are
+  // episodes 100..149 (mean 124.5), not the first 50 (24.5) nor all of them (74.5).
+  const std::vector<AlpGmmFit> fits = {make_fit(0, {0.5})};
+  std::vector<int> origins(150, 0);
+  std::vector<double> rewards(150);
+  for (int e = 0; e < 150; ++e) rewards[e] = e;
+  EXPECT_DOUBLE_EQ(compute_fit_reward_means(fits, origins, rewards, 0.2)[0], 124.5);
+  EXPECT_DOUBLE_EQ(compute_fit_reward_means(fits, origins, rewards, 0.2, 10)[0], 144.5);
 }
 
 Trajectory make_trajectory(int id, int type, double score, std::vector<AlpGmmFit> fits,
@@ -124,6 +136,49 @@ TEST(HistoryTest, SubsetIsSeededAndSized) {
   EXPECT_EQ(ids_a, ids_b);
   EXPECT_NE(ids_a, ids_c);
   EXPECT_EQ(history.subset(1.0, 3).size(), 40u);
+}
+
+// select_by_kc against brute force on random KC vectors: the k nearest by Euclidean distance
+// between pre-test KC vectors (not the final ones), then the highest j_s among them, the nearest
+// first among equal scores.
+TEST(HistoryTest, KcSelectionMatchesBruteForce) {
+  Rng rng(23);
+  for (int round = 0; round < 200; ++round) {
+    std::vector<Trajectory> trajectories;
+    for (int i = 0; i < 12; ++i) {
+      Trajectory t = make_trajectory(i, 0, static_cast<double>(rng.below(3)), {make_fit(250, {0.5})}, 0);
+      t.kc_steps = {100, 200};
+      KcVector pretest(5), last(5);
+      for (int d = 0; d < 5; ++d) {
+        pretest[d] = rng.uniform(0, 10);
+        last[d] = rng.uniform(0, 10);
+      }
+      t.kc = {pretest, last};
+      trajectories.push_back(t);
+    }
+    KcVector query(5);
+    for (int d = 0; d < 5; ++d) query[d] = rng.uniform(0, 10);
+    const int k = 1 + static_cast<int>(rng.below(6));
+    // Brute force.
+    std::vector<std::pair<double, int>> distances;
+    for (int i = 0; i < 12; ++i) {
+      double squared = 0.0;
+      for (int d = 0; d < 5; ++d) squared += std::pow(trajectories[i].kc[0][d] - query[d], 2);
+      distances.push_back({std::sqrt(squared), i});
+    }
+    std::stable_sort(distances.begin(), distances.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<int> nearest;
+    int best = -1;
+    for (int i = 0; i < k; ++i) {
+      const int id = distances[i].second;
+      nearest.push_back(id);
+      if (best < 0 || trajectories[id].score > trajectories[best].score) best = id;
+    }
+    const SelectionOutcome outcome = History(trajectories).select_by_kc(query, 100, k);
+    ASSERT_EQ(outcome.neighbours, nearest) << "round " << round;
+    ASSERT_EQ(outcome.chosen, best) << "round " << round;
+  }
 }
 
 }  // namespace

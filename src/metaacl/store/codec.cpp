@@ -35,7 +35,9 @@ AlpGmmFit decode_fit(Reader& r, std::uint32_t index) {
   }
   try {
     return AlpGmmFit{episode, gmm::GaussianMixture(weights, means, covariances)};
-  } catch (const InvalidArgument& error) {
+  } catch (const InvalidArgument& error) {  // shapes
+    throw StoreError(fmt::format("corrupted blob: fit {}: {}", index, error.what()));
+  } catch (const NumericalError& error) {  // a covariance that is no covariance
     throw StoreError(fmt::format("corrupted blob: fit {}: {}", index, error.what()));
   }
 }
@@ -107,6 +109,7 @@ std::string Reader::get_string() {
 Eigen::VectorXd Reader::get_vector() {
   const auto size = get<std::uint32_t>();
   if (size > kMaxCount) throw StoreError("corrupted blob: vector too large");
+  need(std::size_t{size} * sizeof(double));  // before allocating what a damaged count says
   Eigen::VectorXd vector(size);
   for (std::uint32_t i = 0; i < size; ++i) vector[i] = get<double>();
   return vector;
@@ -115,8 +118,11 @@ Eigen::VectorXd Reader::get_vector() {
 Eigen::MatrixXd Reader::get_matrix() {
   const auto rows = get<std::uint32_t>();
   const auto cols = get<std::uint32_t>();
-  if (static_cast<std::uint64_t>(rows) * cols > kMaxCount)
+  // A side over 2^16 is no matrix metaacl writes (an empty 0 × 4e9 matrix still costs a loop
+  // over its columns).
+  if (static_cast<std::uint64_t>(rows) * cols > kMaxCount || rows > (1u << 16) || cols > (1u << 16))
     throw StoreError("corrupted blob: matrix too large");
+  need(std::size_t{rows} * cols * sizeof(double));
   Eigen::MatrixXd matrix(rows, cols);
   for (Eigen::Index i = 0; i < matrix.size(); ++i) matrix.data()[i] = get<double>();
   return matrix;

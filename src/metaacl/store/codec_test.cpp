@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "metaacl/store/sqlite.hpp"
 
 namespace metaacl::store {
@@ -67,6 +70,81 @@ TEST(Codec, CorruptedTrajectoriesAreRefused) {
   trailing.push_back(0);
   EXPECT_THROW(decode_trajectory(trailing), StoreError);
   EXPECT_THROW(decode_trajectory({}), StoreError);
+}
+
+// A trajectory blob written field by field, with one fit of these Gaussians and these KC
+// vectors, so that a test can store what encode_trajectory never writes.
+std::vector<std::uint8_t> raw_trajectory(const std::vector<double>& weights,
+                                         const std::vector<Eigen::VectorXd>& means,
+                                         const std::vector<Eigen::MatrixXd>& covariances,
+                                         const std::vector<Eigen::VectorXd>& kcs) {
+  const std::vector<std::uint8_t> good = encode_trajectory(sample_trajectory());
+  Reader header(good);
+  Writer w;
+  w.put(header.get<std::uint32_t>());  // magic
+  w.put(header.get<std::uint32_t>());  // version
+  w.put<std::int32_t>(3);
+  w.put_string("toy");
+  w.put_string("v1");
+  w.put<std::int32_t>(0);
+  w.put<double>(1.0);
+  w.put<std::uint64_t>(5);
+  w.put<std::uint32_t>(1);  // one fit
+  w.put<std::int64_t>(250);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(weights.size()));
+  for (std::size_t c = 0; c < weights.size(); ++c) {
+    w.put<double>(weights[c]);
+    w.put_vector(means[c]);
+    w.put_matrix(covariances[c]);
+  }
+  w.put<std::uint32_t>(1);
+  w.put<double>(0.5);  // R_raw
+  w.put<double>(0.2);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(kcs.size()));
+  for (std::size_t k = 0; k < kcs.size(); ++k) {
+    w.put<std::int64_t>(1000 * static_cast<std::int64_t>(k + 1));
+    w.put_vector(kcs[k]);
+  }
+  w.put<double>(1.0);
+  w.put<std::uint32_t>(0);
+  return w.take();
+}
+
+// Found by fuzz/codec_fuzz: blobs whose GMM no teacher could use came out as another exception
+// than StoreError (or as a GMM).
+TEST(Codec, ATrajectoryWithADamagedGmmIsRefused) {
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(3, 3);
+  const Eigen::VectorXd mean = Eigen::Vector3d(0.1, 0.2, 0.3);
+  const std::vector<Eigen::VectorXd> kcs = {Eigen::VectorXd::Zero(4)};
+  EXPECT_NO_THROW(decode_trajectory(raw_trajectory({1.0}, {mean}, {identity}, kcs)));
+  const auto expect_refused = [](const std::vector<std::uint8_t>& blob, const std::string& fragment) {
+    try {
+      decode_trajectory(blob);
+      ADD_FAILURE() << "accepted";
+    } catch (const StoreError& error) {
+      EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
+    }
+  };
+  Eigen::MatrixXd indefinite = identity;  // no diagonal jitter makes it positive definite
+  indefinite(0, 1) = indefinite(1, 0) = 1e200;
+  expect_refused(raw_trajectory({1.0}, {mean}, {indefinite}, kcs), "fit 0");
+  expect_refused(raw_trajectory({1.0}, {mean}, {Eigen::MatrixXd::Identity(2, 2)}, kcs), "fit 0");
+  expect_refused(raw_trajectory({1.0, 1.0}, {mean, Eigen::Vector2d(0.1, 0.2)},
+                                {identity, Eigen::MatrixXd::Identity(2, 2)}, kcs), "fit 0");
+  expect_refused(raw_trajectory({std::nan("")}, {mean}, {identity}, kcs), "Gaussian 0");
+  expect_refused(raw_trajectory({0.0}, {mean}, {identity}, kcs), "Gaussian 0");
+  Eigen::VectorXd infinite = mean;
+  infinite[1] = std::numeric_limits<double>::infinity();
+  expect_refused(raw_trajectory({1.0}, {infinite}, {identity}, kcs), "Gaussian 0");
+  expect_refused(raw_trajectory({1.0}, {mean}, {identity}, {Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(5)}),
+                 "KC vectors");
+  // An empty matrix of 4e9 columns held the fuzzer 15 s in a loop over its columns.
+  Writer w;
+  w.put<std::uint32_t>(0);
+  w.put<std::uint32_t>(4000000000u);
+  const std::vector<std::uint8_t> wide = w.take();
+  Reader r(wide);
+  EXPECT_THROW(r.get_matrix(), StoreError);
 }
 
 TEST(Codec, VectorsAndPrimitivesRoundTripAndRefuseShortInput) {

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
+#include "metaacl/core/rng.hpp"
 #include "metaacl/envs/box2d/box2d_env.hpp"
 #include "metaacl/testing/scratch_path.hpp"
 
@@ -59,6 +62,80 @@ TEST(DrlStudent, TestsDeterministicallyAndSavesAndLoads) {
   // Training continues identically from the saved state.
   EXPECT_EQ(restored.train_episode(Task{{2.0, 1.0}}), student.train_episode(Task{{2.0, 1.0}}));
   std::filesystem::remove_all(dir);
+}
+
+// A point that drifts with the action: cut by a 30-step limit, or over (terminal) when it leaves
+// [-1, 1] — which it does not, as it moves by at most 0.01 a step.
+class CutEnv : public Environment {
+ public:
+  std::vector<float> reset(const Task&, std::uint64_t) override {
+    steps_ = 0;
+    x_ = 0.0f;
+    return {x_};
+  }
+  StepResult step(std::span<const float> action) override {
+    x_ += 0.01f * std::clamp(action[0], -1.0f, 1.0f);
+    StepResult result{{x_}, x_, false, false};
+    if (std::abs(x_) > 1.0f) result.done = true;
+    if (++steps_ == max_episode_steps() && !result.done) result.done = result.truncated = true;
+    return result;
+  }
+  std::string name() const override { return "cut"; }
+  int observation_size() const override { return 1; }
+  int action_size() const override { return 1; }
+  const std::vector<ObservationEntry>& observation_layout() const override { return layout_; }
+  const TaskSpace& task_space() const override { return space_; }
+  RewardRange reward_range() const override { return {-1.0, 1.0}; }
+  BodyDescriptor body() const override { return {"point", 1.0}; }
+  int max_episode_steps() const override { return 30; }
+  int episode_steps() const override { return steps_; }
+
+ private:
+  std::vector<ObservationEntry> layout_ = {{"x", -1.0, 1.0}};
+  TaskSpace space_ = TaskSpace({{"t", 0.0, 1.0}});
+  int steps_ = 0;
+  float x_ = 0.0f;
+};
+
+// A time-limit cut is not a terminal state: the last transition of an episode that ran into the
+// limit is stored with d = 0, so the backup still bootstraps from V_targ(s') (reference §6).
+TEST(DrlStudent, ATimeLimitCutIsStoredAsNotTerminal) {
+  DrlStudentConfig config;
+  config.sac.hidden_sizes = {8};
+  config.sac.batch_size = 8;
+  config.sac.start_steps = 10;
+  config.test_tasks = {Task{{0.5}}};
+  config.pretest_tasks = {Task{{0.5}}};
+  DrlStudent student(std::make_unique<CutEnv>(), std::make_unique<CutEnv>(), config, 2);
+  for (int episode = 0; episode < 3; ++episode) student.train_episode(Task{{0.5}});
+  ASSERT_EQ(student.steps(), 90);
+  Rng rng(4);
+  TransitionBatch batch;
+  student.replay().sample(4000, rng, batch);  // every one of the 90 rows, almost surely
+  for (const float done : batch.dones) ASSERT_EQ(done, 0.0f);
+}
+
+// score(): the % of test tasks whose return is above 230 (the paper's mastery threshold).
+TEST(DrlStudent, ScoreCountsTestReturnsAboveTheMasteryThreshold) {
+  EXPECT_EQ(DrlStudentConfig{}.mastery_return, 230.0);
+  DrlStudent student = small_student(6);
+  const double first = student.test_episode(Task{{0.0, 6.0}});
+  const double second = student.test_episode(Task{{3.0, 0.0}});
+  ASSERT_NE(first, second);
+  // Thresholds between and around the two returns of the test set.
+  const auto score_with = [](double threshold) {
+    const box2d::Box2dEnvSpec spec{box2d::WorldKind::kBipedalWalker, box2d::BodyChoice::kShortWalker, 1.0};
+    DrlStudentConfig config;
+    config.sac.hidden_sizes = {16};
+    config.test_tasks = {Task{{0.0, 6.0}}, Task{{3.0, 0.0}}};
+    config.pretest_tasks = {Task{{0.5, 3.0}}};
+    config.mastery_return = threshold;
+    DrlStudent s(std::make_unique<Box2dEnv>(spec), std::make_unique<Box2dEnv>(spec), config, 6);
+    return s.score();
+  };
+  EXPECT_EQ(score_with(std::min(first, second) - 1.0), 100.0);
+  EXPECT_EQ(score_with(std::max(first, second) + 1.0), 0.0);
+  EXPECT_EQ(score_with((first + second) / 2), 50.0);
 }
 
 }  // namespace

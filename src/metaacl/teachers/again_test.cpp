@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <deque>
+
 #include "metaacl/core/error.hpp"
 #include "metaacl/teachers/adr.hpp"
 #include "metaacl/teachers/gaussian_oracle.hpp"
@@ -168,6 +170,58 @@ TEST(AgainTest, RefreshesNicheLpAtTheEndOfTheCurriculum) {
   ASSERT_TRUE(again.alp_gmm().has_gmm());
   EXPECT_TRUE(again.refreshing_lp());
   for (const auto& niche : again.curriculum()->current()) EXPECT_LT(niche.lp, 0.05);
+}
+
+// A niche is drawn with probability proportional to its LP (the composite GMM of paper §3).
+TEST(AgainTest, ChoosesNichesInProportionToTheirLp) {
+  CurriculumPriors one_step;
+  one_step.steps.push_back({250, {niche_at(0.2, 0.2, 0.9), niche_at(0.8, 0.8, 0.1)}, 0.0});
+  AgainOptions options;
+  options.use_alp_gmm = false;
+  options.curriculum.mode = CurriculumMode::kPool;
+  AgainTeacher in(unit_square(), options, one_step, 4);
+  const int n = 20000;
+  int first = 0;
+  for (int i = 0; i < n; ++i) first += in.sample()[0] < 0.5;
+  EXPECT_NEAR(first / static_cast<double>(n), 0.9, 0.01);
+}
+
+// At the end of the curriculum each niche's LP becomes the mean of the ALPs of the last
+// lp_window episodes drawn from it (this episode's ALP included), refreshed every
+// lp_refresh_every such episodes. Checked against windows kept here from the teacher's own ALP.
+TEST(AgainTest, RefreshedNicheLpIsTheMeanOfItsLastAlps) {
+  CurriculumPriors one_step;
+  one_step.steps.push_back({250, {niche_at(0.2, 0.2, 0.7), niche_at(0.8, 0.8, 0.3)}, 0.0});
+  AgainOptions options;
+  options.random_ratio_low = 0.0;
+  options.lp_refresh_every = 20;
+  options.lp_window = 30;
+  AgainTeacher again(unit_square(), options, one_step, 5);
+  Rng rewards(17);
+  std::vector<std::deque<double>> windows(2);
+  std::vector<double> expected = {0.7, 0.3};
+  int added = 0, refreshes = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const bool was_refreshing = again.refreshing_lp();
+    const Task t = again.sample();
+    const bool from_niche = again.last_origin() == TaskOrigin::kNiche;
+    again.update(t, rewards.uniform());  // rewards of no pattern: ALPs far from 0
+    if (!was_refreshing || !from_niche) continue;
+    auto& window = windows[t[0] < 0.5 ? 0 : 1];
+    window.push_back(again.alp_gmm().last_alp());
+    if (window.size() > 30) window.pop_front();
+    if (++added < 20) continue;
+    added = 0;
+    ++refreshes;
+    for (int n = 0; n < 2; ++n) {
+      double sum = 0.0;
+      for (double alp : windows[n]) sum += alp;
+      expected[n] = windows[n].empty() ? 0.0 : sum / windows[n].size();
+    }
+    for (int n = 0; n < 2; ++n) ASSERT_DOUBLE_EQ(again.curriculum()->current()[n].lp, expected[n]);
+  }
+  EXPECT_GT(refreshes, 10);
+  EXPECT_GT(expected[0] + expected[1], 0.05);  // non-zero ALPs were averaged
 }
 
 TEST(AdrTest, ExpandsABoundOnlyAfterSuccessesThere) {

@@ -109,5 +109,22 @@ TEST(RandomTeacherTest, UniformOverTheSpace) {
   EXPECT_NEAR(sum1 / n, 3.0, 0.04);
 }
 
+// Uniform, not only centred: each tenth of each dimension gets a tenth of the tasks.
+TEST(RandomTeacherTest, EveryTenthOfEachDimensionGetsATenth) {
+  const TaskSpace space = parkour_like_space();
+  RandomTeacher teacher(space, 8);
+  const int n = 40000;
+  std::vector<std::vector<int>> bins(space.size(), std::vector<int>(10, 0));
+  for (int i = 0; i < n; ++i) {
+    const Task t = teacher.sample();
+    for (int d = 0; d < space.size(); ++d) {
+      const double u = (t[d] - space.lows()[d]) / (space.highs()[d] - space.lows()[d]);
+      ++bins[d][std::min(9, static_cast<int>(u * 10))];
+    }
+  }
+  for (int d = 0; d < space.size(); ++d)
+    for (int b = 0; b < 10; ++b) EXPECT_NEAR(bins[d][b] / static_cast<double>(n), 0.1, 0.006) << d << " " << b;
+}
+
 }  // namespace
 }  // namespace metaacl

@@ -218,6 +218,28 @@ TEST(Box2dEnv, PushedWalkerEarnsForwardRewardAndPaysForTorque) {
   EXPECT_GT(forward, 0.5);
 }
 
+// The climber: r = Δ(130·x/30), no head-angle term, − 0.00007·80·Σ clip(|a|, 0, 1) over all 8
+// actions (motors and grasps). Its head is spun so that an angle term would show.
+TEST(Box2dEnv, ClimberRewardIsForwardProgressMinusItsSmallerTorquePenalty) {
+  Box2dEnv env = parkour(BodyChoice::kClimber);
+  env.reset(task(6.0, 2.0), 5);
+  const b2Body* head = env.TEST_simulation().agent().head;
+  env.TEST_simulation().agent().head->SetAngularVelocity(3.0f);
+  const std::vector<float> action = {0.5f, -1.0f, 2.0f, 0.0f, 0.25f, -0.25f, 1.0f, 1.0f};
+  const double penalty = 0.00035 / 5 * 80 * (0.5 + 1 + 1 + 0 + 0.25 + 0.25 + 1 + 1);
+  double shaping_before = 130.0 * head->GetPosition().x / kScale;
+  double turned = 0.0;
+  for (int i = 0; i < 10; ++i) {
+    const StepResult result = env.step(action);
+    if (result.done) break;
+    const double shaping = 130.0 * head->GetPosition().x / kScale;
+    EXPECT_NEAR(result.reward, shaping - shaping_before - penalty, 1e-5);
+    shaping_before = shaping;
+    turned = std::max(turned, std::abs(static_cast<double>(head->GetAngle())));
+  }
+  EXPECT_GT(turned, 0.05);  // an angle term would have been visible
+}
+
 TEST(Box2dEnv, EpisodeEndsAtTheTimeLimit) {
   Box2dEnv env = parkour(BodyChoice::kWalker);
   env.reset(task(3.0, 6.0), 1);

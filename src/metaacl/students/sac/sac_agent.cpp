@@ -320,6 +320,18 @@ std::vector<float> SacAgent::q_backups(const TransitionBatch& batch) {
                                    rows(batch.next_observations, n, impl_->observation_size)));
 }
 
+std::vector<std::pair<std::string, std::vector<float>>> SacAgent::TEST_tensors() const {
+  std::vector<std::pair<std::string, std::vector<float>>> tensors;
+  for (const auto& [name, tensor] : impl_->named_tensors()) tensors.emplace_back(name, to_vector(tensor));
+  return tensors;
+}
+
+std::vector<std::uint8_t> SacAgent::TEST_noise_state() const {
+  const torch::Tensor state = impl_->generator.get_state().contiguous();
+  return std::vector<std::uint8_t>(state.data_ptr<std::uint8_t>(),
+                                   state.data_ptr<std::uint8_t>() + state.numel());
+}
+
 void SacAgent::save(const std::filesystem::path& path) const {
   torch::serialize::OutputArchive archive;
   for (const auto& [name, tensor] : impl_->named_tensors()) archive.write(name, tensor.detach());

@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <memory>
 #include <span>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "metaacl/students/sac/replay_buffer.hpp"
@@ -59,6 +61,12 @@ class SacAgent {
 
   int observation_size() const;
   int action_size() const;
+
+  // For the test that recomputes updates in PyTorch (tests/sac_reference.py): every network's
+  // weights by name ("pi_trunk.0.weight", ..., "v_target.1.bias"; row-major) and the state of
+  // the generator that draws the policy noise of the updates.
+  std::vector<std::pair<std::string, std::vector<float>>> TEST_tensors() const;
+  std::vector<std::uint8_t> TEST_noise_state() const;
 
  private:
   struct Impl;

@@ -45,6 +45,36 @@ TEST(SacAgent, ActionsAreSquashedAndDeterministicModeRepeats) {
 
 // The squashed Gaussian's log-density against a histogram of its own samples: wrong tanh
 // corrections (sign, missing term) make the two disagree by far more than the tolerance.
+// act() computes the policy on its own (Eigen, no autograd): its exploration noise must have the
+// spread of the training path's, log σ = −20 + 11·(tanh(·) + 1).
+TEST(SacAgent, ActSamplesWithTheSpreadOfTheTrainingPolicy) {
+  SacAgent agent(3, 2, small_config(), 4);
+  const std::vector<float> obs = {0.3f, -1.0f, 2.0f};
+  std::vector<float> mean_action(2), action(2);
+  agent.act(obs, /*deterministic=*/true, mean_action);
+  const int n = 4000;
+  const auto spread = [&](const std::vector<float>& actions, int dim) {
+    double sum = 0.0, squares = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double offset = std::atanh(double{actions[2 * i + dim]}) - std::atanh(double{mean_action[dim]});
+      sum += offset;
+      squares += offset * offset;
+    }
+    return std::sqrt(squares / n - (sum / n) * (sum / n));
+  };
+  std::vector<float> acted;
+  for (int i = 0; i < n; ++i) {
+    agent.act(obs, /*deterministic=*/false, action);
+    acted.insert(acted.end(), action.begin(), action.end());
+  }
+  const SacAgent::PolicySample sampled = agent.sample_policy(obs, n);
+  for (int dim = 0; dim < 2; ++dim) {
+    const double ours = spread(acted, dim), training = spread(sampled.actions, dim);
+    ASSERT_GT(training, 0.0);
+    EXPECT_NEAR(ours / training, 1.0, 0.1) << "dimension " << dim;
+  }
+}
+
 TEST(SacAgent, LogProbabilityMatchesTheSampledDensity) {
   const int samples = 200000, bins = 20;
   const float mu = 0.3f, log_std = std::log(0.6f);
