@@ -58,6 +58,13 @@ done
 [ -s "$work/tiny/config.resolved.yaml" ] || fail "missing config.resolved.yaml"
 "$metaacl" report "$work/tiny" --json --no-plots > "$work/report.json"
 grep -q '"p_vs_baseline"' "$work/report.json" || fail "report --json lacks p_vs_baseline"
+# A database in WAL mode without its -wal file (a crash, then the log lost): read, with a warning.
+mkdir "$work/lost_log"
+cp "$work/tiny/experiment.db" "$work/lost_log/"
+sqlite3 "$work/lost_log/experiment.db" "PRAGMA journal_mode=WAL" > /dev/null  # the log goes at close
+"$metaacl" report "$work/lost_log" --no-plots > "$work/lost.md" 2> "$work/err" || fail "report of a db without its log failed"
+grep -q "experiment.db-wal is not beside it" "$work/err" || fail "no warning about the lost log: $(cat "$work/err")"
+cmp -s <(grep '^|' "$work/lost.md") <(grep '^|' "$work/table.md") || fail "the table changed without the log"
 grep -q '"Random"' "$work/report.json" || fail "report --json lacks a condition"
 # The classroom's history H: a table, JSON for other programs, a clear error for a bad student.
 "$metaacl" history "$work/tiny" > "$work/history.md"

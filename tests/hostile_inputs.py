@@ -137,6 +137,12 @@ def config_cases():
         (condition("teacher: alp-gmm, fine_tune: true"), "fine_tune"),
         (condition("teacher: alp-gmm, budget: -1"), "conditions[0].budget")]:
         add((text.splitlines()[1 if text.startswith("conditions:") else 0][:60], "budget: 6000\neval_every: 2000\npretest_at: 2000\n" + text, fragment))
+    # Parsing is linear in the file's size: 100,000 conditions are read (and the last refused)
+    # in a few seconds, well inside the 20 s a case may take.
+    many = "".join(f"  - {{name: C{i}, teacher: alp-gmm}}\n" for i in range(100000))
+    add(("100,000 conditions, the last one bad", "budget: 6000\neval_every: 2000\npretest_at: 2000\n"
+         "report: {baseline: C0}\nconditions:\n" + many + "  - {name: bad, teacher: nope}\n",
+         "conditions[100000].teacher = nope"))
     add(("condition budget at pretest_at", TINY.replace("{name: AGAIN-R, teacher: again}", "{name: AGAIN-R, teacher: again, budget: 2000}"),
          "conditions[0].budget = 2000 must be above pretest_at"))
     return c

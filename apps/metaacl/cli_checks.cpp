@@ -1,9 +1,13 @@
 #include "cli_checks.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <string>
+
+#include "metaacl/experiments/experiment.hpp"
 
 namespace metaacl::cli {
 namespace {
@@ -52,6 +56,11 @@ std::string unknown_subcommand(const CLI::App& app, int argc, char** argv) {
   std::string names;
   for (const CLI::App* command : commands) names += (names.empty() ? "" : ", ") + command->get_name();
   return "'" + word + "' is not a metaacl command (" + names + "); see metaacl --help";
+}
+
+void warn_about_lost_log(const std::filesystem::path& dir_or_db) {
+  const std::string warning = lost_log_warning(dir_or_db);
+  if (!warning.empty()) fmt::print(stderr, "warning: {}\n", warning);
 }
 
 }  // namespace metaacl::cli

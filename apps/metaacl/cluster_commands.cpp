@@ -45,6 +45,7 @@ void run_task_command(const TaskOptions& options) {
 }
 
 void collect_command(const std::filesystem::path& dir) {
+  warn_about_lost_log(dir);
   const int imported = import_record_files(dir);
   const ExperimentReport report = build_report(dir);
   write_file_atomically(dir / "report.md", to_markdown(report));
@@ -56,6 +57,7 @@ void collect_command(const std::filesystem::path& dir) {
 }
 
 void status_command(const StatusOptions& options) {
+  warn_about_lost_log(options.dir);
   const ExperimentStatus status = experiment_status(options.dir);
   if (options.json) {
     std::cout << to_json(status).dump(2) << "\n";

@@ -71,6 +71,7 @@ void submit_command(const RunOptions& options, const ExperimentConfig& config) {
 
 void run_command(const RunOptions& options) {
   const ExperimentConfig config = load_experiment_config(options.file, options.overrides);
+  warn_about_lost_log(options.out);
   if (options.executor == "slurm") return submit_command(options, config);
   std::optional<Progress> progress;
   std::string phase;
@@ -97,6 +98,7 @@ void run_command(const RunOptions& options) {
 }
 
 void report_command(const ReportOptions& options) {
+  warn_about_lost_log(options.dir);
   import_record_files(options.dir);
   const ExperimentReport report = build_report(options.dir, options.baseline);
   if (options.json) {
@@ -108,6 +110,7 @@ void report_command(const ReportOptions& options) {
 }
 
 void history_command(const HistoryOptions& options) {
+  warn_about_lost_log(options.source);
   HistoryExport history = load_history_export(options.source);
   if (!options.students.empty()) keep_students(history, options.students);
   if (options.json) {

@@ -119,6 +119,24 @@ std::filesystem::path history_database(const ExperimentConfig& config) {
   return std::filesystem::is_directory(path) ? path / "experiment.db" : path;
 }
 
+std::string lost_log_warning(const std::filesystem::path& dir_or_db) {
+  const std::filesystem::path db =
+      std::filesystem::is_directory(dir_or_db) ? dir_or_db / "experiment.db" : dir_or_db;
+  if (!store::write_ahead_log_missing(db)) return "";
+  std::size_t finished = 0;
+  try {
+    finished = store::ExperimentStore(db, store::Database::Mode::kReadOnly).finished().size();
+  } catch (const std::exception&) {
+  }
+  return fmt::format(
+      "{} was not closed by the process that wrote it (a crash) and its write-ahead log {}-wal "
+      "is not beside it: the {} finished runs it holds are read, runs finished after its last "
+      "checkpoint were in the missing file. Put {}-wal back beside it to recover them, or "
+      "resume with metaacl run, which computes them again (record files under records/ are "
+      "imported); nothing is deleted",
+      db.string(), db.filename().string(), finished, db.filename().string());
+}
+
 void check_history_source(const ExperimentConfig& config) {
   if (!needs_history(config) || config.history == "classroom") return;
   const std::filesystem::path db = history_database(config);

@@ -61,6 +61,10 @@ void run_experiment_task(const ExperimentConfig& config, const std::filesystem::
 
 // The database `history:` names: the file, or experiment.db in the folder it names.
 std::filesystem::path history_database(const ExperimentConfig& config);
+// A warning when DIR/experiment.db (or the .db given) lost its write-ahead log after a crash:
+// what it still holds, and how to recover the rest. Empty when all is well.
+std::string lost_log_warning(const std::filesystem::path& dir_or_db);
+
 // Refuses a `history:` that is missing, not a metaacl database or without a classroom, naming
 // it: called before anything is written.
 void check_history_source(const ExperimentConfig& config);

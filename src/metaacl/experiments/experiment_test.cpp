@@ -1,6 +1,8 @@
 #include "metaacl/experiments/experiment.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <unistd.h>
 
 #include <filesystem>
@@ -61,6 +63,16 @@ TEST(ExperimentTest, InterruptedThenResumedGivesTheSameTable) {
   const auto report = build_report(whole);
   ASSERT_EQ(report.conditions.size(), 4u);
   for (const auto& c : report.conditions) EXPECT_EQ(c.n, 4) << c.name;
+  // Ground truth chooses among the 2 classroom students of a type, fewer than meta.knn = 5: the
+  // report says so; the teachers without a history never appear in a warning.
+  const auto warned = [&](const std::string& condition) {
+    return std::any_of(report.warnings.begin(), report.warnings.end(), [&](const std::string& w) {
+      return w.rfind(condition + ": meta.knn = 5, but 4 of its students", 0) == 0;
+    });
+  };
+  EXPECT_TRUE(warned("IN-T_GT"));
+  for (const auto& w : report.warnings) EXPECT_TRUE(w.rfind("ALP-GMM", 0) && w.rfind("ADR", 0)) << w;
+  EXPECT_NE(to_markdown(report).find("> warning: IN-T_GT: meta.knn = 5"), std::string::npos);
   std::filesystem::remove_all(whole);
   std::filesystem::remove_all(parts);
 }

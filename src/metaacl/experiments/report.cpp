@@ -9,6 +9,31 @@
 #include "metaacl/stats/summary.hpp"
 
 namespace metaacl {
+namespace {
+
+// meta.knn larger than the trajectories a selection could choose from is not an error: the k
+// nearest are then all of them. The report says so, per condition.
+std::vector<std::string> knn_warnings(const ExperimentConfig& config,
+                                      const std::vector<store::RunRecord>& runs) {
+  std::map<std::string, std::pair<int, std::size_t>> short_runs;  // condition: (runs, fewest)
+  for (const auto& record : runs) {
+    const std::size_t considered = record.neighbours.size();
+    if (considered == 0 || considered >= static_cast<std::size_t>(config.knn)) continue;
+    auto& [count, fewest] = short_runs.try_emplace(record.key.condition, 0, considered).first->second;
+    ++count;
+    fewest = std::min(fewest, considered);
+  }
+  std::vector<std::string> warnings;
+  for (const auto& [condition, entry] : short_runs) {
+    warnings.push_back(fmt::format(
+        "{}: meta.knn = {}, but {} of its students had fewer trajectories to choose from (as few "
+        "as {}): their k nearest were all of them",
+        condition, config.knn, entry.first, entry.second));
+  }
+  return warnings;
+}
+
+}  // namespace
 
 ExperimentReport build_report(const std::filesystem::path& dir, const std::string& baseline) {
   const auto db_path = dir / "experiment.db";
@@ -28,7 +53,9 @@ ExperimentReport build_report(const std::filesystem::path& dir, const std::strin
   report.expected_runs_per_condition =
       (students + static_cast<long long>(groups.size()) - 1) / static_cast<long long>(groups.size());
   std::map<std::pair<std::string, std::string>, std::vector<double>> scores;
-  for (const auto& record : store.runs("test")) {
+  const std::vector<store::RunRecord> runs = store.runs("test");
+  report.warnings = knn_warnings(config, runs);
+  for (const auto& record : runs) {
     const std::string group = groups.size() > 1 ? groups.at(record.student_type) : "";
     scores[{group, record.key.condition}].push_back(record.final_score);
   }
@@ -85,6 +112,8 @@ std::string to_markdown(const ExperimentReport& report) {
     const std::string score = c.n == 0 ? "— (no run yet)" : fmt::format("{:.1f} ± {:.1f}", c.mean, c.std);
     out += fmt::format("| {} | {} | {} | {} |\n", c.name, score, n, p);
   }
+  if (!report.warnings.empty()) out += "\n";
+  for (const auto& warning : report.warnings) out += fmt::format("> warning: {}\n", warning);
   return out;
 }
 
@@ -98,8 +127,10 @@ nlohmann::json to_json(const ExperimentReport& report) {
         {"n", c.n},
         {"p_vs_baseline", c.p_vs_baseline ? nlohmann::json(*c.p_vs_baseline) : nlohmann::json()}};
   }
-  return {
-      {"experiment", report.experiment}, {"baseline", report.baseline}, {"conditions", conditions}};
+  return {{"experiment", report.experiment},
+          {"baseline", report.baseline},
+          {"conditions", conditions},
+          {"warnings", report.warnings}};
 }
 
 }  // namespace metaacl

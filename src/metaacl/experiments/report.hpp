@@ -26,6 +26,9 @@ struct ExperimentReport {
   std::string baseline;
   std::vector<ConditionSummary> conditions;  // in the config's order
   long long expected_runs_per_condition = 0;
+  // What a reader must know to read the table right: a condition whose students chose among
+  // fewer than meta.knn trajectories (docs/decisions.md, "meta.knn above the eligible H").
+  std::vector<std::string> warnings;
 };
 
 // Reads DIR/experiment.db. An experiment whose test students cycle through several bodies

@@ -25,7 +25,7 @@ MapReader::MapReader(YAML::Node node, std::string source, std::string path)
 
 YAML::Node MapReader::child(const std::string& key) {
   seen_.insert(key);
-  return node_[key];
+  return lookup(key);
 }
 
 void MapReader::finish() const {
@@ -191,6 +191,14 @@ int count_documents(const std::string& yaml_text) {
   return documents;
 }
 
+// Whether a line starts with a document marker, --- or ....
+bool starts_a_document(const std::string& text) {
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("---", 0) == 0 || line.rfind("...", 0) == 0) return true;
+  return false;
+}
+
 // Whether any line holds more than blanks and a comment.
 bool has_content(const std::string& text) {
   std::istringstream lines(text);
@@ -205,14 +213,16 @@ bool has_content(const std::string& text) {
 
 YAML::Node load_yaml_document(const std::string& yaml_text, const std::string& source) {
   try {
-    const int documents = count_documents(yaml_text);
+    YAML::Node root = YAML::Load(yaml_text);  // the first document
+    // Only a line starting with --- or ... can begin another one: count them then.
+    const int documents = starts_a_document(yaml_text) ? count_documents(yaml_text) : 1;
     if (documents > 1) {
       throw InvalidArgument(fmt::format("{}: holds {} YAML documents (separated by ---); an "
                                         "experiment file is one", source, documents));
     }
-    if (documents == 0 && has_content(yaml_text))
+    if ((!root || root.IsNull()) && has_content(yaml_text))
       throw InvalidArgument(fmt::format("{}: not valid YAML (no document in it)", source));
-    return documents == 0 ? YAML::Node() : YAML::Load(yaml_text);
+    return root;
   } catch (const YAML::Exception& error) {
     throw InvalidArgument(fmt::format("{}: not valid YAML at {}", source, describe(error)));
   }

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <functional>
 #include <type_traits>
+#include <utility>
 #include <vector>
 #include <set>
 #include <string>
@@ -26,7 +27,7 @@ class MapReader {
   template <class T>
   void read(const std::string& key, T& value) {
     seen_.insert(key);
-    const YAML::Node child = node_[key];
+    const YAML::Node child = lookup(key);
     if (!child) return;
     try {
       value = child.as<T>();
@@ -44,14 +45,15 @@ class MapReader {
   void read(const std::string& key, T& value, std::function<bool(const T&)> valid,
             const std::string& expected) {
     read(key, value);
-    if (node_[key] && !valid(value))
-      fail_value(key, node_[key], fmt::format("= {} must be {}", YAML::Dump(node_[key]), expected));
+    const YAML::Node child = lookup(key);
+    if (child && !valid(value))
+      fail_value(key, child, fmt::format("= {} must be {}", YAML::Dump(child), expected));
   }
   // A string key whose value a parser turns into an enum (the parser lists what it accepts).
   template <class T>
   void read_parsed(const std::string& key, T& value, T (*parse)(const std::string&)) {
     seen_.insert(key);
-    const YAML::Node child = node_[key];
+    const YAML::Node child = lookup(key);
     if (!child) return;
     try {
       value = parse(child.as<std::string>());
@@ -83,6 +85,10 @@ class MapReader {
   }
 
   static bool valid_utf8(const std::string& text);
+  // The value of `key`, or an invalid node. Through a const node: the non-const operator[] of
+  // yaml-cpp adds a node for every missing key it is asked for, which made reading 300,000
+  // conditions take most of a minute.
+  YAML::Node lookup(const std::string& key) const { return std::as_const(node_)[key]; }
 
   YAML::Node node_;
   std::string source_;

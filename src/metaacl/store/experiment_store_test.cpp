@@ -79,6 +79,27 @@ TEST(ExperimentStore, AClosedStoreIsOneFileThatReadersLeaveAlone) {
   std::filesystem::remove_all(dir);
 }
 
+// A database copied (or left by a crash) while its writer had it open is in WAL mode; without
+// its -wal file beside it the runs committed since the last checkpoint are not in it.
+TEST(ExperimentStore, ADatabaseWithoutItsWriteAheadLogIsRecognised) {
+  const auto dir = testing::scratch_path("store_lost_log");
+  std::filesystem::create_directories(dir / "copy");
+  const auto db = dir / "experiment.db";
+  {
+    ExperimentStore store(db);
+    store.save_config_json("{}");
+    RunRecord r;
+    r.key = {"test", "A", 0};
+    store.save(r);
+    std::filesystem::copy_file(db, dir / "copy" / "experiment.db");  // the writer is still open
+    EXPECT_FALSE(write_ahead_log_missing(db));  // its log is there
+  }
+  EXPECT_TRUE(write_ahead_log_missing(dir / "copy" / "experiment.db"));
+  EXPECT_FALSE(write_ahead_log_missing(db));  // closed cleanly: rollback-journal mode
+  EXPECT_FALSE(write_ahead_log_missing(dir / "nowhere.db"));
+  std::filesystem::remove_all(dir);
+}
+
 // Writes a valid run, then replaces one stored value with `update`; reading it back must fail
 // with a message naming the database, the table, the row and `expected`.
 void expect_row_error(const std::string& name, const std::string& update,

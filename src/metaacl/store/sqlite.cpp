@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <sqlite3.h>
 
+#include <fstream>
+
 namespace metaacl::store {
 
 Statement::Statement(sqlite3* db, std::string_view sql) : db_(db), sql_(sql) {
@@ -139,6 +141,18 @@ Database::~Database() {
     sqlite3_exec(db_, "PRAGMA journal_mode=DELETE", nullptr, nullptr, nullptr);
   }
   sqlite3_close(db_);
+}
+
+bool write_ahead_log_missing(const std::filesystem::path& db) {
+  // The file format's bytes 18 and 19 (write and read versions) are 2 in WAL mode.
+  std::ifstream file(db, std::ios::binary);
+  char header[20] = {};
+  if (!file.read(header, sizeof(header))) return false;
+  const bool wal_mode = header[18] == 2 && header[19] == 2;
+  // A reader of such a file creates an empty log, which holds nothing either.
+  const std::filesystem::path log = db.string() + "-wal";
+  std::error_code error;
+  return wal_mode && (!std::filesystem::exists(log) || std::filesystem::file_size(log, error) == 0);
 }
 
 void Database::execute(std::string_view sql) {

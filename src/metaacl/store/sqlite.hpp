@@ -69,6 +69,11 @@ class Database {
   Mode mode_;
 };
 
+// Whether `db` is a database left in WAL mode (its writer did not close: a crash) whose
+// write-ahead log `db`-wal is not beside it (or is empty): what was committed after the last
+// checkpoint is then not readable. False for a missing file or a cleanly closed one.
+bool write_ahead_log_missing(const std::filesystem::path& db);
+
 // Commits on commit(), rolls back when destroyed without it.
 class Transaction {
  public:
