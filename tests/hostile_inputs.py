@@ -281,12 +281,12 @@ def folder_digest(path):
     return digest.hexdigest()
 
 
-def check(metaacl, name, argv, expected, watched):
+def check(metaacl, name, argv, expected, watched, env=None):
     """Runs one case; returns the reason it fails, or None."""
     before = {path: folder_digest(path) for path in watched}
     try:
         result = subprocess.run([metaacl] + argv, capture_output=True, text=True, timeout=20,
-                                errors="replace")
+                                errors="replace", env=dict(os.environ, **(env or {})))
     except subprocess.TimeoutExpired:
         return "hung (no answer in 20 s)"
     message = result.stderr + result.stdout
@@ -332,9 +332,15 @@ def main():
             cases.append((name, argv, expected, [os.path.join(work, "cli_out"), finished, finished + "_train"]))
         for name, folder, argv, expected in damaged_store_cases(finished, work):
             cases.append((name, argv, expected, [folder]))
+        # A DRL experiment without the SAC library is refused before its folder is created.
+        drl_out = os.path.join(work, "drl_out")
+        walker = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "configs", "bipedal_walker.yaml")
+        cases.append(("a DRL experiment without libmetaacl_drl.so", ["run", walker, "--out", drl_out],
+                      "Box2D students need libmetaacl_drl.so", [drl_out],
+                      {"METAACL_DRL_LIBRARY": os.path.join(work, "nowhere", "libmetaacl_drl.so")}))
         failures = 0
-        for name, argv, expected, watched in cases:
-            reason = check(metaacl, name, argv, expected, watched)
+        for name, argv, expected, watched, *env in cases:
+            reason = check(metaacl, name, argv, expected, watched, *env)
             if reason:
                 failures += 1
                 print(f"FAIL {name}: {reason}")

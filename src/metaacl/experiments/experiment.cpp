@@ -10,6 +10,7 @@
 #include "metaacl/experiments/executor.hpp"
 #include "metaacl/experiments/experiment_plan.hpp"
 #include "metaacl/experiments/run_files.hpp"
+#include "metaacl/students/drl_plugin.hpp"
 
 namespace metaacl {
 namespace {
@@ -164,6 +165,7 @@ OpenedExperiment open_experiment(const ExperimentConfig& config, const std::file
   // Before writing anything: the history, and the configuration of an existing folder (read
   // only, so a refused command leaves the folder byte for byte as it was).
   check_history_source(config);
+  if (config.box2d()) require_drl_students();
   const auto db = dir / "experiment.db";
   if (std::filesystem::exists(db)) {
     store::ExperimentStore existing(db, store::Database::Mode::kReadOnly);

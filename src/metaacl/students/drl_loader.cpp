@@ -70,9 +70,8 @@ MakeStudent open_plugin() {
       kDrlLibraryName, tried));
 }
 
-}  // namespace
-
-std::unique_ptr<Student> make_drl_student(const DrlStudentRequest& request) {
+// The library's student factory, opened once (thread-safe); the failure is kept and repeated.
+MakeStudent plugin() {
   static std::once_flag once;
   static MakeStudent make = nullptr;
   static std::string failure;
@@ -84,7 +83,15 @@ std::unique_ptr<Student> make_drl_student(const DrlStudentRequest& request) {
     }
   });
   if (make == nullptr) throw InvalidArgument(failure);
-  return std::unique_ptr<Student>(make(&request));
+  return make;
+}
+
+}  // namespace
+
+void require_drl_students() { plugin(); }
+
+std::unique_ptr<Student> make_drl_student(const DrlStudentRequest& request) {
+  return std::unique_ptr<Student>(plugin()(&request));
 }
 
 }  // namespace metaacl

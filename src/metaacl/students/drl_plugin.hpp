@@ -27,6 +27,9 @@ struct DrlStudentRequest {
 // Opens the library on first use (thread-safe) and builds the student. Throws InvalidArgument
 // naming the paths tried when the library cannot be found or opened.
 std::unique_ptr<Student> make_drl_student(const DrlStudentRequest& request);
+// Opens the library, or throws make_drl_student's error: for a command to fail before it writes
+// anything.
+void require_drl_students();
 
 // The library's file name, and where it is looked for, in order: $METAACL_DRL_LIBRARY; beside
 // the program (or the Python extension) that contains this code, and ../lib of it; the library
