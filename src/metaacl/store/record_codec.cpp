@@ -68,6 +68,17 @@ std::vector<std::uint8_t> encode_run_record(const RunRecord& record) {
   return w.take();
 }
 
+namespace {
+
+// A presence flag: 0 or 1, anything else is a damaged record (and would not encode back).
+bool get_flag(Reader& r, const char* what) {
+  const auto flag = r.get<std::uint8_t>();
+  if (flag > 1) throw StoreError(fmt::format("corrupted run record: the {} flag is {}", what, flag));
+  return flag == 1;
+}
+
+}  // namespace
+
 RunRecord decode_run_record(const std::vector<std::uint8_t>& blob) {
   Reader r(blob);
   if (r.get<std::uint64_t>() != kMagic) throw StoreError("not a metaacl run record");
@@ -91,8 +102,8 @@ RunRecord decode_run_record(const std::vector<std::uint8_t>& blob) {
   record.selected = r.get<std::int32_t>();
   const auto neighbours = r.get<std::uint32_t>();
   for (std::uint32_t i = 0; i < neighbours; ++i) record.neighbours.push_back(r.get<std::int32_t>());
-  if (r.get<std::uint8_t>()) record.pretest_kc = r.get_vector();
-  if (r.get<std::uint8_t>()) record.trajectory = decode_trajectory(r.get_bytes());
+  if (get_flag(r, "pre-test KC")) record.pretest_kc = r.get_vector();
+  if (get_flag(r, "trajectory")) record.trajectory = decode_trajectory(r.get_bytes());
   record.samples = decode_samples(r.get_bytes());
   if (!r.done()) throw StoreError("trailing bytes after the run record");
   return record;

@@ -64,6 +64,23 @@ TEST(RecordCodec, RefusesForeignTruncatedAndPaddedBlobs) {
   EXPECT_THROW(decode_run_record(padded), StoreError);
 }
 
+// Found by fuzz/codec_fuzz: a presence flag of 2 was read as "present" and written back as 1.
+TEST(RecordCodec, RefusesAFlagThatIsNeitherZeroNorOne) {
+  RunRecord record;
+  record.key = {"test", "A", 1};
+  std::vector<std::uint8_t> blob = encode_run_record(record);
+  // Without KC, trajectory and samples the record ends: flag, flag, 8-byte samples size, samples.
+  const std::size_t kc_flag = blob.size() - 2 - 8 - 4;
+  ASSERT_EQ(blob[kc_flag], 0);
+  blob[kc_flag] = 2;
+  try {
+    decode_run_record(blob);
+    FAIL() << "accepted";
+  } catch (const StoreError& error) {
+    EXPECT_NE(std::string(error.what()).find("the pre-test KC flag is 2"), std::string::npos) << error.what();
+  }
+}
+
 TEST(RecordCodec, SampledTasksRoundTripAndRefuseTrailingBytes) {
   const std::vector<SampledTask> in = {{0.1f, 0.2f, 1, 5}, {0.3f, 0.4f, 2, 6}};
   const auto blob = encode_samples(in);
