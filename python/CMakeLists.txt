@@ -34,6 +34,13 @@ install(FILES ${package_files} DESTINATION ${METAACL_PYTHON_INSTALL_DIR}/metaacl
 if(METAACL_BUILD_TESTS)
   add_test(NAME python COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
            ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python PROPERTIES LABELS integration
-                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;METAACL_CLI=$<TARGET_FILE:metaacl_cli>")
+  set(python_test_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;METAACL_CLI=$<TARGET_FILE:metaacl_cli>")
+  if(METAACL_SANITIZE)
+    # The interpreter is not instrumented: the sanitizer runtimes must come first, and CPython's
+    # own allocations at exit are not our leaks.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_test_env "LD_PRELOAD=${asan}:${ubsan}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  set_tests_properties(python PROPERTIES LABELS integration ENVIRONMENT "${python_test_env}")
 endif()
