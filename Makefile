@@ -24,8 +24,9 @@ test-sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMETAACL_SANITIZE=ON \
 	  -DMETAACL_BUILD_BENCH=OFF $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
-	ASAN_OPTIONS=abort_on_error=0:detect_stack_use_after_return=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS)
+	ASAN_OPTIONS=detect_stack_use_after_return=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
+	  METAACL_TEST_SLOWDOWN=6 ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS)
 
 # The quickstart: the whole Meta-ACL pipeline on the toy environment (about 40 s on 2 cores):
 # a classroom builds the history H, then AGAIN-R, IN-R, ALP-GMM and Random train new students.

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The hostile-input matrix: malformed files, flags, --set values and damaged result folders.
 
-Every case must give a clear error: exit status 1 or 2 (never 0, never a signal), within 20 s,
+Every case must give a clear error: exit status 1 or 2 (never 0, never a signal), within 20 s
+(times METAACL_TEST_SLOWDOWN, which make test-sanitize sets),
 with a message naming what was wrong (the case's `expect` fragment) and no raw library text;
 and nothing may be written: a new --out folder is not created, an existing folder is unchanged.
 
@@ -101,6 +102,7 @@ def config_cases():
         ("env: {name: parkour, bodies: [walker, walker]}", "listed twice"),
         ("env: {name: parkour, bodies: [dog]}", "dog"), ("env: {name: toy, bodies: [walker]}", "no bodies"),
         ("env: {name: parkour, leg_scale: 2}", "leg_scale"),
+        ("env: {name: parkour, leg_scale: {a: 1}}", "env.leg_scale has the wrong type"),  # found by fuzzing
         ("env: {name: bipedal-walker, leg_scale: 0.7}", "env.leg_scale must be 1"),
         ("classroom: {students: -1}", "classroom.students"), ("classroom: {types: some}", "classroom.types"),
         ("classroom: {students: 2, random_ratio: 3}", "classroom.random_ratio"),
@@ -281,14 +283,18 @@ def folder_digest(path):
     return digest.hexdigest()
 
 
+# Seconds a case may take; METAACL_TEST_SLOWDOWN multiplies it for slower builds (sanitizers).
+TIMEOUT = 20 * float(os.environ.get("METAACL_TEST_SLOWDOWN", "1"))
+
+
 def check(metaacl, name, argv, expected, watched, env=None):
     """Runs one case; returns the reason it fails, or None."""
     before = {path: folder_digest(path) for path in watched}
     try:
-        result = subprocess.run([metaacl] + argv, capture_output=True, text=True, timeout=20,
+        result = subprocess.run([metaacl] + argv, capture_output=True, text=True, timeout=TIMEOUT,
                                 errors="replace", env=dict(os.environ, **(env or {})))
     except subprocess.TimeoutExpired:
-        return "hung (no answer in 20 s)"
+        return f"hung (no answer in {TIMEOUT:.0f} s)"
     message = result.stderr + result.stdout
     if result.returncode < 0:
         return f"killed by signal {-result.returncode}: {message[-300:]}"

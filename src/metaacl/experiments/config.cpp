@@ -57,7 +57,7 @@ void read_env(MapReader& r, ExperimentConfig& c, const std::string& source) {
     if (env["bodies"] && c.bodies.empty() && c.box2d())
       e.fail("env.bodies", "= [] must list at least one body");
     std::string leg_scale = "1";
-    if (YAML::Node node = e.child("leg_scale")) leg_scale = node.as<std::string>();
+    if (YAML::Node node = e.child("leg_scale"); node && node.IsScalar()) leg_scale = node.Scalar();
     if (leg_scale == "random") {
       c.leg_scale = -1.0;
     } else {
