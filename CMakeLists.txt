@@ -76,6 +76,12 @@ if(METAACL_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
+# Debian's interpreter, which has python3-numpy, python3-pytest and python3-torch (another
+# python3 may come first on PATH): the Python package and the tests that run Python use it.
+if(EXISTS /usr/bin/python3 AND NOT Python_EXECUTABLE)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+
 add_subdirectory(src/metaacl)
 add_subdirectory(apps/metaacl)
 add_subdirectory(examples)

@@ -1,11 +1,7 @@
 # The Python package `metaacl`: the extension module metaacl._metaacl (pybind11) and the pure
 # Python package around it, assembled in build/python/metaacl (PYTHONPATH=build/python) and
 # installed by `cmake --install` into the prefix's site-packages.
-# Debian's interpreter, which has python3-numpy and python3-pytest (another python3 may come
-# first on PATH).
-if(EXISTS /usr/bin/python3 AND NOT Python_EXECUTABLE)
-  set(Python_EXECUTABLE /usr/bin/python3)
-endif()
+# The interpreter is Python_EXECUTABLE (the top-level CMakeLists picks Debian's).
 find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)

@@ -3,32 +3,20 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cstdint>
 #include <string>
 
+#include "metaacl/core/parse_integer.hpp"
 #include "metaacl/experiments/experiment.hpp"
 
 namespace metaacl::cli {
 namespace {
 
-// The whole text is a decimal integer in [low, 2^63) (or [0, 2^64) when unsigned_64).
-bool integer_at_least(const std::string& text, long long low, bool unsigned_64 = false) {
-  const char* end = text.data() + text.size();
-  if (unsigned_64) {
-    std::uint64_t value = 0;
-    const auto [next, error] = std::from_chars(text.data(), end, value);
-    return error == std::errc() && next == end;
-  }
-  long long value = 0;
-  const auto [next, error] = std::from_chars(text.data(), end, value);
-  return error == std::errc() && next == end && value >= low;
-}
-
 CLI::Validator integer_validator(long long low, const std::string& allowed, const char* name) {
   return CLI::Validator(
       [low, allowed](std::string& text) -> std::string {
-        return integer_at_least(text, low) ? std::string() : "must be " + allowed + ", got " + text;
+        const auto value = parse_integer<long long>(text);
+        return value && *value >= low ? std::string() : "must be " + allowed + ", got " + text;
       },
       name);
 }
@@ -40,7 +28,7 @@ const CLI::Validator kNonNegativeInteger =
     integer_validator(0, "an integer >= 0", "NONNEGATIVE");
 const CLI::Validator kSeed(
     [](std::string& text) -> std::string {
-      return integer_at_least(text, 0, true)
+      return parse_integer<std::uint64_t>(text)
                  ? std::string()
                  : "must be an integer in [0, 18446744073709551615], got " + text;
     },

@@ -98,9 +98,7 @@ if(METAACL_BUILD_TESTS)
   add_executable(sac_trace ${PROJECT_SOURCE_DIR}/tests/sac_trace.cpp)
   target_link_libraries(sac_trace PRIVATE metaacl_drl nlohmann_json::nlohmann_json)
   set_target_properties(sac_trace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-  # Debian's interpreter, which has python3-torch (another python3 may come first on PATH).
-  find_program(METAACL_TEST_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
   add_test(NAME sac_reference
-           COMMAND ${METAACL_TEST_PYTHON} ${PROJECT_SOURCE_DIR}/tests/sac_reference.py $<TARGET_FILE:sac_trace>)
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/sac_reference.py $<TARGET_FILE:sac_trace>)
   set_tests_properties(sac_reference PROPERTIES LABELS drl)
 endif()

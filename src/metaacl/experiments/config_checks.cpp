@@ -4,8 +4,9 @@
 
 #include <algorithm>
 #include <cctype>
-#include <stdexcept>
 #include <string_view>
+
+#include "metaacl/core/parse_integer.hpp"
 
 namespace metaacl {
 
@@ -13,17 +14,9 @@ void read_seed(MapReader& r, std::uint64_t& seed) {
   const YAML::Node node = r.child("seed");
   if (!node) return;
   const std::string text = node.IsScalar() ? node.Scalar() : YAML::Dump(node);
-  const bool digits = !text.empty() && text.size() <= 20 &&
-                      std::all_of(text.begin(), text.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
-  bool fits = digits;
-  if (digits) {
-    try {
-      seed = std::stoull(text);
-    } catch (const std::out_of_range&) {
-      fits = false;
-    }
-  }
-  if (!fits) r.fail_value("seed", node, fmt::format("= {} must be an integer in [0, 2^64)", text));
+  const auto value = parse_integer<std::uint64_t>(text);
+  if (!value) r.fail_value("seed", node, fmt::format("= {} must be an integer in [0, 2^64)", text));
+  seed = *value;
 }
 
 bool safe_condition_name(const std::string& name) {

@@ -7,6 +7,8 @@
 
 #include <yaml-cpp/eventhandler.h>
 
+#include "metaacl/core/parse_integer.hpp"
+
 namespace metaacl {
 
 MapReader::MapReader(YAML::Node node, std::string source, std::string path)
@@ -104,13 +106,12 @@ namespace {
 std::optional<std::size_t> list_index(const YAML::Node& node, const std::string& part,
                                       const std::string& key) {
   if (!node.IsSequence()) return std::nullopt;
-  const bool digits = !part.empty() && part.size() < 10 &&
-                      std::all_of(part.begin(), part.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
-  if (!digits || std::stoul(part) >= node.size()) {
+  const auto index = parse_integer<std::size_t>(part);
+  if (!index || *index >= node.size()) {
     throw InvalidArgument(fmt::format("--set {}: '{}' is not an index of that list (0 to {})", key,
                                       part, node.size() == 0 ? 0 : node.size() - 1));
   }
-  return std::stoul(part);
+  return index;
 }
 
 YAML::Node set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
@@ -150,9 +151,7 @@ YAML::Node set_path(YAML::Node node, const std::vector<std::string>& parts, std:
   return set_path(node[parts[i]], parts, i + 1, value, key, source);
 }
 
-}  // namespace
 
-namespace {
 
 // Counts the documents of a YAML stream without building them. yaml-cpp 0.7's LoadAll loops
 // forever on a stream such as "," (its parser keeps reporting an empty document: yaml-cpp issue

@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
-#include <charconv>
+#include <algorithm>
 #include <cstring>
+#include <string_view>
 
+#include "metaacl/core/parse_integer.hpp"
 #include "metaacl/store/codec.hpp"
 #include "metaacl/store/record_codec.hpp"
 
@@ -18,18 +20,17 @@ std::string join_ints(const std::vector<int>& values) {
 // A stored neighbour list "3,17,4": anything else is an error naming the text.
 std::vector<int> split_ints(const std::string& text) {
   std::vector<int> values;
-  const char* at = text.data();
-  const char* end = text.data() + text.size();
-  while (at < end) {
-    int value = 0;
-    const auto [next, error] = std::from_chars(at, end, value);
-    if (error != std::errc() || (next != end && *next != ',') || next + 1 == end) {
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const auto comma = std::min(text.find(',', start), text.size());
+    const auto value = parse_integer<int>(std::string_view(text).substr(start, comma - start));
+    if (!value || comma + 1 == text.size()) {
       throw StoreError(fmt::format("column neighbours holds '{}', not a comma-separated list of "
                                    "integers",
                                    text));
     }
-    values.push_back(value);
-    at = next + 1;
+    values.push_back(*value);
+    start = comma + 1;
   }
   return values;
 }

@@ -6,16 +6,22 @@
 
 #include <gtest/gtest.h>
 
+#include "metaacl/core/error.hpp"
+
 namespace metaacl {
 namespace {
 
 TaskSpace unit_square() { return TaskSpace({{"x", 0.0, 1.0}, {"y", 0.0, 1.0}}); }
 
+Task at(double x, double y) {
+  Task task(2);
+  task << x, y;
+  return task;
+}
+
 AdrOptions centred(double boundary_probability) {
   AdrOptions options;
-  Task start(2);
-  start << 0.5, 0.5;
-  options.initial_task = start;
+  options.initial_task = at(0.5, 0.5);
   options.step_sizes = {0.05, 0.1};
   options.reward_threshold = 0.8;
   options.queue_length = 10;
@@ -23,10 +29,37 @@ AdrOptions centred(double boundary_probability) {
   return options;
 }
 
-Task at(double x, double y) {
-  Task task(2);
-  task << x, y;
-  return task;
+TEST(AdrTest, ExpandsABoundOnlyAfterSuccessesThere) {
+  AdrOptions options;
+  const Task start = at(0.0, 0.0);
+  options.initial_task = start;
+  options.step_sizes = {0.05, 0.1};
+  options.reward_threshold = 1.0;
+  options.queue_length = 10;
+  AdrTeacher adr(unit_square(), options, 1);
+  // Failures never move the box.
+  for (int i = 0; i < 100; ++i) {
+    const Task t = adr.sample();
+    EXPECT_EQ(t, start);
+    adr.update(t, 0.5);
+  }
+  EXPECT_EQ(adr.highs(), start);
+  // Ten successes on the degenerate box: both bounds of both dims would move, the lows are capped.
+  for (int i = 0; i < 10; ++i) adr.update(adr.sample(), 1.0);
+  EXPECT_DOUBLE_EQ(adr.highs()[0], 0.05);
+  EXPECT_DOUBLE_EQ(adr.highs()[1], 0.1);
+  EXPECT_EQ(adr.lows(), start);
+  // Interior tasks (not on a bound) never count.
+  for (int i = 0; i < 50; ++i) adr.update(at(0.02, 0.05), 1.0);
+  EXPECT_DOUBLE_EQ(adr.highs()[0], 0.05);
+  for (int i = 0; i < 200; ++i) EXPECT_TRUE(unit_square().contains(adr.sample()));
+}
+
+TEST(AdrTest, RejectsAStartOutsideTheSpace) {
+  AdrOptions options;
+  options.initial_task = at(1.5, 0.0);
+  options.step_sizes = {0.1, 0.1};
+  EXPECT_THROW(AdrTeacher(unit_square(), options, 1), InvalidArgument);
 }
 
 TEST(AdrTest, SuccessesMoveTheLowBoundDownAndTheHighBoundUp) {

@@ -5,7 +5,6 @@
 #include <deque>
 
 #include "metaacl/core/error.hpp"
-#include "metaacl/teachers/adr.hpp"
 #include "metaacl/teachers/gaussian_oracle.hpp"
 
 namespace metaacl {
@@ -222,44 +221,6 @@ TEST(AgainTest, RefreshedNicheLpIsTheMeanOfItsLastAlps) {
   }
   EXPECT_GT(refreshes, 10);
   EXPECT_GT(expected[0] + expected[1], 0.05);  // non-zero ALPs were averaged
-}
-
-TEST(AdrTest, ExpandsABoundOnlyAfterSuccessesThere) {
-  AdrOptions options;
-  Task start(2);
-  start << 0.0, 0.0;
-  options.initial_task = start;
-  options.step_sizes = {0.05, 0.1};
-  options.reward_threshold = 1.0;
-  options.queue_length = 10;
-  AdrTeacher adr(unit_square(), options, 1);
-  // Failures never move the box.
-  for (int i = 0; i < 100; ++i) {
-    const Task t = adr.sample();
-    EXPECT_EQ(t, start);
-    adr.update(t, 0.5);
-  }
-  EXPECT_EQ(adr.highs(), start);
-  // Ten successes on the degenerate box: both bounds of both dims would move, the lows are capped.
-  for (int i = 0; i < 10; ++i) adr.update(adr.sample(), 1.0);
-  EXPECT_DOUBLE_EQ(adr.highs()[0], 0.05);
-  EXPECT_DOUBLE_EQ(adr.highs()[1], 0.1);
-  EXPECT_EQ(adr.lows(), start);
-  // Interior tasks (not on a bound) never count.
-  Task inside(2);
-  inside << 0.02, 0.05;
-  for (int i = 0; i < 50; ++i) adr.update(inside, 1.0);
-  EXPECT_DOUBLE_EQ(adr.highs()[0], 0.05);
-  for (int i = 0; i < 200; ++i) EXPECT_TRUE(unit_square().contains(adr.sample()));
-}
-
-TEST(AdrTest, RejectsAStartOutsideTheSpace) {
-  AdrOptions options;
-  Task outside(2);
-  outside << 1.5, 0.0;
-  options.initial_task = outside;
-  options.step_sizes = {0.1, 0.1};
-  EXPECT_THROW(AdrTeacher(unit_square(), options, 1), InvalidArgument);
 }
 
 TEST(OracleTest, StepsWhenTheWindowMeanReachesTheThreshold) {
