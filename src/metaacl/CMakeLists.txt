@@ -39,11 +39,6 @@ endfunction()
 metaacl_module(core DIRS core LINK Eigen3::Eigen fmt::fmt)
 metaacl_module(stats DIRS stats LINK metaacl_core Boost::headers)
 metaacl_module(gmm DIRS gmm LINK metaacl_core Threads::Threads)
-# The GMM kernels: selects and sums over points vectorise only with these (results stay
-# deterministic for a given binary; only the order of the additions changes).
-set_source_files_properties(gmm/vector_exp.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
-set_source_files_properties(gmm/point_block.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-trapping-math;-fno-signed-zeros;-fassociative-math")
 metaacl_module(teachers DIRS teachers LINK metaacl_gmm)
 metaacl_module(meta DIRS meta LINK metaacl_teachers)
 metaacl_module(store DIRS store LINK metaacl_meta SQLite::SQLite3)

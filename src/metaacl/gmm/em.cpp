@@ -6,89 +6,103 @@
 #include <limits>
 
 #include "metaacl/core/error.hpp"
-#include "metaacl/gmm/vector_exp.hpp"
+#include "metaacl/gmm/cholesky.hpp"
+#include "metaacl/gmm/mixture_pass.hpp"
 
 namespace metaacl::gmm {
 namespace {
 
-// The parameters EM iterates on, kept in preallocated buffers so that an iteration does not
-// allocate. Responsibilities and log-probabilities are n × k, one contiguous column per component.
+// The parameters EM iterates on. An iteration is one MixturePass (the E-step and the sums of
+// the M-step), then the M-step from those sums.
 class EmState {
  public:
-  EmState(const PointBlock& points, int k)
+  EmState(const PointBlock& points, int k, Kernel kernel)
       : points_(points),
         k_(k),
+        pass_(points, kernel),
+        parameters_(k, static_cast<int>(points.rows())),
         weights_(k),
         means_(k, Eigen::VectorXd(points.rows())),
         covariances_(k, Eigen::MatrixXd(points.rows(), points.rows())),
-        precision_cholesky_(k, Eigen::MatrixXd(points.rows(), points.rows())),
-        log_det_cholesky_(k),
-        log_prob_(points.cols(), k),
-        responsibilities_(points.cols(), k) {}
+        factor_(points.rows(), points.rows()),
+        precision_cholesky_(points.rows(), points.rows()),
+        shift_(points.rows()) {}
 
-  Eigen::ArrayXXd& responsibilities() { return responsibilities_; }
-
-  // M-step: π_c = N_c/n, μ_c = Σ_i r_ic x_i / N_c, Σ_c = Σ_i r_ic (x_i − μ_c)(x_i − μ_c)ᵀ / N_c +
-  // reg·I.
-  void maximisation(double reg_covar) {
-    const double n = static_cast<double>(points_.cols());
-    for (int c = 0; c < k_; ++c) {
-      const double count =
-          weighted_moments(points_, responsibilities_.col(c).data(), means_[c], covariances_[c]);
-      weights_[c] = count / n;
-      covariances_[c].diagonal().array() += reg_covar;
-      factorise(c);
+  // The first M-step, from k-means' hard labels (r_ic = 1 for the point's cluster), with the
+  // sums taken about the k-means centres.
+  void initialise(const KMeansResult& init, double reg_covar) {
+    const int dim = static_cast<int>(points_.rows());
+    sums_.count.assign(k_, 0.0);
+    sums_.first.assign(static_cast<std::size_t>(k_) * dim, 0.0);
+    sums_.second.assign(static_cast<std::size_t>(k_) * dim * dim, 0.0);
+    for (int c = 0; c < k_; ++c) means_[c] = init.centers.col(c);
+    Eigen::VectorXd y(dim);
+    for (Eigen::Index i = 0; i < points_.cols(); ++i) {
+      const int c = init.labels[i];
+      y = points_.col(i) - means_[c];
+      sums_.count[c] += 1.0;
+      for (int a = 0; a < dim; ++a) {
+        sums_.first[c * dim + a] += y[a];
+        for (int b = 0; b < dim; ++b) sums_.second[(c * dim + a) * dim + b] += y[a] * y[b];
+      }
     }
+    maximisation(reg_covar);
   }
 
-  // E-step: responsibilities r_ic ∝ π_c N(x_i | μ_c, Σ_c); returns the mean log-likelihood.
-  double expectation() {
-    Eigen::ArrayXd& row_max = scratch_max_;
-    Eigen::ArrayXd& sums = scratch_sum_;
-    weighted_log_prob();
-    row_max = log_prob_.col(0);
-    for (int c = 1; c < k_; ++c) row_max = row_max.max(log_prob_.col(c));
-    sums.setZero(points_.cols());
-    for (int c = 0; c < k_; ++c) {
-      responsibilities_.col(c) = log_prob_.col(c) - row_max;
-      exp_in_place(responsibilities_.col(c));
-      sums += responsibilities_.col(c);
-    }
-    scratch_ = sums.inverse();
-    for (int c = 0; c < k_; ++c) responsibilities_.col(c) *= scratch_;
-    return (row_max + sums.log()).mean();
+  // E-step and M-step; returns the mean log-likelihood under the parameters before the step.
+  double iterate(double reg_covar) {
+    const double total = pass_.run(parameters_, &sums_);
+    maximisation(reg_covar);
+    return total / static_cast<double>(points_.cols());
   }
 
   GaussianMixture model() const { return GaussianMixture(weights_, means_, covariances_); }
 
  private:
-  void factorise(int c) {
-    Eigen::MatrixXd& factor = factor_;
-    factor = covariances_[c];
-    if (!cholesky_in_place(factor)) factor = robust_cholesky(covariances_[c]);
-    lower_triangular_inverse(factor, precision_cholesky_[c]);
-    log_det_cholesky_[c] = factor.diagonal().array().log().sum();
+  // M-step from sums about the current means μ_c (y = x − μ_c): N_c = R_c + 10·eps
+  // (scikit-learn's floor), δ = F_c / N_c, μ_c ← μ_c + δ, π_c = N_c / n,
+  // Σ_c = Σ_i r_ic (y_i − δ)(y_i − δ)ᵀ / N_c + reg·I = (S_c − (2N_c − R_c) δδᵀ) / N_c + reg·I.
+  void maximisation(double reg_covar) {
+    const int dim = static_cast<int>(points_.rows());
+    const double n = static_cast<double>(points_.cols());
+    for (int c = 0; c < k_; ++c) {
+      const double count = sums_.count[c];
+      const double total = count + 10.0 * std::numeric_limits<double>::epsilon();
+      const double* first = sums_.first.data() + c * dim;
+      const double* second = sums_.second.data() + c * dim * dim;
+      for (int d = 0; d < dim; ++d) shift_[d] = first[d] / total;
+      const double outer_scale = 2.0 * total - count;
+      Eigen::MatrixXd& covariance = covariances_[c];
+      for (int a = 0; a < dim; ++a) {
+        for (int b = 0; b < dim; ++b)
+          covariance(a, b) = (second[a * dim + b] - outer_scale * shift_[a] * shift_[b]) / total;
+        covariance(a, a) += reg_covar;
+      }
+      means_[c] += shift_;
+      weights_[c] = total / n;
+      factorise(c);
+    }
   }
 
-  void weighted_log_prob() {
-    for (int c = 0; c < k_; ++c) {
-      gaussian_log_density(points_, means_[c], precision_cholesky_[c], log_det_cholesky_[c],
-                           scratch_, log_prob_.col(c));
-      log_prob_.col(c) += std::log(weights_[c]);
-    }
+  void factorise(int c) {
+    factor_ = covariances_[c];
+    if (!cholesky_in_place(factor_)) factor_ = robust_cholesky(covariances_[c]);
+    lower_triangular_inverse(factor_, precision_cholesky_);
+    parameters_.set(c, weights_[c], means_[c], precision_cholesky_,
+                    factor_.diagonal().array().log().sum());
   }
 
   const PointBlock& points_;
   int k_;
+  MixturePass pass_;
+  MixtureParameters parameters_;
+  ResponsibilitySums sums_;
   std::vector<double> weights_;
   std::vector<Eigen::VectorXd> means_;
   std::vector<Eigen::MatrixXd> covariances_;
-  std::vector<Eigen::MatrixXd> precision_cholesky_;
-  std::vector<double> log_det_cholesky_;
-  Eigen::ArrayXXd log_prob_;
-  Eigen::ArrayXXd responsibilities_;
   Eigen::MatrixXd factor_;
-  Eigen::ArrayXd scratch_, scratch_max_, scratch_sum_;
+  Eigen::MatrixXd precision_cholesky_;
+  Eigen::VectorXd shift_;  // δ of the component being updated
 };
 
 }  // namespace
@@ -102,18 +116,15 @@ EmResult fit_gaussian_mixture(const PointBlock& points, int k, Rng& rng, const E
     throw InvalidArgument("Gaussian mixture: the points contain NaN or infinity");
 
   // Initialisation: hard responsibilities from k-means labels, then one M-step.
-  const KMeansResult init = kmeans(points, k, rng, options.kmeans);
-  EmState state(points, k);
-  state.responsibilities().setZero();
-  for (Eigen::Index i = 0; i < n; ++i) state.responsibilities()(i, init.labels[i]) = 1.0;
-  state.maximisation(options.reg_covar);
+  const KMeansResult init = kmeans(points, k, rng, options.kmeans, options.kernel);
+  EmState state(points, k, options.kernel);
+  state.initialise(init, options.reg_covar);
 
   EmResult result;
   double lower_bound = -std::numeric_limits<double>::infinity();
   for (int iteration = 1; iteration <= options.max_iter; ++iteration) {
     const double previous = lower_bound;
-    lower_bound = state.expectation();
-    state.maximisation(options.reg_covar);
+    lower_bound = state.iterate(options.reg_covar);
     result.lower_bounds.push_back(lower_bound);
     result.iterations = iteration;
     if (std::abs(lower_bound - previous) < options.tol) {

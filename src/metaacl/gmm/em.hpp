@@ -9,6 +9,7 @@
 #include "metaacl/core/rng.hpp"
 #include "metaacl/gmm/gaussian_mixture.hpp"
 #include "metaacl/gmm/kmeans.hpp"
+#include "metaacl/gmm/mixture_pass.hpp"
 
 namespace metaacl::gmm {
 
@@ -17,6 +18,7 @@ struct EmOptions {
   double reg_covar = 1e-6;  // added to every covariance diagonal
   int max_iter = 100;
   KMeansOptions kmeans;
+  Kernel kernel = Kernel::kWidest;  // gmm/kernel_choice.hpp: both give the same bits
 };
 
 struct EmResult {

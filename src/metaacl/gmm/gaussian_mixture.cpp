@@ -5,16 +5,9 @@
 #include <cmath>
 
 #include "metaacl/core/error.hpp"
-#include "metaacl/gmm/vector_exp.hpp"
+#include "metaacl/gmm/cholesky.hpp"
 
 namespace metaacl::gmm {
-
-Eigen::ArrayXd log_sum_exp_rows(const Eigen::ArrayXXd& values) {
-  const Eigen::ArrayXd row_max = values.rowwise().maxCoeff();
-  Eigen::ArrayXXd shifted = values.colwise() - row_max;
-  exp_in_place(shifted.data(), shifted.size());
-  return row_max + shifted.rowwise().sum().log();
-}
 
 GaussianMixture::GaussianMixture(const std::vector<double>& weights,
                                  const std::vector<Eigen::VectorXd>& means,
@@ -40,24 +33,23 @@ GaussianMixture::GaussianMixture(const std::vector<double>& weights,
   }
 }
 
-Eigen::ArrayXXd GaussianMixture::weighted_log_prob(const PointBlock& points) const {
-  Eigen::ArrayXXd result(points.cols(), size());
-  Eigen::ArrayXd scratch;
+MixtureParameters GaussianMixture::pass_parameters() const {
+  MixtureParameters parameters(size(), dimension());
   for (int c = 0; c < size(); ++c) {
     const auto& comp = components_[c];
-    gaussian_log_density(points, comp.mean, comp.precision_cholesky, comp.log_det_cholesky, scratch,
-                         result.col(c));
-    result.col(c) += std::log(comp.weight);
+    parameters.set(c, comp.weight, comp.mean, comp.precision_cholesky, comp.log_det_cholesky);
   }
-  return result;
+  return parameters;
 }
 
 Eigen::ArrayXd GaussianMixture::log_density(const PointBlock& points) const {
-  return log_sum_exp_rows(weighted_log_prob(points));
+  Eigen::ArrayXd log_p(points.cols());
+  MixturePass(points).run(pass_parameters(), nullptr, log_p.data());
+  return log_p;
 }
 
 double GaussianMixture::mean_log_likelihood(const PointBlock& points) const {
-  return log_density(points).mean();
+  return MixturePass(points).run(pass_parameters()) / static_cast<double>(points.cols());
 }
 
 int GaussianMixture::parameter_count() const {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "metaacl/core/rng.hpp"
+#include "metaacl/gmm/mixture_pass.hpp"
 #include "metaacl/gmm/point_block.hpp"
 
 namespace metaacl::gmm {
@@ -32,8 +33,6 @@ class GaussianMixture {
   const std::vector<GaussianComponent>& components() const { return components_; }
   const GaussianComponent& component(int c) const { return components_[c]; }
 
-  // log π_c + log N(x_i | μ_c, Σ_c) as an n × k array (one column per component).
-  Eigen::ArrayXXd weighted_log_prob(const PointBlock& points) const;
   // log p(x_i) for each point.
   Eigen::ArrayXd log_density(const PointBlock& points) const;
   // (1/n) Σ_i log p(x_i): scikit-learn's score().
@@ -59,11 +58,11 @@ class GaussianMixture {
   // One draw of the first `leading_dims` coordinates of component c: the marginal of N(μ_c, Σ_c).
   Eigen::VectorXd sample_component(int c, Rng& rng, int leading_dims = -1) const;
 
+  // The mixture in the form a MixturePass reads.
+  MixtureParameters pass_parameters() const;
+
  private:
   std::vector<GaussianComponent> components_;
 };
-
-// log Σ_c exp(a_ic) for each row i of an n × k array, computed stably.
-Eigen::ArrayXd log_sum_exp_rows(const Eigen::ArrayXXd& values);
 
 }  // namespace metaacl::gmm

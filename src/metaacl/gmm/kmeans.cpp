@@ -4,19 +4,112 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/gmm/lanes.hpp"
+#include "metaacl/gmm/padded_points.hpp"
+
+#pragma GCC diagnostic ignored "-Wpsabi"  // see lanes.hpp
 
 namespace metaacl::gmm {
 namespace {
 
-// Squared distances from `center` to every point, written into `out`.
-void squared_distances(const PointBlock& points, const Eigen::VectorXd& center,
-                       Eigen::ArrayXd& out) {
-  out = (points.row(0).transpose().array() - center[0]).square();
-  for (Eigen::Index d = 1; d < points.rows(); ++d)
-    out += (points.row(d).transpose().array() - center[d]).square();
+// |x_i − center|² = Σ_d (x_id − center_d)² for every point, padding included.
+template <class V>
+[[gnu::always_inline]] inline void squared_distances(const PaddedPoints& points,
+                                                     const double* center, double* out) {
+  for (Eigen::Index first = 0; first < points.padded_size(); first += lanes::kSize<V>) {
+    V sum = lanes::broadcast<V>(0.0);
+    for (int d = 0; d < points.dim(); ++d) {
+      const V diff = lanes::load<V>(points.row(d) + first) - center[d];
+      sum += diff * diff;
+    }
+    lanes::store(out + first, sum);
+  }
+}
+
+// Σ_i min(a_i, b_i) over the real points; writes the minima into `a`.
+template <class V>
+[[gnu::always_inline]] inline double take_minimum(double* a, const double* b,
+                                                  const PaddedPoints& points) {
+  lanes::PartialSums<V> total;
+  for (Eigen::Index first = 0; first < points.padded_size(); first += lanes::kSize<V>) {
+    const V minimum = lanes::min(lanes::load<V>(a + first), lanes::load<V>(b + first));
+    lanes::store(a + first, minimum);
+    total.add(first, lanes::in_range<V>(first, points.size()) * minimum);
+  }
+  return total.total();
+}
+
+// Assigns each point to its closest centre (the first of equal ones) and writes the squared
+// distance of each point to it into `distances` (padding included).
+template <class V>
+[[gnu::always_inline]] inline void assign_labels(const PaddedPoints& points,
+                                                 const Eigen::MatrixXd& centers, int* labels,
+                                                 double* distances) {
+  const int k = static_cast<int>(centers.cols());
+  for (Eigen::Index first = 0; first < points.padded_size(); first += lanes::kSize<V>) {
+    V best = lanes::broadcast<V>(std::numeric_limits<double>::infinity());
+    V best_label = lanes::broadcast<V>(0.0);
+    for (int c = 0; c < k; ++c) {
+      V sum = lanes::broadcast<V>(0.0);
+      for (int d = 0; d < points.dim(); ++d) {
+        const V diff = lanes::load<V>(points.row(d) + first) - centers(d, c);
+        sum += diff * diff;
+      }
+      const auto closer = sum < best;
+      best_label = closer ? lanes::broadcast<V>(c) : best_label;
+      best = closer ? sum : best;
+    }
+    lanes::store(distances + first, best);
+    const Eigen::Index last = std::min<Eigen::Index>(first + lanes::kSize<V>, points.size());
+    for (Eigen::Index i = first; i < last; ++i) labels[i] = static_cast<int>(best_label[i - first]);
+  }
+}
+
+// The three kernels for the build's target and for AVX-512 (gmm/kernel_choice.hpp).
+struct KMeansKernels {
+  void (*squared_distances)(const PaddedPoints&, const double*, double*);
+  double (*take_minimum)(double*, const double*, const PaddedPoints&);
+  void (*assign_labels)(const PaddedPoints&, const Eigen::MatrixXd&, int*, double*);
+};
+
+void squared_distances_build_target(const PaddedPoints& points, const double* center,
+                                    double* out) {
+  squared_distances<lanes::Doubles4>(points, center, out);
+}
+double take_minimum_build_target(double* a, const double* b, const PaddedPoints& points) {
+  return take_minimum<lanes::Doubles4>(a, b, points);
+}
+void assign_labels_build_target(const PaddedPoints& points, const Eigen::MatrixXd& centers,
+                                int* labels, double* distances) {
+  assign_labels<lanes::Doubles4>(points, centers, labels, distances);
+}
+
+#if defined(__x86_64__)
+[[METAACL_AVX512_TARGET]] void squared_distances_avx512(const PaddedPoints& points,
+                                                        const double* center, double* out) {
+  squared_distances<lanes::Doubles8>(points, center, out);
+}
+[[METAACL_AVX512_TARGET]] double take_minimum_avx512(double* a, const double* b,
+                                                     const PaddedPoints& points) {
+  return take_minimum<lanes::Doubles8>(a, b, points);
+}
+[[METAACL_AVX512_TARGET]] void assign_labels_avx512(const PaddedPoints& points,
+                                                    const Eigen::MatrixXd& centers, int* labels,
+                                                    double* distances) {
+  assign_labels<lanes::Doubles8>(points, centers, labels, distances);
+}
+#endif
+
+KMeansKernels kernels(Kernel kernel) {
+#if defined(__x86_64__)
+  if (use_avx512(kernel))
+    return {squared_distances_avx512, take_minimum_avx512, assign_labels_avx512};
+#endif
+  return {squared_distances_build_target, take_minimum_build_target, assign_labels_build_target};
 }
 
 // Index of the first entry of the running sum `cumulative` that exceeds `value` (searchsorted).
@@ -25,61 +118,95 @@ int search_cumulative(const std::vector<double>& cumulative, double value) {
   return static_cast<int>(std::min<std::ptrdiff_t>(it - cumulative.begin(), cumulative.size() - 1));
 }
 
-// Assigns each point to its closest centre; returns the squared distance of each point.
-Eigen::ArrayXd assign_labels(const PointBlock& points, const Eigen::MatrixXd& centers,
-                             std::vector<int>& labels) {
-  const int n = static_cast<int>(points.cols());
-  Eigen::ArrayXd best = Eigen::ArrayXd::Constant(n, std::numeric_limits<double>::infinity());
-  Eigen::ArrayXd best_label = Eigen::ArrayXd::Zero(n);  // as doubles, so that the select vectorises
-  Eigen::ArrayXd dist(n);
-  for (int c = 0; c < centers.cols(); ++c) {
-    squared_distances(points, centers.col(c), dist);
-    best_label =
-        (dist < best)
-            .select(static_cast<double>(c), best_label);  // strict: the first centre wins ties
-    best = best.min(dist);
-  }
-  for (int i = 0; i < n; ++i) labels[i] = static_cast<int>(best_label[i]);
-  return best;
+Eigen::VectorXd point(const PaddedPoints& points, Eigen::Index i) {
+  Eigen::VectorXd x(points.dim());
+  for (int d = 0; d < points.dim(); ++d) x[d] = points.at(d, i);
+  return x;
 }
 
-}  // namespace
+// Lloyd's update: each centre becomes the mean of its points. A cluster left empty takes the
+// point farthest from its centre (scikit-learn's relocation; the labels stay as assigned); one
+// emptied by a relocation (duplicate points) keeps its old centre.
+void cluster_means(const PaddedPoints& points, const std::vector<int>& labels,
+                   const std::vector<double>& distances, const Eigen::MatrixXd& centers,
+                   Eigen::MatrixXd& means) {
+  const int k = static_cast<int>(centers.cols());
+  const int n = static_cast<int>(points.size());
+  means.setZero();
+  std::vector<double> counts(k, 0.0);
+  for (int i = 0; i < n; ++i) {
+    for (int d = 0; d < points.dim(); ++d) means(d, labels[i]) += points.at(d, i);
+    counts[labels[i]] += 1.0;
+  }
+  std::vector<int> empty;
+  for (int c = 0; c < k; ++c) {
+    if (counts[c] == 0.0) empty.push_back(c);
+  }
+  if (!empty.empty()) {
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return distances[a] > distances[b]; });
+    for (std::size_t e = 0; e < empty.size(); ++e) {
+      const int far_point = order[e];
+      means.col(labels[far_point]) -= point(points, far_point);
+      counts[labels[far_point]] -= 1.0;
+      means.col(empty[e]) = point(points, far_point);
+      counts[empty[e]] = 1.0;
+    }
+  }
+  for (int c = 0; c < k; ++c) {
+    if (counts[c] > 0.0) {
+      means.col(c) /= counts[c];
+    } else {
+      means.col(c) = centers.col(c);
+    }
+  }
+}
 
-Eigen::MatrixXd kmeans_plus_plus(const PointBlock& points, int k, Rng& rng) {
-  const int n = static_cast<int>(points.cols());
+Eigen::MatrixXd kmeans_plus_plus(const PaddedPoints& points, int k, Rng& rng,
+                                 const KMeansKernels& kernel) {
+  const Eigen::Index n = points.size();
   const int local_trials = 2 + static_cast<int>(std::log(static_cast<double>(k)));
-  Eigen::MatrixXd centers(points.rows(), k);
+  Eigen::MatrixXd centers(points.dim(), k);
 
-  centers.col(0) = points.col(static_cast<Eigen::Index>(rng.below(n)));
-  Eigen::ArrayXd closest(n);
-  squared_distances(points, centers.col(0), closest);
+  centers.col(0) = point(points, static_cast<Eigen::Index>(rng.below(n)));
+  std::vector<double> closest(points.padded_size());
+  kernel.squared_distances(points, centers.col(0).data(), closest.data());
   std::vector<double> cumulative(n);
-  Eigen::ArrayXd candidate_closest(n);
+  std::vector<double> candidate_closest(points.padded_size());
+  std::vector<double> best_closest(points.padded_size());
 
   for (int c = 1; c < k; ++c) {
-    std::partial_sum(closest.begin(), closest.end(), cumulative.begin());
+    std::partial_sum(closest.begin(), closest.begin() + n, cumulative.begin());
     const double potential = cumulative.back();
     int best_candidate = 0;
     double best_potential = std::numeric_limits<double>::infinity();
-    Eigen::ArrayXd best_closest(n);
     for (int trial = 0; trial < local_trials; ++trial) {
       const int candidate = search_cumulative(cumulative, rng.uniform() * potential);
-      squared_distances(points, points.col(candidate), candidate_closest);
-      candidate_closest = candidate_closest.min(closest);
-      const double candidate_potential = candidate_closest.sum();
+      kernel.squared_distances(points, point(points, candidate).data(), candidate_closest.data());
+      const double candidate_potential =
+          kernel.take_minimum(candidate_closest.data(), closest.data(), points);
       if (candidate_potential < best_potential) {
         best_potential = candidate_potential;
         best_candidate = candidate;
         best_closest.swap(candidate_closest);
       }
     }
-    centers.col(c) = points.col(best_candidate);
+    centers.col(c) = point(points, best_candidate);
     closest.swap(best_closest);
   }
   return centers;
 }
 
-KMeansResult kmeans(const PointBlock& points, int k, Rng& rng, const KMeansOptions& options) {
+}  // namespace
+
+Eigen::MatrixXd kmeans_plus_plus(const PointBlock& points, int k, Rng& rng, Kernel kernel) {
+  return kmeans_plus_plus(PaddedPoints(points), k, rng, kernels(kernel));
+}
+
+KMeansResult kmeans(const PointBlock& points, int k, Rng& rng, const KMeansOptions& options,
+                    Kernel kernel) {
   const int n = static_cast<int>(points.cols());
   if (k < 1 || k > n)
     throw InvalidArgument(fmt::format("kmeans: k = {} needs 1 <= k <= n = {}", k, n));
@@ -89,49 +216,19 @@ KMeansResult kmeans(const PointBlock& points, int k, Rng& rng, const KMeansOptio
   const double tolerance = options.tol * (points.colwise() - mean).rowwise().squaredNorm().mean() /
                            static_cast<double>(n);
 
+  const PaddedPoints padded(points);
+  const KMeansKernels kernel_set = kernels(kernel);
   KMeansResult result;
-  result.centers = kmeans_plus_plus(points, k, rng);
+  result.centers = kmeans_plus_plus(padded, k, rng, kernel_set);
   result.labels.assign(n, 0);
   std::vector<int> previous_labels(n, -1);
+  std::vector<double> distances(padded.padded_size());
   Eigen::MatrixXd new_centers(points.rows(), k);
-  Eigen::VectorXd counts(k);
   bool labels_stable = false;
 
   for (int iteration = 0; iteration < options.max_iter; ++iteration) {
-    const Eigen::ArrayXd distances = assign_labels(points, result.centers, result.labels);
-    new_centers.setZero();
-    counts.setZero();
-    for (int i = 0; i < n; ++i) {
-      new_centers.col(result.labels[i]) += points.col(i);
-      counts[result.labels[i]] += 1.0;
-    }
-    // Empty clusters take the points farthest from their centres (scikit-learn's relocation);
-    // the labels themselves are left as assigned.
-    std::vector<int> empty;
-    for (int c = 0; c < k; ++c) {
-      if (counts[c] == 0.0) empty.push_back(c);
-    }
-    if (!empty.empty()) {
-      std::vector<int> order(n);
-      std::iota(order.begin(), order.end(), 0);
-      std::stable_sort(order.begin(), order.end(),
-                       [&](int a, int b) { return distances[a] > distances[b]; });
-      for (std::size_t e = 0; e < empty.size(); ++e) {
-        const int far_point = order[e];
-        const int old_cluster = result.labels[far_point];
-        new_centers.col(old_cluster) -= points.col(far_point);
-        counts[old_cluster] -= 1.0;
-        new_centers.col(empty[e]) = points.col(far_point);
-        counts[empty[e]] = 1.0;
-      }
-    }
-    for (int c = 0; c < k; ++c) {
-      if (counts[c] > 0.0) {
-        new_centers.col(c) /= counts[c];
-      } else {  // emptied by a relocation (duplicate points): keep the old centre
-        new_centers.col(c) = result.centers.col(c);
-      }
-    }
+    kernel_set.assign_labels(padded, result.centers, result.labels.data(), distances.data());
+    cluster_means(padded, result.labels, distances, result.centers, new_centers);
     const double shift = (new_centers - result.centers).squaredNorm();
     result.centers.swap(new_centers);
     result.iterations = iteration + 1;
@@ -143,7 +240,8 @@ KMeansResult kmeans(const PointBlock& points, int k, Rng& rng, const KMeansOptio
     previous_labels = result.labels;
   }
   // Labels consistent with the final centres.
-  if (!labels_stable) assign_labels(points, result.centers, result.labels);
+  if (!labels_stable)
+    kernel_set.assign_labels(padded, result.centers, result.labels.data(), distances.data());
   return result;
 }
 

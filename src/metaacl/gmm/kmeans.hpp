@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "metaacl/core/rng.hpp"
+#include "metaacl/gmm/kernel_choice.hpp"
 #include "metaacl/gmm/point_block.hpp"
 
 namespace metaacl::gmm {
@@ -23,8 +24,10 @@ struct KMeansResult {
 
 // Greedy k-means++ (Arthur & Vassilvitskii 2007, 2 + floor(ln k) local trials per centre).
 // Requires 1 <= k <= n.
-Eigen::MatrixXd kmeans_plus_plus(const PointBlock& points, int k, Rng& rng);
+Eigen::MatrixXd kmeans_plus_plus(const PointBlock& points, int k, Rng& rng,
+                                 Kernel kernel = Kernel::kWidest);
 
-KMeansResult kmeans(const PointBlock& points, int k, Rng& rng, const KMeansOptions& options = {});
+KMeansResult kmeans(const PointBlock& points, int k, Rng& rng, const KMeansOptions& options = {},
+                    Kernel kernel = Kernel::kWidest);
 
 }  // namespace metaacl::gmm

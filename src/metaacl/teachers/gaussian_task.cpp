@@ -1,6 +1,6 @@
 #include "metaacl/teachers/gaussian_task.hpp"
 
-#include "metaacl/gmm/point_block.hpp"
+#include "metaacl/gmm/cholesky.hpp"
 
 namespace metaacl {
 

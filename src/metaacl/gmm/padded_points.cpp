@@ -1,0 +1,20 @@
+#include "metaacl/gmm/padded_points.hpp"
+
+#include "metaacl/core/error.hpp"
+#include "metaacl/gmm/lanes.hpp"
+
+namespace metaacl::gmm {
+
+PaddedPoints::PaddedPoints(const PointBlock& points)
+    : dim_(static_cast<int>(points.rows())),
+      n_(points.cols()),
+      blocks_((points.cols() + lanes::kWidth - 1) / lanes::kWidth),
+      stride_(blocks_ * lanes::kWidth),
+      values_(static_cast<std::size_t>(dim_ * stride_)) {
+  if (n_ == 0) throw InvalidArgument("GMM kernels: no points");
+  for (int d = 0; d < dim_; ++d) {
+    for (Eigen::Index i = 0; i < stride_; ++i) values_[d * stride_ + i] = points(d, i < n_ ? i : 0);
+  }
+}
+
+}  // namespace metaacl::gmm
