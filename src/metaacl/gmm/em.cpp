@@ -16,10 +16,10 @@ namespace {
 // the M-step), then the M-step from those sums.
 class EmState {
  public:
-  EmState(const PointBlock& points, int k, Kernel kernel)
+  EmState(const PointBlock& points, PaddedPoints padded, int k, Kernel kernel)
       : points_(points),
         k_(k),
-        pass_(points, kernel),
+        pass_(std::move(padded), kernel),
         parameters_(k, static_cast<int>(points.rows())),
         weights_(k),
         means_(k, Eigen::VectorXd(points.rows())),
@@ -39,7 +39,7 @@ class EmState {
     Eigen::VectorXd y(dim);
     for (Eigen::Index i = 0; i < points_.cols(); ++i) {
       const int c = init.labels[i];
-      y = points_.col(i) - means_[c];
+      for (int d = 0; d < dim; ++d) y[d] = points_(d, i) - means_[c][d];
       sums_.count[c] += 1.0;
       for (int a = 0; a < dim; ++a) {
         sums_.first[c * dim + a] += y[a];
@@ -112,12 +112,13 @@ EmResult fit_gaussian_mixture(const PointBlock& points, int k, Rng& rng, const E
   if (n == 0 || k < 1 || k > n) {
     throw InvalidArgument(fmt::format("Gaussian mixture: k = {} needs 1 <= k <= n = {}", k, n));
   }
-  if (!points.allFinite())
+  PaddedPoints padded(points);
+  if (!padded.all_finite())
     throw InvalidArgument("Gaussian mixture: the points contain NaN or infinity");
 
   // Initialisation: hard responsibilities from k-means labels, then one M-step.
-  const KMeansResult init = kmeans(points, k, rng, options.kmeans, options.kernel);
-  EmState state(points, k, options.kernel);
+  const KMeansResult init = kmeans(padded, k, rng, options.kmeans, options.kernel);
+  EmState state(points, std::move(padded), k, options.kernel);
   state.initialise(init, options.reg_covar);
 
   EmResult result;

@@ -112,6 +112,17 @@ KMeansKernels kernels(Kernel kernel) {
   return {squared_distances_build_target, take_minimum_build_target, assign_labels_build_target};
 }
 
+// Σ_i (x_id − shift) over the real points, or Σ_i (x_id − shift)² when `squared`.
+double row_sum(const PaddedPoints& points, int d, double shift, bool squared = false) {
+  using V = lanes::Doubles4;
+  lanes::PartialSums<V> sum;
+  for (Eigen::Index first = 0; first < points.padded_size(); first += lanes::kSize<V>) {
+    const V y = lanes::load<V>(points.row(d) + first) - shift;
+    sum.add(first, lanes::in_range<V>(first, points.size()) * (squared ? y * y : y));
+  }
+  return sum.total();
+}
+
 // Index of the first entry of the running sum `cumulative` that exceeds `value` (searchsorted).
 int search_cumulative(const std::vector<double>& cumulative, double value) {
   const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), value);
@@ -207,23 +218,30 @@ Eigen::MatrixXd kmeans_plus_plus(const PointBlock& points, int k, Rng& rng, Kern
 
 KMeansResult kmeans(const PointBlock& points, int k, Rng& rng, const KMeansOptions& options,
                     Kernel kernel) {
-  const int n = static_cast<int>(points.cols());
+  return kmeans(PaddedPoints(points), k, rng, options, kernel);
+}
+
+KMeansResult kmeans(const PaddedPoints& padded, int k, Rng& rng, const KMeansOptions& options,
+                    Kernel kernel) {
+  const int n = static_cast<int>(padded.size());
   if (k < 1 || k > n)
     throw InvalidArgument(fmt::format("kmeans: k = {} needs 1 <= k <= n = {}", k, n));
 
-  const Eigen::VectorXd mean = points.rowwise().mean();
   // scikit-learn: tol × mean over dimensions of the per-dimension variance.
-  const double tolerance = options.tol * (points.colwise() - mean).rowwise().squaredNorm().mean() /
-                           static_cast<double>(n);
+  double variances = 0.0;
+  for (int d = 0; d < padded.dim(); ++d) {
+    const double mean = row_sum(padded, d, 0.0) / n;
+    variances += row_sum(padded, d, mean, true) / n;
+  }
+  const double tolerance = options.tol * variances / padded.dim();
 
-  const PaddedPoints padded(points);
   const KMeansKernels kernel_set = kernels(kernel);
   KMeansResult result;
   result.centers = kmeans_plus_plus(padded, k, rng, kernel_set);
   result.labels.assign(n, 0);
   std::vector<int> previous_labels(n, -1);
   std::vector<double> distances(padded.padded_size());
-  Eigen::MatrixXd new_centers(points.rows(), k);
+  Eigen::MatrixXd new_centers(padded.dim(), k);
   bool labels_stable = false;
 
   for (int iteration = 0; iteration < options.max_iter; ++iteration) {

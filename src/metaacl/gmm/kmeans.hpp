@@ -7,6 +7,7 @@
 
 #include "metaacl/core/rng.hpp"
 #include "metaacl/gmm/kernel_choice.hpp"
+#include "metaacl/gmm/padded_points.hpp"
 #include "metaacl/gmm/point_block.hpp"
 
 namespace metaacl::gmm {
@@ -29,5 +30,8 @@ Eigen::MatrixXd kmeans_plus_plus(const PointBlock& points, int k, Rng& rng,
 
 KMeansResult kmeans(const PointBlock& points, int k, Rng& rng, const KMeansOptions& options = {},
                     Kernel kernel = Kernel::kWidest);
+// The same on points already laid out for the kernels.
+KMeansResult kmeans(const PaddedPoints& points, int k, Rng& rng, const KMeansOptions& options,
+                    Kernel kernel);
 
 }  // namespace metaacl::gmm

@@ -112,9 +112,10 @@ struct PartialSums {
 };
 
 // exp(x) for x ≤ 709 (the kernels exponentiate lp − max lp ≤ 0; larger x is not handled),
-// relative error below 1e-15; 0 below −708 (subnormal or underflow), NaN stays NaN. exp(x) = 2^m · exp(r) with m = round(x / ln 2) and
-// r = x − m ln 2 (|r| ≤ ln 2 / 2, a two-part ln 2), exp(r) by its Taylor series to degree 12
-// (truncation below 2e-16) and 2^m written into the exponent bits. FMAs only, no division.
+// relative error below 1e-15; 0 below −708 (subnormal or underflow), NaN stays NaN.
+// exp(x) = 2^m · exp(r) with m = round(x / ln 2) and r = x − m ln 2 (|r| ≤ ln 2 / 2, a two-part
+// ln 2), exp(r) by its Taylor series to degree 12 (truncation below 2e-16) and 2^m written into
+// the exponent bits. FMAs only, no division.
 template <class V>
 [[gnu::always_inline]] inline V exp(V x) {
   using U = typename Bits<V>::type;

@@ -203,8 +203,8 @@ void MixtureParameters::set(int c, double weight, const Eigen::VectorXd& mu,
                   log_det_cholesky;
 }
 
-MixturePass::MixturePass(const PointBlock& points, Kernel kernel)
-    : points_(points),
+MixturePass::MixturePass(PaddedPoints points, Kernel kernel)
+    : points_(std::move(points)),
       kernel_(kernel),
       point_log_p_(static_cast<std::size_t>(points_.padded_size())) {}
 

@@ -39,7 +39,9 @@ struct ResponsibilitySums {
 
 class MixturePass {
  public:
-  explicit MixturePass(const PointBlock& points, Kernel kernel = Kernel::kWidest);
+  explicit MixturePass(const PointBlock& points, Kernel kernel = Kernel::kWidest)
+      : MixturePass(PaddedPoints(points), kernel) {}
+  MixturePass(PaddedPoints points, Kernel kernel);
 
   // Σ_i log p(x_i) under `mixture`. Fills `sums` when it is not null, and log p(x_i) for every
   // point into `log_p` (n values) when it is not null.

@@ -20,6 +20,7 @@ class PaddedPoints {
   Eigen::Index padded_size() const { return stride_; }
   const double* row(int d) const { return values_.data() + d * stride_; }
   double at(int d, Eigen::Index i) const { return row(d)[i]; }
+  bool all_finite() const { return all_finite_; }
 
  private:
   int dim_;
@@ -27,6 +28,7 @@ class PaddedPoints {
   Eigen::Index blocks_;
   Eigen::Index stride_;
   std::vector<double> values_;
+  bool all_finite_;
 };
 
 }  // namespace metaacl::gmm
