@@ -5,8 +5,10 @@
 // With --checkpoint DIR the student (networks, optimisers, replay) and this loop's state are
 // saved there every --checkpoint-every steps, and a later call with the same DIR goes on from
 // the last save, so that a run of several hours survives an interrupted session.
+// --precision bf16 trains with sac.precision: bf16 (the update's products in bfloat16).
 //   build/bench/sac_flat_walker [--budget 3000000] [--eval-every 50000] [--seed 1]
 //                               [--checkpoint DIR] [--checkpoint-every 250000]
+//                               [--precision fp32|bf16]
 #include <fmt/format.h>
 
 #include <array>
@@ -65,16 +67,18 @@ int main(int argc, char** argv) {
   metaacl::bench::report_blas_environment();
   bench::Flags flags(argc, argv,
                      "usage: sac_flat_walker [--budget N] [--eval-every E] [--seed S] [--target R] "
-                     "[--checkpoint DIR] [--checkpoint-every C]");
+                     "[--checkpoint DIR] [--checkpoint-every C] [--precision fp32|bf16]");
   const long long budget = flags.get("--budget", 3000000LL);
   const long long eval_every = flags.get("--eval-every", 50000LL);
   const auto seed = flags.get<std::uint64_t>("--seed", 1);
   const double target = flags.get("--target", 230.0);
   const std::filesystem::path checkpoint = flags.get("--checkpoint", "");
   const long long checkpoint_every = flags.get("--checkpoint-every", 250000LL);
+  const std::string precision = flags.get("--precision", "fp32");
   flags.finish();
   const box2d::Box2dEnvSpec spec{box2d::WorldKind::kBipedalWalker, box2d::BodyChoice::kWalker, 1.0};
   DrlStudentConfig config;  // the paper's SAC settings, one thread
+  config.sac.precision = precision;  // the agent refuses anything but fp32 and bf16
   std::vector<Task> test_tasks;
   for (int i = 0; i < 10; ++i) test_tasks.push_back(Task{{0.0, 6.0 * i / 9}});
   config.test_tasks = test_tasks;

@@ -2,7 +2,9 @@
 //   - training steps per second: a DrlStudent trains for --steps env steps with the policy
 //     acting from the first step (start_steps 0), ceil(len/10) gradient steps after each episode
 //     (batch 1000, (400, 300) networks): env, action and gradient steps all included;
-//   - ms per gradient step and µs per action, measured alone;
+//   - ms per gradient step and µs per action, measured alone; the update's GEMM bound (every
+//     matrix product of an update timed alone at its shape, bench/sac_gemm_bound.hpp) and the
+//     ratio to it; on a CPU with AVX512-BF16 the same for sac.precision: bf16;
 //   - where python3-torch is installed, bench/reference/sac_step.py measures the same network
 //     sizes and update in PyTorch in the same run, and the ratios are printed.
 //   build/bench/sac_step [--steps 20000] [--threads 1]
@@ -16,9 +18,38 @@
 #include "metaacl/students/drl_student.hpp"
 #include "metaacl/students/drl_test_sets.hpp"
 #include "flags.hpp"
+#include "sac_gemm_bound.hpp"
 #include "timing.hpp"
 
 using namespace metaacl;
+
+namespace {
+
+// ms per SAC update (batch of the config) on a buffer of 5000 random transitions.
+double update_time_ms(const SacConfig& sac, Rng& rng) {
+  SacAgent agent(24, 4, sac, 5);
+  ReplayBuffer replay(24, 4, 10000);
+  std::vector<float> obs(24), act(4);
+  for (int i = 0; i < 5000; ++i) {
+    for (float& o : obs) o = static_cast<float>(rng.normal());
+    agent.act(obs, false, act);
+    replay.add(obs, act, static_cast<float>(rng.normal()), obs, false);
+  }
+  TransitionBatch batch;
+  for (int i = 0; i < 3; ++i) {  // warm-up
+    replay.sample(sac.batch_size, rng, batch);
+    agent.update(batch);
+  }
+  const int update_count = 30;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < update_count; ++i) {
+    replay.sample(sac.batch_size, rng, batch);
+    agent.update(batch);
+  }
+  return bench::seconds_since(start) * 1000 / update_count;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   metaacl::bench::report_blas_environment();
@@ -47,26 +78,9 @@ int main(int argc, char** argv) {
   const long long updates = student.gradient_steps() - start_updates;
 
   // The two SAC costs alone.
+  const double update_ms = update_time_ms(config.sac, rng);
   SacAgent agent(24, 4, config.sac, 5);
-  ReplayBuffer replay(24, 4, 10000);
-  std::vector<float> obs(24), act(4);
-  for (int i = 0; i < 5000; ++i) {
-    for (float& o : obs) o = static_cast<float>(rng.normal());
-    agent.act(obs, false, act);
-    replay.add(obs, act, static_cast<float>(rng.normal()), obs, false);
-  }
-  TransitionBatch batch;
-  for (int i = 0; i < 3; ++i) {  // warm-up
-    replay.sample(config.sac.batch_size, rng, batch);
-    agent.update(batch);
-  }
-  const int update_count = 30;
-  start = std::chrono::steady_clock::now();
-  for (int i = 0; i < update_count; ++i) {
-    replay.sample(config.sac.batch_size, rng, batch);
-    agent.update(batch);
-  }
-  const double update_ms = bench::seconds_since(start) * 1000 / update_count;
+  std::vector<float> obs(24, 0.5f), act(4);
   const int act_count = 20000;
   start = std::chrono::steady_clock::now();
   for (int i = 0; i < act_count; ++i) agent.act(obs, false, act);
@@ -78,6 +92,23 @@ int main(int argc, char** argv) {
              "peak RSS {:.0f} MiB)\n",
              trained / train_seconds, trained, updates, train_seconds, bench::peak_rss_mib());
   fmt::print("metaacl_update_ms={:.2f}\nmetaacl_act_us={:.1f}\n", update_ms, act_us);
+  const auto fp32 = bench::sac_gemm_bound(24, 4, config.sac.hidden_sizes, config.sac.batch_size,
+                                          torch::kFloat32);
+  fmt::print("update_gflop={:.2f}\nfp32_bound_ms={:.2f}  (its matrix products alone, {:.0f} GFLOP/s)\n"
+             "fp32_update_over_bound={:.2f}x\n",
+             fp32.gflop, fp32.bound_ms, fp32.gflop / fp32.bound_ms * 1e3, update_ms / fp32.bound_ms);
+  if (cpu_has_bf16()) {
+    SacConfig bf16 = config.sac;
+    bf16.precision = "bf16";
+    const double bf16_ms = update_time_ms(bf16, rng);
+    const auto bound = bench::sac_gemm_bound(24, 4, config.sac.hidden_sizes,
+                                             config.sac.batch_size, torch::kBFloat16);
+    fmt::print("bf16_update_ms={:.2f}\nbf16_bound_ms={:.2f}  ({:.0f} GFLOP/s)\n"
+               "bf16_speedup_vs_fp32={:.2f}x\n",
+               bf16_ms, bound.bound_ms, bound.gflop / bound.bound_ms * 1e3, update_ms / bf16_ms);
+  } else {
+    fmt::print("(no bf16 timing: this CPU has no AVX512-BF16)\n");
+  }
   const double schedule = 1.0 / (act_us * 1e-6 + update_ms * 1e-3 / config.sac.train_frequency);
   fmt::print("metaacl_sac_only_steps_per_s={:.0f}  (1 / (act + update / 10), no env)\n", schedule);
 

@@ -93,7 +93,7 @@ def config_cases():
         ("alp_gmm: {criterion: xic}", "alp_gmm.criterion"),
         ("sac: {learning_rate: .inf}", "sac.learning_rate"), ("sac: {hidden_sizes: []}", "sac.hidden_sizes"),
         ("sac: {hidden_sizes: [0]}", "sac.hidden_sizes"), ("sac: {batch_size: -1}", "sac.batch_size"),
-        ("sac: {nope: 1}", "sac.nope is not a known key")]:
+        ("sac: {nope: 1}", "sac.nope is not a known key"), ("sac: {precision: fp16}", "sac.precision")]:
         add((line, TINY + line + "\n", fragment))
     # The environment and the phases.
     for replace, fragment in [

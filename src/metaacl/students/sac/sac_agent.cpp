@@ -41,14 +41,24 @@ struct Mlp {
     for (auto& p : parameters()) p.set_requires_grad(true);
   }
 
-  // `frozen`: the weights take no gradient (inputs still do), for L_π's Q1(s, ã).
-  torch::Tensor forward(torch::Tensor x, bool frozen = false) const {
+  // `frozen`: the weights take no gradient (inputs still do), for L_π's Q1(s, ã). With
+  // `compute` = bfloat16 the layers run on bfloat16 copies of the input and of the fp32 weights
+  // (the gradients flow back through the casts to the fp32 weights) and the output is fp32.
+  torch::Tensor forward(torch::Tensor x, bool frozen = false,
+                        torch::ScalarType compute = torch::kFloat32) const {
+    const bool low_precision = compute != torch::kFloat32;
+    if (low_precision) x = x.to(compute);
     for (std::size_t i = 0; i < weights.size(); ++i) {
-      x = frozen ? torch::linear(x, weights[i].detach(), biases[i].detach())
-                 : torch::linear(x, weights[i], biases[i]);
+      torch::Tensor w = frozen ? weights[i].detach() : weights[i];
+      torch::Tensor b = frozen ? biases[i].detach() : biases[i];
+      if (low_precision) {
+        w = w.to(compute);
+        b = b.to(compute);
+      }
+      x = torch::linear(x, w, b);
       if (i + 1 < weights.size() || activate_last) x = torch::relu(x);
     }
-    return x;
+    return low_precision ? x.to(torch::kFloat32) : x;
   }
 
   std::vector<torch::Tensor> parameters() const {
@@ -106,6 +116,19 @@ torch::Tensor squashed_log_prob(const torch::Tensor& mu, const torch::Tensor& lo
   return gaussian - torch::log(clipped + 1e-6).sum(1);
 }
 
+}  // namespace
+
+bool cpu_has_bf16() {
+#if defined(__x86_64__)
+  return __builtin_cpu_supports("avx512bf16") && __builtin_cpu_supports("avx512bw") &&
+         __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
+#else
+  return false;
+#endif
+}
+
+namespace {
+
 torch::Tensor rows(const std::vector<float>& data, int n, int width) {
   return torch::from_blob(const_cast<float*>(data.data()), {n, width}, torch::kFloat32);
 }
@@ -115,6 +138,7 @@ torch::Tensor rows(const std::vector<float>& data, int n, int width) {
 struct SacAgent::Impl {
   int observation_size, action_size;
   SacConfig config;
+  torch::ScalarType compute;  // of the update's layers: fp32, or bfloat16
   at::Generator generator;
   Rng rng;
   Mlp trunk, mu_head, log_std_head, q1, q2, v, v_target;
@@ -125,6 +149,7 @@ struct SacAgent::Impl {
       : observation_size(obs),
         action_size(act),
         config(c),
+        compute(c.precision == "bf16" ? torch::kBFloat16 : torch::kFloat32),
         generator(at::detail::createCPUGenerator(seed)),
         rng(Rng(seed).split("sac-actions")) {
     const int last = c.hidden_sizes.back();
@@ -182,15 +207,17 @@ struct SacAgent::Impl {
   torch::Tensor q_backup(const torch::Tensor& reward, const torch::Tensor& done,
                          const torch::Tensor& next_obs) const {
     torch::NoGradGuard no_grad;
-    return reward + config.discount * (1 - done) * v_target.forward(next_obs).squeeze(1);
+    return reward +
+           config.discount * (1 - done) * v_target.forward(next_obs, false, compute).squeeze(1);
   }
 
   // ã ~ π(·|s) with its log-probability (tanh-corrected).
   std::pair<torch::Tensor, torch::Tensor> sample_actions(const torch::Tensor& obs) {
-    const torch::Tensor features = trunk.forward(obs);
-    const torch::Tensor mu = mu_head.forward(features);
+    const torch::Tensor features = trunk.forward(obs, false, compute);
+    const torch::Tensor mu = mu_head.forward(features, false, compute);
     const torch::Tensor log_std =
-        kLogStdMin + 0.5 * (kLogStdMax - kLogStdMin) * (torch::tanh(log_std_head.forward(features)) + 1);
+        kLogStdMin +
+        0.5 * (kLogStdMax - kLogStdMin) * (torch::tanh(log_std_head.forward(features, false, compute)) + 1);
     const torch::Tensor std = torch::exp(log_std);
     const torch::Tensor noise = torch::randn(mu.sizes(), generator, torch::kFloat32);
     const torch::Tensor pre_squash = mu + noise * std;
@@ -203,6 +230,14 @@ struct SacAgent::Impl {
 SacAgent::SacAgent(int observation_size, int action_size, const SacConfig& config,
                    std::uint64_t seed) {
   if (config.hidden_sizes.empty()) throw InvalidArgument("sac: hidden_sizes must not be empty");
+  if (config.precision != "fp32" && config.precision != "bf16") {
+    throw InvalidArgument(fmt::format("sac.precision = {}: must be fp32 or bf16", config.precision));
+  }
+  if (config.precision == "bf16" && !cpu_has_bf16()) {
+    throw InvalidArgument(
+        "sac.precision = bf16 needs a CPU with AVX512-BF16 (bfloat16 matrix products); this one "
+        "has none: use fp32");
+  }
   torch::set_num_threads(std::max(1, config.threads));
   set_blas_threads(std::max(1, config.threads));
   keep_large_buffers_in_heap();
@@ -247,12 +282,14 @@ SacLosses SacAgent::update(const TransitionBatch& batch) {
   const torch::Tensor done = rows(batch.dones, n, 1).squeeze(1);
 
   const auto [pi_action, log_prob] = s.sample_actions(obs);
-  const torch::Tensor q1 = s.q1.forward(torch::cat({obs, act}, 1)).squeeze(1);
-  const torch::Tensor q2 = s.q2.forward(torch::cat({obs, act}, 1)).squeeze(1);
-  const torch::Tensor value = s.v.forward(obs).squeeze(1);
+  const torch::ScalarType compute = s.compute;
+  const torch::Tensor obs_act = torch::cat({obs, act}, 1);
+  const torch::Tensor q1 = s.q1.forward(obs_act, false, compute).squeeze(1);
+  const torch::Tensor q2 = s.q2.forward(obs_act, false, compute).squeeze(1);
+  const torch::Tensor value = s.v.forward(obs, false, compute).squeeze(1);
   const torch::Tensor obs_pi = torch::cat({obs, pi_action}, 1);
-  const torch::Tensor q1_pi = s.q1.forward(obs_pi, /*frozen=*/true).squeeze(1);
-  const torch::Tensor q2_pi = s.q2.forward(obs_pi, /*frozen=*/true).squeeze(1);
+  const torch::Tensor q1_pi = s.q1.forward(obs_pi, /*frozen=*/true, compute).squeeze(1);
+  const torch::Tensor q2_pi = s.q2.forward(obs_pi, /*frozen=*/true, compute).squeeze(1);
   const double alpha = s.config.entropy_coefficient;
   const torch::Tensor q_backup = s.q_backup(reward, done, next_obs);
   const torch::Tensor v_backup = (torch::min(q1_pi, q2_pi) - alpha * log_prob).detach();

@@ -28,6 +28,9 @@ struct SacLosses {
   double mean_q1 = 0, mean_log_prob = 0;
 };
 
+// Whether this CPU multiplies bfloat16 matrices natively (sac.precision: bf16).
+bool cpu_has_bf16();
+
 class SacAgent {
  public:
   SacAgent(int observation_size, int action_size, const SacConfig& config, std::uint64_t seed);

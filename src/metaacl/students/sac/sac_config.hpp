@@ -2,6 +2,7 @@
 // v0.1 SAC with a V network).
 #pragma once
 
+#include <string>
 #include <vector>
 
 namespace metaacl {
@@ -17,6 +18,9 @@ struct SacConfig {
   long long start_steps = 10000;        // uniform random actions before the policy acts
   int train_frequency = 10;             // ceil(episode length / 10) gradient steps per episode
   int threads = 1;                      // libtorch intra-op threads
+  // "fp32" (the paper's) or "bf16": the update's matrix products in bfloat16, with fp32 master
+  // weights, optimiser states, losses and targets (needs a CPU with AVX512-BF16).
+  std::string precision = "fp32";
 };
 
 }  // namespace metaacl

@@ -128,8 +128,10 @@ TEST(SacAgent, QBackupsFollowTheBellmanTarget) {
 
 // A one-step problem: r = −(a − 0.5)², terminal. The policy gradient reaches π only through
 // Q1(s, ã); if it did not (or if L_π leaked into Q1), μ would not move to 0.5.
-TEST(SacAgent, LearnsTheBestActionOfAOneStepProblem) {
+// One-step problem with reward −(a − 0.5)²: the deterministic action must end near 0.5.
+void expect_learns_the_best_action(const std::string& precision) {
   SacConfig config = small_config();
+  config.precision = precision;
   SacAgent agent(1, 1, config, 4);
   ReplayBuffer replay(1, 1, 10000);
   Rng rng(2);
@@ -153,6 +155,67 @@ TEST(SacAgent, LearnsTheBestActionOfAOneStepProblem) {
   agent.act(obs, true, action);
   EXPECT_NEAR(action[0], 0.5f, 0.1f);
   EXPECT_EQ(agent.updates(), 1400);
+}
+
+TEST(SacAgent, LearnsTheBestActionOfAOneStepProblem) { expect_learns_the_best_action("fp32"); }
+
+TEST(SacAgent, LearnsTheBestActionInBf16) {
+  if (!cpu_has_bf16()) GTEST_SKIP() << "this CPU has no AVX512-BF16";
+  expect_learns_the_best_action("bf16");
+}
+
+// bf16 changes the update's products only: from the same weights and batch, its first losses
+// are fp32's to bfloat16's precision, and its weights stay fp32 and move by the same steps.
+TEST(SacAgent, Bf16UpdateFollowsTheFp32One) {
+  if (!cpu_has_bf16()) GTEST_SKIP() << "this CPU has no AVX512-BF16";
+  SacConfig config = small_config();
+  SacAgent fp32(4, 2, config, 8);
+  config.precision = "bf16";
+  SacAgent bf16(4, 2, config, 8);
+  ReplayBuffer replay(4, 2, 1000);
+  Rng rng(3);
+  std::vector<float> obs(4), act(2);
+  for (int i = 0; i < 200; ++i) {
+    for (float& o : obs) o = static_cast<float>(rng.normal());
+    for (float& a : act) a = static_cast<float>(rng.uniform(-1, 1));
+    replay.add(obs, act, static_cast<float>(rng.normal()), obs, i % 7 == 0);
+  }
+  TransitionBatch batch;
+  replay.sample(config.batch_size, rng, batch);
+  const SacLosses a = fp32.update(batch), b = bf16.update(batch);
+  for (const auto& [x, y] : {std::pair{a.q1, b.q1}, {a.q2, b.q2}, {a.value, b.value},
+                             {a.policy, b.policy}, {a.mean_q1, b.mean_q1}}) {
+    EXPECT_NEAR(y, x, 0.03 * std::abs(x) + 1e-3);
+  }
+  EXPECT_NE(a.q1, b.q1);  // it did run in another precision
+  // Adam's first step is about ±lr per weight, by the sign of its gradient: the bf16 gradients
+  // must have fp32's signs nearly everywhere (they differ where a gradient is near 0).
+  const auto before = SacAgent(4, 2, small_config(), 8).TEST_tensors();
+  const auto after_fp32 = fp32.TEST_tensors(), after_bf16 = bf16.TEST_tensors();
+  int moved = 0, same_direction = 0;
+  for (std::size_t t = 0; t < before.size(); ++t) {
+    for (std::size_t i = 0; i < before[t].second.size(); ++i) {
+      const double step_fp32 = after_fp32[t].second[i] - before[t].second[i];
+      const double step_bf16 = after_bf16[t].second[i] - before[t].second[i];
+      EXPECT_LE(std::abs(step_bf16), config.learning_rate * 1.01) << before[t].first;
+      if (std::abs(step_fp32) < 0.5 * config.learning_rate) continue;
+      ++moved;
+      if (step_fp32 * step_bf16 > 0) ++same_direction;
+    }
+  }
+  ASSERT_GT(moved, 1000);
+  EXPECT_GT(same_direction, 0.9 * moved) << same_direction << " of " << moved;
+}
+
+TEST(SacAgent, RefusesAnUnknownPrecision) {
+  SacConfig config = small_config();
+  config.precision = "fp16";
+  try {
+    SacAgent agent(2, 1, config, 1);
+    FAIL() << "fp16 accepted";
+  } catch (const InvalidArgument& error) {
+    EXPECT_NE(std::string(error.what()).find("sac.precision = fp16"), std::string::npos);
+  }
 }
 
 TEST(SacAgent, SavesAndLoadsNetworksAndOptimisers) {
