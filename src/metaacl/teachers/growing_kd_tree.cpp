@@ -36,6 +36,7 @@ std::uint32_t GrowingKdTree::insert(const double* point) {
     node = next;
   }
   nodes_[node].points.push_back(id);
+  nodes_[node].coordinates.insert(nodes_[node].coordinates.end(), point, point + dim_);
   if (scapegoat >= 0) {
     std::vector<std::uint32_t> ids;
     ids.reserve(nodes_[scapegoat].size);
@@ -62,6 +63,7 @@ void GrowingKdTree::collect(int node, std::vector<std::uint32_t>& ids) {
   if (n.split_dim < 0) {
     ids.insert(ids.end(), n.points.begin(), n.points.end());
     n.points.clear();
+    n.coordinates.clear();
     return;
   }
   for (int child : {n.below, n.above}) {
@@ -90,7 +92,7 @@ void GrowingKdTree::build(int node, std::vector<std::uint32_t> ids) {
     }
   }
   if (widest_spread <= 0.0) {  // few enough, or all identical: a leaf
-    nodes_[node].points = std::move(ids);
+    make_leaf(node, std::move(ids));
     return;
   }
   // Split at the median; when the median is the minimum, just above it (both sides non-empty).
@@ -122,29 +124,59 @@ void GrowingKdTree::build(int node, std::vector<std::uint32_t> ids) {
   build(above_node, std::move(above));
 }
 
-double GrowingKdTree::squared_distance(const double* query, std::uint32_t id) const {
-  const double* p = point(id);
+void GrowingKdTree::make_leaf(int node, std::vector<std::uint32_t> ids) {
+  Node& leaf = nodes_[node];
+  leaf.coordinates.clear();
+  leaf.coordinates.reserve(ids.size() * dim_);
+  for (auto id : ids) leaf.coordinates.insert(leaf.coordinates.end(), point(id), point(id) + dim_);
+  leaf.points = std::move(ids);
+}
+
+namespace {
+
+// |query − p|², summed over the dimensions in order; Dim > 0 fixes the dimension at compile time.
+template <int Dim>
+double squared_distance(const double* query, const double* p, int dim) {
+  if constexpr (Dim > 0) dim = Dim;
   double sum = 0.0;
-  for (int d = 0; d < dim_; ++d) {
+  for (int d = 0; d < dim; ++d) {
     const double diff = query[d] - p[d];
     sum += diff * diff;
   }
   return sum;
 }
 
+// The leaf's point nearest to `query`, into `best` when nearer (or as near with a larger
+// priority) than `best` so far.
+template <int Dim>
+void scan_leaf(const std::vector<std::uint32_t>& points, const double* coordinates, int dim,
+               const double* query, const std::vector<std::size_t>& priority,
+               GrowingKdTree::Neighbour& best, bool& found) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double dist = squared_distance<Dim>(query, coordinates + i * dim, dim);
+    const std::uint32_t id = points[i];
+    if (!found || dist < best.squared_distance ||
+        (dist == best.squared_distance && priority[id] > priority[best.id])) {
+      best = {id, dist};
+      found = true;
+    }
+  }
+}
+
+}  // namespace
+
 void GrowingKdTree::search(int node, const double* query, const std::vector<std::size_t>& priority,
                            Neighbour& best, bool& found) const {
   const Node& n = nodes_[node];
   if (n.split_dim < 0) {
-    for (auto id : n.points) {
-      const double dist = squared_distance(query, id);
-      if (!found || dist < best.squared_distance ||
-          (dist == best.squared_distance && priority[id] > priority[best.id])) {
-        best = {id, dist};
-        found = true;
-      }
+    switch (dim_) {
+      case 2:
+        return scan_leaf<2>(n.points, n.coordinates.data(), dim_, query, priority, best, found);
+      case 3:
+        return scan_leaf<3>(n.points, n.coordinates.data(), dim_, query, priority, best, found);
+      default:
+        return scan_leaf<0>(n.points, n.coordinates.data(), dim_, query, priority, best, found);
     }
-    return;
   }
   const double offset = query[n.split_dim] - n.split_value;
   const int near = offset < 0.0 ? n.below : n.above;

@@ -41,15 +41,17 @@ class GrowingKdTree {
     int above = -1;                     // child with coordinate >= split_value
     std::size_t size = 0;               // points in the subtree
     std::vector<std::uint32_t> points;  // a leaf's points
+    std::vector<double> coordinates;    // and their coordinates, point after point (a leaf's
+                                        // search reads memory in order, not by id)
   };
 
   // Turns `node` into the root of a subtree over `ids`: a leaf, or a median split.
   void build(int node, std::vector<std::uint32_t> ids);
   void collect(int node, std::vector<std::uint32_t>& ids);
   int new_node();
+  void make_leaf(int node, std::vector<std::uint32_t> ids);
   void search(int node, const double* query, const std::vector<std::size_t>& priority,
               Neighbour& best, bool& found) const;
-  double squared_distance(const double* query, std::uint32_t id) const;
 
   int dim_;
   std::size_t bucket_size_;
