@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "metaacl/gmm/model_selection.hpp"
 #include "flags.hpp"
+#include "metaacl/gmm/model_selection.hpp"
 #include "reference_window.hpp"
 #include "timing.hpp"
 
@@ -23,7 +23,8 @@ std::string default_script() {
 double median_selection_ms(const Eigen::MatrixXd& window,
                            const metaacl::gmm::SelectionOptions& options, int reps,
                            metaacl::gmm::SelectionResult& selection) {
-  for (int i = 0; i < 5; ++i) selection = metaacl::gmm::select_gaussian_mixture(window, options, 42);
+  for (int i = 0; i < 5; ++i)
+    selection = metaacl::gmm::select_gaussian_mixture(window, options, 42);
   std::vector<double> times_ms;
   for (int i = 0; i < reps; ++i) {
     const auto start = std::chrono::steady_clock::now();
@@ -37,8 +38,8 @@ double median_selection_ms(const Eigen::MatrixXd& window,
 
 int main(int argc, char** argv) {
   metaacl::bench::report_blas_environment();
-  metaacl::bench::Flags flags(argc, argv,
-                              "usage: gmm_select [--reps N] [--sklearn-script PATH] [--no-sklearn]");
+  metaacl::bench::Flags flags(
+      argc, argv, "usage: gmm_select [--reps N] [--sklearn-script PATH] [--no-sklearn]");
   const int reps = flags.get("--reps", 200);
   const std::string script = flags.get("--sklearn-script", default_script().c_str());
   const bool run_sklearn = !flags.has("--no-sklearn");

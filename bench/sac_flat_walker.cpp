@@ -19,9 +19,9 @@
 #include <memory>
 #include <string>
 
+#include "flags.hpp"
 #include "metaacl/envs/box2d/box2d_env.hpp"
 #include "metaacl/students/drl_student.hpp"
-#include "flags.hpp"
 #include "timing.hpp"
 
 using namespace metaacl;
@@ -31,7 +31,7 @@ namespace {
 // What the training loop needs besides the student to go on where it stopped.
 struct LoopState {
   long long episodes = 0, next_eval = 0, next_checkpoint = 0;
-  double wall_before = 0;  // seconds spent by earlier calls
+  double wall_before = 0;         // seconds spent by earlier calls
   std::string student_dir = "-";  // the checkpoint's student save, named by its step count
   std::array<std::uint64_t, 7> task_rng{};
 };
@@ -43,7 +43,8 @@ bool read_loop_state(const std::filesystem::path& file, LoopState& state) {
       state.student_dir;
   for (std::uint64_t& word : state.task_rng) in >> word;
   if (!in) {
-    fmt::print(stderr, "{} is corrupted; remove the checkpoint folder to start over\n", file.string());
+    fmt::print(stderr, "{} is corrupted; remove the checkpoint folder to start over\n",
+               file.string());
     std::exit(2);
   }
   return true;
@@ -77,13 +78,13 @@ int main(int argc, char** argv) {
   const std::string precision = flags.get("--precision", "fp32");
   flags.finish();
   const box2d::Box2dEnvSpec spec{box2d::WorldKind::kBipedalWalker, box2d::BodyChoice::kWalker, 1.0};
-  DrlStudentConfig config;  // the paper's SAC settings, one thread
+  DrlStudentConfig config;           // the paper's SAC settings, one thread
   config.sac.precision = precision;  // the agent refuses anything but fp32 and bf16
   std::vector<Task> test_tasks;
   for (int i = 0; i < 10; ++i) test_tasks.push_back(Task{{0.0, 6.0 * i / 9}});
   config.test_tasks = test_tasks;
-  DrlStudent student(std::make_unique<box2d::Box2dEnv>(spec), std::make_unique<box2d::Box2dEnv>(spec),
-                     config, seed);
+  DrlStudent student(std::make_unique<box2d::Box2dEnv>(spec),
+                     std::make_unique<box2d::Box2dEnv>(spec), config, seed);
   Rng rng(seed);
   LoopState state;
   state.next_checkpoint = checkpoint_every;

@@ -73,7 +73,8 @@ inline GemmBound sac_gemm_bound(int obs, int act, const std::vector<int>& hidden
     const auto start = std::chrono::steady_clock::now();
     for (int i = 0; i < reps; ++i) torch::mm(a, b);
     bound.bound_ms +=
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count() /
         reps;
   }
   return bound;

@@ -14,10 +14,10 @@
 #include <cstdlib>
 #include <memory>
 
+#include "flags.hpp"
 #include "metaacl/envs/box2d/box2d_env.hpp"
 #include "metaacl/students/drl_student.hpp"
 #include "metaacl/students/drl_test_sets.hpp"
-#include "flags.hpp"
 #include "sac_gemm_bound.hpp"
 #include "timing.hpp"
 
@@ -86,34 +86,40 @@ int main(int argc, char** argv) {
   for (int i = 0; i < act_count; ++i) agent.act(obs, false, act);
   const double act_us = bench::seconds_since(start) * 1e6 / act_count;
 
-  fmt::print("sac_step: BipedalWalker default walker, (400, 300) networks, batch 1000, {} torch "
-             "thread(s)\n", threads);
-  fmt::print("metaacl_train_steps_per_s={:.0f}  ({} env steps, {} gradient steps, {:.1f} s; "
-             "peak RSS {:.0f} MiB)\n",
-             trained / train_seconds, trained, updates, train_seconds, bench::peak_rss_mib());
+  fmt::print(
+      "sac_step: BipedalWalker default walker, (400, 300) networks, batch 1000, {} torch "
+      "thread(s)\n",
+      threads);
+  fmt::print(
+      "metaacl_train_steps_per_s={:.0f}  ({} env steps, {} gradient steps, {:.1f} s; "
+      "peak RSS {:.0f} MiB)\n",
+      trained / train_seconds, trained, updates, train_seconds, bench::peak_rss_mib());
   fmt::print("metaacl_update_ms={:.2f}\nmetaacl_act_us={:.1f}\n", update_ms, act_us);
-  const auto fp32 = bench::sac_gemm_bound(24, 4, config.sac.hidden_sizes, config.sac.batch_size,
-                                          torch::kFloat32);
-  fmt::print("update_gflop={:.2f}\nfp32_bound_ms={:.2f}  (its matrix products alone, {:.0f} GFLOP/s)\n"
-             "fp32_update_over_bound={:.2f}x\n",
-             fp32.gflop, fp32.bound_ms, fp32.gflop / fp32.bound_ms * 1e3, update_ms / fp32.bound_ms);
+  const auto fp32 =
+      bench::sac_gemm_bound(24, 4, config.sac.hidden_sizes, config.sac.batch_size, torch::kFloat32);
+  fmt::print(
+      "update_gflop={:.2f}\nfp32_bound_ms={:.2f}  (its matrix products alone, {:.0f} GFLOP/s)\n"
+      "fp32_update_over_bound={:.2f}x\n",
+      fp32.gflop, fp32.bound_ms, fp32.gflop / fp32.bound_ms * 1e3, update_ms / fp32.bound_ms);
   if (cpu_has_bf16()) {
     SacConfig bf16 = config.sac;
     bf16.precision = "bf16";
     const double bf16_ms = update_time_ms(bf16, rng);
-    const auto bound = bench::sac_gemm_bound(24, 4, config.sac.hidden_sizes,
-                                             config.sac.batch_size, torch::kBFloat16);
-    fmt::print("bf16_update_ms={:.2f}\nbf16_bound_ms={:.2f}  ({:.0f} GFLOP/s)\n"
-               "bf16_speedup_vs_fp32={:.2f}x\n",
-               bf16_ms, bound.bound_ms, bound.gflop / bound.bound_ms * 1e3, update_ms / bf16_ms);
+    const auto bound = bench::sac_gemm_bound(24, 4, config.sac.hidden_sizes, config.sac.batch_size,
+                                             torch::kBFloat16);
+    fmt::print(
+        "bf16_update_ms={:.2f}\nbf16_bound_ms={:.2f}  ({:.0f} GFLOP/s)\n"
+        "bf16_speedup_vs_fp32={:.2f}x\n",
+        bf16_ms, bound.bound_ms, bound.gflop / bound.bound_ms * 1e3, update_ms / bf16_ms);
   } else {
     fmt::print("(no bf16 timing: this CPU has no AVX512-BF16)\n");
   }
   const double schedule = 1.0 / (act_us * 1e-6 + update_ms * 1e-3 / config.sac.train_frequency);
   fmt::print("metaacl_sac_only_steps_per_s={:.0f}  (1 / (act + update / 10), no env)\n", schedule);
 
-  const auto output = bench::run_command(fmt::format(
-      "/usr/bin/python3 {}/bench/reference/sac_step.py --threads {} 2>/dev/null", METAACL_SOURCE_DIR, threads));
+  const auto output = bench::run_command(
+      fmt::format("/usr/bin/python3 {}/bench/reference/sac_step.py --threads {} 2>/dev/null",
+                  METAACL_SOURCE_DIR, threads));
   if (!output) {
     fmt::print("(python3-torch not available: no side-by-side; scripts/install-deps --bench)\n");
     return 0;
@@ -123,10 +129,11 @@ int main(int argc, char** argv) {
   const auto py_act = bench::parse_value(*output, "pytorch_act_us");
   const auto py_schedule = bench::parse_value(*output, "pytorch_sac_only_steps_per_s");
   if (py_update && py_act && py_schedule) {
-    fmt::print("ratio_update={:.2f}x  ratio_act={:.1f}x  ratio_sac_only_steps={:.2f}x  "
-               "ratio_train_steps_vs_pytorch_sac_only={:.2f}x\n",
-               *py_update / update_ms, *py_act / act_us, schedule / *py_schedule,
-               (trained / train_seconds) / *py_schedule);
+    fmt::print(
+        "ratio_update={:.2f}x  ratio_act={:.1f}x  ratio_sac_only_steps={:.2f}x  "
+        "ratio_train_steps_vs_pytorch_sac_only={:.2f}x\n",
+        *py_update / update_ms, *py_act / act_us, schedule / *py_schedule,
+        (trained / train_seconds) / *py_schedule);
   }
   return 0;
 }

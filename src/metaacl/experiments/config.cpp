@@ -61,8 +61,9 @@ void read_env(MapReader& r, ExperimentConfig& c, const std::string& source) {
     if (leg_scale == "random") {
       c.leg_scale = -1.0;
     } else {
-      e.read<double>("leg_scale", c.leg_scale,
-                     [](const double& v) { return v >= 0.5 && v <= 1.0; }, "random or in [0.5, 1]");
+      e.read<double>(
+          "leg_scale", c.leg_scale, [](const double& v) { return v >= 0.5 && v <= 1.0; },
+          "random or in [0.5, 1]");
     }
     e.finish();
   }
@@ -89,7 +90,8 @@ void read_sac(MapReader& r, SacConfig& s, const std::string& source) {
   if (!sac) return;
   MapReader m(sac, source, "sac");
   m.read("hidden_sizes", s.hidden_sizes);
-  m.read<double>("learning_rate", s.learning_rate, [](const double& v) { return v > 0; }, "> 0");
+  m.read<double>(
+      "learning_rate", s.learning_rate, [](const double& v) { return v > 0; }, "> 0");
   m.read("batch_size", s.batch_size, at_least(1), ">= 1");
   m.read("entropy_coefficient", s.entropy_coefficient, at_least(0.0), ">= 0");
   m.read("discount", s.discount, probability(), "in [0, 1]");
@@ -133,7 +135,8 @@ void read_phases(MapReader& r, ExperimentConfig& c, const std::string& source) {
     m.read("students", c.classroom_students, at_least(0), ">= 0");
     m.read<std::string>("types", c.classroom_types, types, "random or each");
     m.read("random_ratio", c.classroom_random_ratio, probability(), "in [0, 1]");
-    m.read<long long>("budget", c.classroom_budget, at_least(0LL), ">= 0 (0: the experiment's budget)");
+    m.read<long long>("budget", c.classroom_budget, at_least(0LL),
+                      ">= 0 (0: the experiment's budget)");
     m.read("paired", c.classroom_paired);
     m.finish();
   }
@@ -167,11 +170,13 @@ ConditionConfig read_condition(YAML::Node node, ConditionConfig c, const std::st
   if (c.name.empty()) r.fail(r.key_path("name"), "is required");
   if (!safe_condition_name(c.name)) {
     r.fail(r.key_path("name"), fmt::format("= '{}' may hold only letters, digits, spaces and "
-                                           "_ - + % ( ) [ ]", c.name));
+                                           "_ - + % ( ) [ ]",
+                                           c.name));
   }
   TeacherOptions& t = c.teacher;
   if (!node["teacher"])
-    r.fail(r.key_path("teacher"), fmt::format("is required: one of {}", fmt::join(teacher_kind_names(), ", ")));
+    r.fail(r.key_path("teacher"),
+           fmt::format("is required: one of {}", fmt::join(teacher_kind_names(), ", ")));
   r.read_parsed("teacher", t.kind, &parse_teacher_kind);
   if (strict) refuse_unused_options(node, c, r);
   r.read_parsed("curriculum", t.again.curriculum.mode, &parse_curriculum_mode);
@@ -217,8 +222,8 @@ void validate_conditions(const ExperimentConfig& c, const MapReader& r) {
   for (std::size_t i = 0; i < c.conditions.size(); ++i) {
     const ConditionConfig& condition = c.conditions[i];
     const std::string at = fmt::format("conditions[{}]", i);
-    const bool kc_selection = condition.uses_history() &&
-                              condition.selection == PriorSelection::kKnowledgeComponents;
+    const bool kc_selection =
+        condition.uses_history() && condition.selection == PriorSelection::kKnowledgeComponents;
     if (condition.teacher.kind == TeacherKind::kOracle && c.env != "bipedal-walker")
       r.fail(at + ".teacher", "= oracle is defined for bipedal-walker only");
     if (condition.fine_tune && (!c.box2d() || !c.classroom_paired))
@@ -227,13 +232,14 @@ void validate_conditions(const ExperimentConfig& c, const MapReader& r) {
         !c.classroom_paired)
       r.fail(at + ".selection", "= self needs classroom.paired: true");
     if (kc_selection && c.pretest_at % c.eval_every != 0) {
-      r.fail("pretest_at", fmt::format("= {} must be a multiple of eval_every = {} (the classroom's "
-                                       "KC vectors are taken at evaluations)",
-                                       c.pretest_at, c.eval_every));
+      r.fail("pretest_at",
+             fmt::format("= {} must be a multiple of eval_every = {} (the classroom's "
+                         "KC vectors are taken at evaluations)",
+                         c.pretest_at, c.eval_every));
     }
     if (kc_selection && condition.budget > 0 && condition.budget <= c.pretest_at) {
-      r.fail(at + ".budget", fmt::format("= {} must be above pretest_at = {}", condition.budget,
-                                         c.pretest_at));
+      r.fail(at + ".budget",
+             fmt::format("= {} must be above pretest_at = {}", condition.budget, c.pretest_at));
     }
     if (condition.teacher.kind == TeacherKind::kAdr) {
       const TaskSpace space = task_space_of(c);
@@ -272,8 +278,10 @@ ExperimentConfig parse_config(const std::string& yaml_text, const std::string& s
                               const std::vector<std::string>& overrides, bool strict) {
   YAML::Node root = load_yaml_document(yaml_text, source);
   if (!root || root.IsNull())
-    throw InvalidArgument(fmt::format("{}: the file is empty; an experiment needs conditions:", source));
-  if (!root.IsMap()) throw InvalidArgument(fmt::format("{}: the file must be a mapping of keys", source));
+    throw InvalidArgument(
+        fmt::format("{}: the file is empty; an experiment needs conditions:", source));
+  if (!root.IsMap())
+    throw InvalidArgument(fmt::format("{}: the file must be a mapping of keys", source));
   std::vector<YAML::Node> set_values;
   for (const auto& assignment : overrides)
     set_values.push_back(apply_override(root, assignment, source));
@@ -289,7 +297,8 @@ ExperimentConfig parse_config(const std::string& yaml_text, const std::string& s
   r.read<long long>("eval_every", c.eval_every, at_least(1LL), ">= 1");
   r.read<long long>("pretest_at", c.pretest_at, at_least(1LL), ">= 1");
   r.read("history", c.history);
-  r.read<double>("scale", c.scale, [](const double& v) { return v >= 1.0; }, ">= 1");
+  r.read<double>(
+      "scale", c.scale, [](const double& v) { return v >= 1.0; }, ">= 1");
   read_env(r, c, source);
   read_sac(r, c.sac, source);
   read_shared_teacher_settings(r, c, source);
@@ -314,7 +323,8 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
 TeacherOptions parse_teacher_options(const std::string& kind, const std::string& keys_json,
                                      const std::string& source) {
   const YAML::Node keys = load_yaml_document(keys_json, source);
-  if (!keys.IsMap()) throw InvalidArgument(fmt::format("{}: the options must be a mapping", source));
+  if (!keys.IsMap())
+    throw InvalidArgument(fmt::format("{}: the options must be a mapping", source));
   YAML::Node shared(YAML::NodeType::Map), condition(YAML::NodeType::Map);
   condition["name"] = kind;  // a name the checks accept; errors name `source`
   condition["teacher"] = kind;

@@ -1,14 +1,12 @@
 // The configuration as saved in a results folder (JSON) and as printed (YAML). The keys are the
 // experiment file's; parse_saved_config() reads them back with the file's parser.
-#include <yaml-cpp/yaml.h>
-
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <iterator>
 
 #include "metaacl/core/error.hpp"
-
 #include "metaacl/experiments/config.hpp"
 #include "metaacl/experiments/config_checks.hpp"
 
@@ -34,12 +32,16 @@ nlohmann::json condition_json(const ConditionConfig& d) {
 }
 
 nlohmann::json sac_json(const SacConfig& s) {
-  nlohmann::json json = {
-      {"hidden_sizes", s.hidden_sizes},       {"learning_rate", s.learning_rate},
-      {"batch_size", s.batch_size},           {"entropy_coefficient", s.entropy_coefficient},
-      {"discount", s.discount},               {"polyak", s.polyak},
-      {"replay_capacity", s.replay_capacity}, {"start_steps", s.start_steps},
-      {"train_frequency", s.train_frequency}, {"threads", s.threads}};
+  nlohmann::json json = {{"hidden_sizes", s.hidden_sizes},
+                         {"learning_rate", s.learning_rate},
+                         {"batch_size", s.batch_size},
+                         {"entropy_coefficient", s.entropy_coefficient},
+                         {"discount", s.discount},
+                         {"polyak", s.polyak},
+                         {"replay_capacity", s.replay_capacity},
+                         {"start_steps", s.start_steps},
+                         {"train_frequency", s.train_frequency},
+                         {"threads", s.threads}};
   // Only when not the default, so that the configuration (and the fingerprint of every run's
   // checkpoint) of an experiment from before the key existed stays the same.
   if (s.precision != "fp32") json["precision"] = s.precision;

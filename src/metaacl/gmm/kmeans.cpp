@@ -76,8 +76,7 @@ struct KMeansKernels {
   void (*assign_labels)(const PaddedPoints&, const Eigen::MatrixXd&, int*, double*);
 };
 
-void squared_distances_build_target(const PaddedPoints& points, const double* center,
-                                    double* out) {
+void squared_distances_build_target(const PaddedPoints& points, const double* center, double* out) {
   squared_distances<lanes::Doubles4>(points, center, out);
 }
 double take_minimum_build_target(double* a, const double* b, const PaddedPoints& points) {

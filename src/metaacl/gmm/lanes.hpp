@@ -1,8 +1,8 @@
-// V: the vectors of doubles the GMM kernels compute with, written with GCC's vector
+// lanes: the vectors of doubles the GMM kernels compute with, written with GCC's vector
 // extension, and the exp and log they need. A kernel is a template on the vector type V: the
 // build's own target (x86-64-v3) runs it with vectors of 4 doubles (AVX2), a copy compiled for
-// AVX-512 with vectors of 8 (where the CPU has it). The points come in blocks of kWidth = 8 either way
-// and every sum over points keeps 8 lane-wise partial sums (lane i takes points i, i + 8, ...),
+// AVX-512 with vectors of 8 (where the CPU has it). The points come in blocks of kWidth = 8 either
+// way and every sum over points keeps 8 lane-wise partial sums (lane i takes points i, i + 8, ...),
 // added up in one fixed order at the end; every operation is lane by lane. So both give the
 // same bits: a seed gives the same numbers whichever the CPU runs. Every function is always
 // inlined, so it takes the instruction set of the kernel that calls it.
@@ -153,7 +153,7 @@ template <class V>
 [[gnu::always_inline]] inline V split_exponent(V x, V& exponent) {
   using U = typename Bits<V>::type;
   constexpr std::uint64_t kMantissa = 0x000FFFFFFFFFFFFF;
-  constexpr std::uint64_t kOne = 0x3FF0000000000000;        // the bits of 1.0
+  constexpr std::uint64_t kOne = 0x3FF0000000000000;       // the bits of 1.0
   constexpr std::uint64_t kTwoPow52 = 0x4330000000000000;  // the bits of 2^52
   const U bits = std::bit_cast<U>(x);
   // The biased exponent b as a double: the bits of 2^52 + b, minus 2^52 + 1023.

@@ -86,8 +86,8 @@ template <class V, int Dim>
       for (int d = 0; d < dim; ++d) x.set(d, lanes::load<V>(points.row(d) + first));
       V best = lanes::broadcast<V>(-std::numeric_limits<double>::infinity());
       for (int c = 0; c < k; ++c) {
-        const V lp = component_log_prob(means + c * dim, precisions + c * dim * dim,
-                                        log_weights[c], dim, x);
+        const V lp =
+            component_log_prob(means + c * dim, precisions + c * dim * dim, log_weights[c], dim, x);
         lanes::store(log_prob + c * kWidth, lp);
         best = lanes::max(best, lp);
       }
@@ -100,8 +100,8 @@ template <class V, int Dim>
       const V valid = lanes::in_range<V>(first, points.size());
       if (data.log_p != nullptr) lanes::store(data.log_p + first, best + lanes::log(total));
       best_sum[part] += valid * best;
-      product[part] = lanes::split_exponent(product[part] * (valid > 0.0 ? total : 1.0),
-                                            exponent[part]);
+      product[part] =
+          lanes::split_exponent(product[part] * (valid > 0.0 ? total : 1.0), exponent[part]);
       if (responsibilities == nullptr) continue;
       const V scale = valid / total;
       for (int c = 0; c < k; ++c) {
@@ -199,8 +199,8 @@ void MixtureParameters::set(int c, double weight, const Eigen::VectorXd& mu,
     mean[c * dim + d] = mu[d];
     for (int l = 0; l < dim; ++l) precision[(c * dim + d) * dim + l] = precision_cholesky(d, l);
   }
-  log_weight[c] = std::log(weight) - 0.5 * dim * std::log(2.0 * std::numbers::pi) -
-                  log_det_cholesky;
+  log_weight[c] =
+      std::log(weight) - 0.5 * dim * std::log(2.0 * std::numbers::pi) - log_det_cholesky;
 }
 
 MixturePass::MixturePass(PaddedPoints points, Kernel kernel)
@@ -208,20 +208,24 @@ MixturePass::MixturePass(PaddedPoints points, Kernel kernel)
       kernel_(kernel),
       point_log_p_(static_cast<std::size_t>(points_.padded_size())) {}
 
-double MixturePass::run(const MixtureParameters& mixture, ResponsibilitySums* sums,
-                        double* log_p) {
+double MixturePass::run(const MixtureParameters& mixture, ResponsibilitySums* sums, double* log_p) {
   const int dim = points_.dim();
   if (mixture.dim != dim || mixture.k < 1) {
-    throw InvalidArgument(fmt::format("mixture pass: a {}-component mixture in {} dimensions for {}-dimensional points",
-                                      mixture.k, mixture.dim, dim));
+    throw InvalidArgument(fmt::format(
+        "mixture pass: a {}-component mixture in {} dimensions for {}-dimensional points",
+        mixture.k, mixture.dim, dim));
   }
   const int k = mixture.k;
   log_prob_.resize(static_cast<std::size_t>(k) * kWidth);
   const int size = stat_size(dim);
   if (sums != nullptr) accumulators_.resize(static_cast<std::size_t>(k) * size * kWidth);
-  if (sums != nullptr) responsibilities_.resize(static_cast<std::size_t>(k) * points_.padded_size());
-  const PassData data{&points_, &mixture, log_prob_.data(),
-                      sums != nullptr ? responsibilities_.data() : nullptr, accumulators_.data(),
+  if (sums != nullptr)
+    responsibilities_.resize(static_cast<std::size_t>(k) * points_.padded_size());
+  const PassData data{&points_,
+                      &mixture,
+                      log_prob_.data(),
+                      sums != nullptr ? responsibilities_.data() : nullptr,
+                      accumulators_.data(),
                       log_p != nullptr ? point_log_p_.data() : nullptr};
   const double total = use_avx512(kernel_) ? pass_avx512(data) : pass_build_target(data);
   if (log_p != nullptr) std::copy_n(point_log_p_.begin(), points_.size(), log_p);
@@ -235,8 +239,7 @@ double MixturePass::run(const MixtureParameters& mixture, ResponsibilitySums* su
     const double* partial = accumulators_.data() + static_cast<std::size_t>(c) * size * kWidth;
     sums->count[c] = lanes::sum(partial);
     partial += kWidth;
-    for (int d = 0; d < dim; ++d, partial += kWidth)
-      sums->first[c * dim + d] = lanes::sum(partial);
+    for (int d = 0; d < dim; ++d, partial += kWidth) sums->first[c * dim + d] = lanes::sum(partial);
     double* second = sums->second.data() + static_cast<std::size_t>(c) * dim * dim;
     for (int a = 0; a < dim; ++a) {
       for (int b = 0; b <= a; ++b, partial += kWidth) {

@@ -15,8 +15,8 @@ class PaddedPoints {
   explicit PaddedPoints(const PointBlock& points);
 
   int dim() const { return dim_; }
-  Eigen::Index size() const { return n_; }           // the real points
-  Eigen::Index blocks() const { return blocks_; }    // blocks of eight, padding included
+  Eigen::Index size() const { return n_; }         // the real points
+  Eigen::Index blocks() const { return blocks_; }  // blocks of eight, padding included
   Eigen::Index padded_size() const { return stride_; }
   const double* row(int d) const { return values_.data() + d * stride_; }
   double at(int d, Eigen::Index i) const { return row(d)[i]; }

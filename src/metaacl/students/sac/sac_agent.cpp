@@ -1,10 +1,9 @@
 #include "metaacl/students/sac/sac_agent.hpp"
 
-#include <fmt/format.h>
-#include <torch/torch.h>
-
 #include <dlfcn.h>
+#include <fmt/format.h>
 #include <malloc.h>
+#include <torch/torch.h>
 
 #include <Eigen/Core>
 #include <cmath>
@@ -143,9 +142,8 @@ struct SacAgent::Impl {
   std::vector<std::pair<std::string, torch::Tensor>> named_tensors() const {
     std::vector<std::pair<std::string, torch::Tensor>> named;
     const std::pair<const char*, const Mlp*> nets[] = {
-        {"pi_trunk", &trunk}, {"pi_mu", &mu_head}, {"pi_log_std", &log_std_head},
-        {"q1", &q1},          {"q2", &q2},         {"v", &v},
-        {"v_target", &v_target}};
+        {"pi_trunk", &trunk}, {"pi_mu", &mu_head}, {"pi_log_std", &log_std_head}, {"q1", &q1},
+        {"q2", &q2},          {"v", &v},           {"v_target", &v_target}};
     for (const auto& [name, net] : nets) {
       for (std::size_t i = 0; i < net->weights.size(); ++i) {
         named.emplace_back(fmt::format("{}.{}.weight", name, i), net->weights[i]);
@@ -167,8 +165,8 @@ struct SacAgent::Impl {
     const torch::Tensor features = trunk.forward(obs, false, compute);
     const torch::Tensor mu = mu_head.forward(features, false, compute);
     const torch::Tensor log_std =
-        kLogStdMin +
-        0.5 * (kLogStdMax - kLogStdMin) * (torch::tanh(log_std_head.forward(features, false, compute)) + 1);
+        kLogStdMin + 0.5 * (kLogStdMax - kLogStdMin) *
+                         (torch::tanh(log_std_head.forward(features, false, compute)) + 1);
     const torch::Tensor std = torch::exp(log_std);
     const torch::Tensor noise = torch::randn(mu.sizes(), generator, torch::kFloat32);
     const torch::Tensor pre_squash = mu + noise * std;
@@ -182,7 +180,8 @@ SacAgent::SacAgent(int observation_size, int action_size, const SacConfig& confi
                    std::uint64_t seed) {
   if (config.hidden_sizes.empty()) throw InvalidArgument("sac: hidden_sizes must not be empty");
   if (config.precision != "fp32" && config.precision != "bf16") {
-    throw InvalidArgument(fmt::format("sac.precision = {}: must be fp32 or bf16", config.precision));
+    throw InvalidArgument(
+        fmt::format("sac.precision = {}: must be fp32 or bf16", config.precision));
   }
   if (config.precision == "bf16" && !cpu_has_bf16()) {
     throw InvalidArgument(
@@ -264,7 +263,7 @@ SacLosses SacAgent::update(const TransitionBatch& batch) {
     }
   }
   ++s.updates;
-  return {policy_loss.item<double>(), q1_loss.item<double>(), q2_loss.item<double>(),
+  return {policy_loss.item<double>(), q1_loss.item<double>(),   q2_loss.item<double>(),
           v_loss.item<double>(),      q1.mean().item<double>(), log_prob.mean().item<double>()};
 }
 
@@ -276,8 +275,8 @@ std::vector<float> to_vector(const torch::Tensor& tensor) {
 }  // namespace
 
 std::vector<float> SacAgent::squashed_gaussian_log_prob(std::span<const float> mu,
-                                                       std::span<const float> log_std,
-                                                       std::span<const float> pre_squash) {
+                                                        std::span<const float> log_std,
+                                                        std::span<const float> pre_squash) {
   auto column = [](std::span<const float> values) {
     return torch::from_blob(const_cast<float*>(values.data()),
                             {static_cast<long>(values.size()), 1}, torch::kFloat32);
@@ -290,7 +289,8 @@ SacAgent::PolicySample SacAgent::sample_policy(std::span<const float> observatio
   torch::NoGradGuard no_grad;
   const torch::Tensor one = torch::from_blob(const_cast<float*>(observation.data()),
                                              {1, impl_->observation_size}, torch::kFloat32);
-  const auto [actions, log_probs] = impl_->sample_actions(one.expand({count, impl_->observation_size}));
+  const auto [actions, log_probs] =
+      impl_->sample_actions(one.expand({count, impl_->observation_size}));
   return {to_vector(actions), to_vector(log_probs)};
 }
 
@@ -310,7 +310,8 @@ std::vector<float> SacAgent::q_backups(const TransitionBatch& batch) {
 
 std::vector<std::pair<std::string, std::vector<float>>> SacAgent::TEST_tensors() const {
   std::vector<std::pair<std::string, std::vector<float>>> tensors;
-  for (const auto& [name, tensor] : impl_->named_tensors()) tensors.emplace_back(name, to_vector(tensor));
+  for (const auto& [name, tensor] : impl_->named_tensors())
+    tensors.emplace_back(name, to_vector(tensor));
   return tensors;
 }
 
@@ -326,8 +327,9 @@ void SacAgent::save(const std::filesystem::path& path) const {
   archive.write("updates", torch::tensor(static_cast<std::int64_t>(impl_->updates)));
   archive.write("generator", impl_->generator.get_state());
   const auto words = impl_->rng.save_state();
-  archive.write("action_rng", torch::from_blob(const_cast<std::uint64_t*>(words.data()), {7},
-                                               torch::kInt64).clone());
+  archive.write(
+      "action_rng",
+      torch::from_blob(const_cast<std::uint64_t*>(words.data()), {7}, torch::kInt64).clone());
   torch::serialize::OutputArchive policy_state, value_state;
   impl_->policy_optimizer->save(policy_state);
   impl_->value_optimizer->save(value_state);

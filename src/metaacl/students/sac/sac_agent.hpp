@@ -4,7 +4,8 @@
 //   losses on a batch (s, a, r, s', d):
 //     q_backup = r + γ(1 − d)·V_targ(s'),  v_backup = min(Q1, Q2)(s, ã) − α·log π(ã|s),
 //     L_π = mean(α·log π(ã|s) − Q1(s, ã)),
-//     L_V = ½·mean((q_backup − Q1(s,a))²) + ½·mean((q_backup − Q2(s,a))²) + ½·mean((v_backup − V(s))²);
+//     L_V = ½·mean((q_backup − Q1(s,a))²) + ½·mean((q_backup − Q2(s,a))²) + ½·mean((v_backup −
+//     V(s))²);
 //   one Adam step on π, one on (Q1, Q2, V), both from the same forward pass, then
 //   V_targ ← ρ·V_targ + (1 − ρ)·V.
 // Weights start Glorot-uniform with zero biases (TF's dense-layer default); V_targ = V.

@@ -1,5 +1,5 @@
-// SacConfig: the Soft Actor-Critic settings of the paper's students (docs/reference.md §6; SpinningUp
-// v0.1 SAC with a V network).
+// SacConfig: the Soft Actor-Critic settings of the paper's students (docs/reference.md §6;
+// SpinningUp v0.1 SAC with a V network).
 #pragma once
 
 #include <string>
@@ -11,9 +11,9 @@ struct SacConfig {
   std::vector<int> hidden_sizes = {400, 300};  // π, Q1, Q2 and V: MLPs with ReLU
   double learning_rate = 1e-3;                 // both Adam optimisers
   int batch_size = 1000;
-  double entropy_coefficient = 0.005;  // α, fixed
-  double discount = 0.99;              // γ
-  double polyak = 0.995;               // V_targ ← ρ·V_targ + (1 − ρ)·V
+  double entropy_coefficient = 0.005;   // α, fixed
+  double discount = 0.99;               // γ
+  double polyak = 0.995;                // V_targ ← ρ·V_targ + (1 − ρ)·V
   long long replay_capacity = 2000000;  // FIFO, uniform sampling
   long long start_steps = 10000;        // uniform random actions before the policy acts
   int train_frequency = 10;             // ceil(episode length / 10) gradient steps per episode

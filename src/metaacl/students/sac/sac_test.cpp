@@ -56,7 +56,8 @@ TEST(SacAgent, ActSamplesWithTheSpreadOfTheTrainingPolicy) {
   const auto spread = [&](const std::vector<float>& actions, int dim) {
     double sum = 0.0, squares = 0.0;
     for (int i = 0; i < n; ++i) {
-      const double offset = std::atanh(double{actions[2 * i + dim]}) - std::atanh(double{mean_action[dim]});
+      const double offset =
+          std::atanh(double{actions[2 * i + dim]}) - std::atanh(double{mean_action[dim]});
       sum += offset;
       squares += offset * offset;
     }
@@ -94,7 +95,7 @@ TEST(SacAgent, LogProbabilityMatchesTheSampledDensity) {
   }
   int checked = 0;
   for (int b = 1; b + 1 < bins; ++b) {  // the end bins hold the steep 1/(1 − a²) factor
-    if (count[b] < 2000) continue;       // too few samples for a stable estimate
+    if (count[b] < 2000) continue;      // too few samples for a stable estimate
     const double histogram = count[b] / (samples * (2.0 / bins));
     EXPECT_NEAR(std::exp(centre_log_probs[b]) / histogram, 1.0, 0.05) << "bin " << b;
     ++checked;
@@ -183,8 +184,11 @@ TEST(SacAgent, Bf16UpdateFollowsTheFp32One) {
   TransitionBatch batch;
   replay.sample(config.batch_size, rng, batch);
   const SacLosses a = fp32.update(batch), b = bf16.update(batch);
-  for (const auto& [x, y] : {std::pair{a.q1, b.q1}, {a.q2, b.q2}, {a.value, b.value},
-                             {a.policy, b.policy}, {a.mean_q1, b.mean_q1}}) {
+  for (const auto& [x, y] : {std::pair{a.q1, b.q1},
+                             {a.q2, b.q2},
+                             {a.value, b.value},
+                             {a.policy, b.policy},
+                             {a.mean_q1, b.mean_q1}}) {
     EXPECT_NEAR(y, x, 0.03 * std::abs(x) + 1e-3);
   }
   EXPECT_NE(a.q1, b.q1);  // it did run in another precision
