@@ -55,14 +55,26 @@ struct Unaligned<Doubles8> {
   using type = double __attribute__((vector_size(8 * sizeof(double)), aligned(8)));
 };
 
+// clang keeps a vector type's natural alignment whatever its typedef says (UBSan reports the
+// access), so there the copies go through memcpy: clang builds only the fuzz targets here.
 template <class V>
 [[gnu::always_inline]] inline V load(const double* from) {
+#if defined(__clang__)
+  V value;
+  __builtin_memcpy(&value, from, sizeof value);
+  return value;
+#else
   return *reinterpret_cast<const typename Unaligned<V>::type*>(from);
+#endif
 }
 
 template <class V>
 [[gnu::always_inline]] inline void store(double* to, V value) {
+#if defined(__clang__)
+  __builtin_memcpy(to, &value, sizeof value);
+#else
   *reinterpret_cast<typename Unaligned<V>::type*>(to) = value;
+#endif
 }
 
 template <class V>
