@@ -100,9 +100,7 @@ void read_sac(MapReader& r, SacConfig& s, const std::string& source) {
   m.read<long long>("start_steps", s.start_steps, at_least(0LL), ">= 0");
   m.read("train_frequency", s.train_frequency, at_least(1), ">= 1");
   m.read("threads", s.threads, at_least(1), ">= 1");
-  m.read<std::string>(
-      "precision", s.precision, [](const std::string& v) { return v == "fp32" || v == "bf16"; },
-      "fp32 or bf16");
+  m.read<std::string>("precision", s.precision, known_sac_precision, "fp32 or bf16");
   m.finish();
   for (int size : s.hidden_sizes) {
     if (size < 1) r.fail("sac.hidden_sizes", "must hold positive layer sizes");

@@ -16,18 +16,24 @@
 namespace metaacl::gmm {
 namespace {
 
-// |x_i − center|² = Σ_d (x_id − center_d)² for every point, padding included.
+// |x_i − center|² = Σ_d (x_id − center_d)² for the kSize<V> points from `first`.
+template <class V>
+[[gnu::always_inline]] inline V block_squared_distances(const PaddedPoints& points,
+                                                        Eigen::Index first, const double* center) {
+  V sum = lanes::broadcast<V>(0.0);
+  for (int d = 0; d < points.dim(); ++d) {
+    const V diff = lanes::load<V>(points.row(d) + first) - center[d];
+    sum += diff * diff;
+  }
+  return sum;
+}
+
+// The same for every point, padding included.
 template <class V>
 [[gnu::always_inline]] inline void squared_distances(const PaddedPoints& points,
                                                      const double* center, double* out) {
-  for (Eigen::Index first = 0; first < points.padded_size(); first += lanes::kSize<V>) {
-    V sum = lanes::broadcast<V>(0.0);
-    for (int d = 0; d < points.dim(); ++d) {
-      const V diff = lanes::load<V>(points.row(d) + first) - center[d];
-      sum += diff * diff;
-    }
-    lanes::store(out + first, sum);
-  }
+  for (Eigen::Index first = 0; first < points.padded_size(); first += lanes::kSize<V>)
+    lanes::store(out + first, block_squared_distances<V>(points, first, center));
 }
 
 // Σ_i min(a_i, b_i) over the real points; writes the minima into `a`.
@@ -54,11 +60,7 @@ template <class V>
     V best = lanes::broadcast<V>(std::numeric_limits<double>::infinity());
     V best_label = lanes::broadcast<V>(0.0);
     for (int c = 0; c < k; ++c) {
-      V sum = lanes::broadcast<V>(0.0);
-      for (int d = 0; d < points.dim(); ++d) {
-        const V diff = lanes::load<V>(points.row(d) + first) - centers(d, c);
-        sum += diff * diff;
-      }
+      const V sum = block_squared_distances<V>(points, first, centers.col(c).data());
       const auto closer = sum < best;
       best_label = closer ? lanes::broadcast<V>(c) : best_label;
       best = closer ? sum : best;

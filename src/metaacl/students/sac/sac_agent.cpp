@@ -179,7 +179,7 @@ struct SacAgent::Impl {
 SacAgent::SacAgent(int observation_size, int action_size, const SacConfig& config,
                    std::uint64_t seed) {
   if (config.hidden_sizes.empty()) throw InvalidArgument("sac: hidden_sizes must not be empty");
-  if (config.precision != "fp32" && config.precision != "bf16") {
+  if (!known_sac_precision(config.precision)) {
     throw InvalidArgument(
         fmt::format("sac.precision = {}: must be fp32 or bf16", config.precision));
   }

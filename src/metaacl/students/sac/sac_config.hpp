@@ -23,4 +23,9 @@ struct SacConfig {
   std::string precision = "fp32";
 };
 
+// The values sac.precision takes.
+inline bool known_sac_precision(const std::string& precision) {
+  return precision == "fp32" || precision == "bf16";
+}
+
 }  // namespace metaacl
