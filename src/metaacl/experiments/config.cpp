@@ -181,6 +181,9 @@ ConditionConfig read_condition(YAML::Node node, ConditionConfig c, const std::st
   r.read_parsed("selection", c.selection, &parse_prior_selection);
   r.read("random_ratio", t.alp_gmm.random_ratio, probability(), "in [0, 1]");
   r.read("random_ratio_low", t.again.random_ratio_low, probability(), "in [0, 1]");
+  r.read<long long>("relay_after", t.again.relay_after, at_least(0LL),
+                    ">= 0 (episodes; 0: no relay)");
+  r.read("end_pool", t.again.end_pool, at_least(0), ">= 0 (candidates; 0: no end pool)");
   r.read<double>(
       "history_portion", c.history_portion, [](const double& v) { return v > 0.0 && v <= 1.0; },
       "in (0, 1]");
@@ -229,6 +232,14 @@ void validate_conditions(const ExperimentConfig& c, const MapReader& r) {
     if (condition.uses_history() && condition.selection == PriorSelection::kSelf &&
         !c.classroom_paired)
       r.fail(at + ".selection", "= self needs classroom.paired: true");
+    const AgainOptions& again = condition.teacher.again;
+    if (again.relay_after > 0 && again.curriculum.mode != CurriculumMode::kReward) {
+      r.fail(at + ".relay_after",
+             fmt::format("= {} needs curriculum: reward (a relay follows IN-R's steps), not {}",
+                         again.relay_after, to_string(again.curriculum.mode)));
+    }
+    if (again.relay_after > 0 && condition.selection == PriorSelection::kSelf)
+      r.fail(at + ".relay_after", "does not apply to selection: self (one trajectory only)");
     if (kc_selection && c.pretest_at % c.eval_every != 0) {
       r.fail("pretest_at",
              fmt::format("= {} must be a multiple of eval_every = {} (the classroom's "

@@ -29,8 +29,10 @@ const std::vector<std::string>& keys_of(TeacherKind kind) {
   static const std::vector<std::string> none, alp_gmm = {"random_ratio"},
       adr = {"adr_steps", "adr_threshold", "adr_queue", "adr_boundary_probability"},
       oracle = {"oracle_threshold"},
-      again = {"random_ratio", "random_ratio_low", "curriculum", "selection", "history_portion"},
-      in = {"random_ratio", "curriculum", "selection", "history_portion"};
+      again = {"random_ratio", "random_ratio_low", "curriculum", "selection", "history_portion",
+               "relay_after", "end_pool"},
+      in = {"random_ratio", "curriculum", "selection", "history_portion", "relay_after",
+            "end_pool"};
   switch (kind) {
     case TeacherKind::kRandom: return none;
     case TeacherKind::kAlpGmm: return alp_gmm;

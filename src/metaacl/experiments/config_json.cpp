@@ -15,7 +15,7 @@ namespace {
 
 nlohmann::json condition_json(const ConditionConfig& d) {
   const TeacherOptions& t = d.teacher;
-  return {{"name", d.name},
+  nlohmann::json json = {{"name", d.name},
           {"teacher", to_string(t.kind)},
           {"curriculum", to_string(t.again.curriculum.mode)},
           {"selection", to_string(d.selection)},
@@ -29,6 +29,11 @@ nlohmann::json condition_json(const ConditionConfig& d) {
           {"oracle_threshold", t.oracle.reward_threshold},
           {"budget", d.budget},
           {"fine_tune", d.fine_tune}};
+  // Only when set (as sac.precision below): experiments from before the key keep their
+  // configuration.
+  if (t.again.relay_after > 0) json["relay_after"] = t.again.relay_after;
+  if (t.again.end_pool > 0) json["end_pool"] = t.again.end_pool;
+  return json;
 }
 
 nlohmann::json sac_json(const SacConfig& s) {

@@ -300,6 +300,16 @@ TEST(ConfigTest, RefusesWhatUsedToBeAcceptedSilently) {
   expect_config_error("conditions:\n  - {name: A, teacher: in, random_ratio_low: 0.1}\n"
                       "report: {baseline: A}\nclassroom: {students: 2}\n",
                       "conditions[0].random_ratio_low is not an option of teacher in");
+  // Several neighbours: a relay follows IN-R's steps; neither key is ALP-GMM's.
+  const std::string in_r = "classroom: {students: 2}\nreport: {baseline: A}\nconditions:\n";
+  expect_config_error(in_r + "  - {name: A, teacher: in, curriculum: time, relay_after: 500}\n",
+                      "conditions[0].relay_after = 500 needs curriculum: reward");
+  expect_config_error(in_r + "  - {name: A, teacher: again, relay_after: -1}\n",
+                      "conditions[0].relay_after = -1 must be >= 0");
+  expect_config_error(in_r + "  - {name: A, teacher: in, end_pool: -2}\n",
+                      "conditions[0].end_pool = -2 must be >= 0");
+  expect_config_error(in_r + "  - {name: A, teacher: alp-gmm, end_pool: 3}\n",
+                      "conditions[0].end_pool is not an option of teacher alp-gmm");
   // Seeds outside [0, 2^64).
   expect_config_error("seed: -1\n" + conditions, "seed = -1 must be an integer in [0, 2^64)");
   expect_config_error("seed: 18446744073709551616\n" + conditions,

@@ -10,6 +10,15 @@
 #include "metaacl/meta/priors.hpp"
 
 namespace metaacl {
+namespace {
+
+std::vector<int> second_of(const std::vector<std::pair<double, int>>& pairs) {
+  std::vector<int> seconds;
+  for (const auto& pair : pairs) seconds.push_back(pair.second);
+  return seconds;
+}
+
+}  // namespace
 
 const std::vector<std::string>& prior_selection_names() {
   static const std::vector<std::string> names = {"kc", "random", "ground-truth", "self"};
@@ -82,6 +91,19 @@ int History::best_score_among(const std::vector<int>& candidates) const {
   return best;
 }
 
+// The neighbours by j_s (highest first, the nearest among ties), then the others of `ranked`
+// in its order; `chosen` (the first of them) left out.
+void History::fill_relay_order(const std::vector<int>& ranked, SelectionOutcome& outcome) const {
+  std::vector<int> by_score = outcome.neighbours;
+  std::stable_sort(by_score.begin(), by_score.end(), [this](int a, int b) {
+    return trajectories_[a]->score > trajectories_[b]->score;
+  });
+  for (int i : by_score)
+    if (i != outcome.chosen) outcome.relay_order.push_back(i);
+  for (std::size_t i = outcome.neighbours.size(); i < ranked.size(); ++i)
+    outcome.relay_order.push_back(ranked[i]);
+}
+
 SelectionOutcome History::select_by_kc(const KcVector& kc, long long pretest_steps,
                                                int k) const {
   if (trajectories_.empty()) throw InvalidArgument("prior selection: the history is empty");
@@ -105,6 +127,7 @@ SelectionOutcome History::select_by_kc(const KcVector& kc, long long pretest_ste
   SelectionOutcome outcome;
   for (int i = 0; i < neighbours; ++i) outcome.neighbours.push_back(distances[i].second);
   outcome.chosen = best_score_among(outcome.neighbours);
+  fill_relay_order(second_of(distances), outcome);
   return outcome;
 }
 
@@ -112,6 +135,12 @@ SelectionOutcome History::select_random(Rng& rng) const {
   if (trajectories_.empty()) throw InvalidArgument("prior selection: the history is empty");
   SelectionOutcome outcome;
   outcome.chosen = static_cast<int>(rng.below(size()));
+  // The relay's order comes after the paper's draw, which it leaves as it was.
+  std::vector<int> others;
+  for (int i = 0; i < static_cast<int>(size()); ++i)
+    if (i != outcome.chosen) others.push_back(i);
+  shuffle(others, rng);
+  outcome.relay_order = std::move(others);
   return outcome;
 }
 
@@ -138,6 +167,7 @@ SelectionOutcome History::select_ground_truth(const StudentDescriptor& student, 
   for (int i = 0; i < std::min<int>(k, static_cast<int>(same_kind.size())); ++i)
     outcome.neighbours.push_back(same_kind[i].second);
   outcome.chosen = best_score_among(outcome.neighbours);
+  fill_relay_order(second_of(same_kind), outcome);
   return outcome;
 }
 

@@ -32,6 +32,10 @@ bool passes_classroom_filter(const Trajectory& trajectory, double lp_threshold);
 struct SelectionOutcome {
   int chosen = -1;              // index into History::trajectories()
   std::vector<int> neighbours;  // the k candidates considered (kc, ground truth)
+  // Where a relay (several neighbours, docs/beyond.md) goes after `chosen`: the other
+  // neighbours by j_s (highest first), then the rest of those compared, nearest first
+  // (random: the rest of H in a seeded random order).
+  std::vector<int> relay_order;
 };
 
 // Trajectories are shared, immutable: copies and subsets of a History are cheap.
@@ -57,6 +61,7 @@ class History {
   explicit History(std::vector<std::shared_ptr<const Trajectory>> trajectories)
       : trajectories_(std::move(trajectories)) {}
   int best_score_among(const std::vector<int>& candidates) const;
+  void fill_relay_order(const std::vector<int>& ranked, SelectionOutcome& outcome) const;
   std::vector<std::shared_ptr<const Trajectory>> trajectories_;
 };
 

@@ -25,7 +25,35 @@ CurriculumPriors HistoryPriors::chosen(const SelectionOutcome& outcome) {
   const Trajectory& trajectory = history_.at(outcome.chosen);
   choice_.selected = trajectory.id;
   for (int n : outcome.neighbours) choice_.neighbours.push_back(history_.at(n).id);
+  candidates_ = {outcome.chosen};
+  candidates_.insert(candidates_.end(), outcome.relay_order.begin(), outcome.relay_order.end());
+  followed_ = 0;
   return extract_priors(trajectory, options_.lp_threshold);
+}
+
+std::optional<CurriculumPriors> HistoryPriors::next_priors() {
+  while (followed_ + 1 < candidates_.size()) {
+    const Trajectory& trajectory = history_.at(candidates_[++followed_]);
+    CurriculumPriors priors = extract_priors(trajectory, options_.lp_threshold);
+    if (priors.empty()) continue;  // not in an eligible H, where every run kept a Gaussian
+    choice_.relayed.push_back(trajectory.id);
+    return priors;
+  }
+  return std::nullopt;
+}
+
+std::vector<Niche> HistoryPriors::neighbours_last_niches(int count) {
+  std::vector<Niche> pool;
+  int added = 0;
+  for (std::size_t i = 0; i < candidates_.size() && added < count; ++i) {
+    if (i == followed_) continue;
+    ++added;
+    const CurriculumPriors priors = extract_priors(history_.at(candidates_[i]), options_.lp_threshold);
+    if (priors.empty()) continue;
+    const auto& last = priors.steps.back().niches;
+    pool.insert(pool.end(), last.begin(), last.end());
+  }
+  return pool;
 }
 
 // Trying AGAIN: the student's own classroom run, or nothing when it kept no Gaussian.

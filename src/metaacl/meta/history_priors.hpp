@@ -23,6 +23,7 @@ struct HistoryPriorsOptions {
 struct PriorChoice {
   int selected = -1;            // the chosen trajectory's id, -1: none (self without Gaussians)
   std::vector<int> neighbours;  // the ids of the k candidates (kc, ground truth)
+  std::vector<int> relayed;     // the ids a relay went on to after `selected`, in order
   std::optional<KcVector> pretest_kc;
 };
 
@@ -37,6 +38,8 @@ class HistoryPriors : public PriorSource {
   bool selects_at_pretest() const override;
   std::optional<CurriculumPriors> priors_before_training() override;
   CurriculumPriors priors_for(const KcVector& pretest_kc) override;
+  std::optional<CurriculumPriors> next_priors() override;
+  std::vector<Niche> neighbours_last_niches(int count) override;
 
   const PriorChoice& choice() const { return choice_; }
 
@@ -50,6 +53,9 @@ class HistoryPriors : public PriorSource {
   int student_id_;
   std::uint64_t seed_;
   PriorChoice choice_;
+  std::vector<int> candidates_;  // indices into history_: the chosen one, then the relay order
+  std::size_t followed_ = 0;     // the candidate whose curriculum is followed now
+
 };
 
 }  // namespace metaacl

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <set>
+
 #include "metaacl/core/error.hpp"
 
 namespace metaacl {
@@ -69,6 +72,54 @@ TEST(HistoryPriors, RandomSelectionIsFixedByTheSeedAndAnEmptyHistoryIsRefused) {
   EXPECT_EQ(seen.size(), 4u);
   EXPECT_THROW(HistoryPriors(History(), {PriorSelection::kRandom, 5, 100, 0.2}, {}, -1, 1),
                InvalidArgument);
+}
+
+TEST(HistoryPriors, RelayGoesToTheOtherNeighboursByJsThenToTheRestByDistance) {
+  HistoryPriors source(classroom(), {PriorSelection::kKnowledgeComponents, 2, 100, 0.2},
+                       {"toy", "v1", 0, 1.0, 0}, -1, 7);
+  source.priors_for(Eigen::Vector2d(0.02, 0.0));  // follows 1 (neighbours 0 and 1)
+  auto first_niche_x = [](const std::optional<CurriculumPriors>& priors) {
+    return priors->steps.at(0).niches.at(0).mean[0];
+  };
+  const auto second = source.next_priors();  // the other neighbour
+  ASSERT_TRUE(second.has_value());
+  EXPECT_DOUBLE_EQ(first_niche_x(second), 0.0);
+  const auto third = source.next_priors();  // the nearest of the rest
+  ASSERT_TRUE(third.has_value());
+  EXPECT_DOUBLE_EQ(first_niche_x(third), 0.2);
+  EXPECT_FALSE(source.next_priors().has_value());  // 3 kept no Gaussian (LP 0.05)
+  EXPECT_FALSE(source.next_priors().has_value());
+  EXPECT_EQ(source.choice().selected, 1);
+  EXPECT_EQ(source.choice().relayed, (std::vector<int>{0, 2}));
+}
+
+TEST(HistoryPriors, AnEndPoolTakesTheLastNichesOfTheCandidatesNotFollowed) {
+  HistoryPriors source(classroom(), {PriorSelection::kKnowledgeComponents, 2, 100, 0.2},
+                       {"toy", "v1", 0, 1.0, 0}, -1, 7);
+  source.priors_for(Eigen::Vector2d(0.02, 0.0));  // candidates 1, 0, 2, 3; 1 followed
+  auto xs = [](const std::vector<Niche>& niches) {
+    std::vector<double> x;
+    for (const Niche& n : niches) x.push_back(n.mean[0]);
+    return x;
+  };
+  EXPECT_EQ(xs(source.neighbours_last_niches(1)), (std::vector<double>{0.0}));
+  EXPECT_EQ(xs(source.neighbours_last_niches(3)), (std::vector<double>{0.0, 0.2}));  // 3: none
+  source.next_priors();  // now 0 is followed
+  EXPECT_EQ(xs(source.neighbours_last_niches(2)), (std::vector<double>{0.1, 0.2}));
+}
+
+TEST(HistoryPriors, ARelayAfterRandomSelectionVisitsEveryOtherStudentOnce) {
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    HistoryPriors source(classroom(), {PriorSelection::kRandom, 5, 100, 0.2}, {}, -1, seed);
+    source.priors_before_training();
+    while (source.next_priors()) {
+    }
+    std::vector<int> visited = source.choice().relayed;
+    visited.push_back(source.choice().selected);
+    std::sort(visited.begin(), visited.end());
+    // Student 3 kept no Gaussian: it is never followed.
+    if (source.choice().selected != 3) EXPECT_EQ(visited, (std::vector<int>{0, 1, 2}));
+  }
 }
 
 }  // namespace

@@ -178,6 +178,16 @@ TEST(HistoryTest, KcSelectionMatchesBruteForce) {
     const SelectionOutcome outcome = History(trajectories).select_by_kc(query, 100, k);
     ASSERT_EQ(outcome.neighbours, nearest) << "round " << round;
     ASSERT_EQ(outcome.chosen, best) << "round " << round;
+    // The relay's order: the other neighbours from the highest score down (the nearer first
+    // among equal scores), then the others, nearest first.
+    std::vector<int> relay;
+    for (double score = 2.0; score >= 0.0; score -= 1.0) {
+      for (int id : nearest)
+        if (id != best && trajectories[id].score == score) relay.push_back(id);
+    }
+    for (std::size_t i = nearest.size(); i < distances.size(); ++i)
+      relay.push_back(distances[i].second);
+    ASSERT_EQ(outcome.relay_order, relay) << "round " << round;
   }
 }
 

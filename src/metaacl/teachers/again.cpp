@@ -14,6 +14,14 @@ const AgainOptions& checked(const AgainOptions& options) {
     throw InvalidArgument(
         fmt::format("AGAIN: random_ratio_low = {} is not in [0, 1]", options.random_ratio_low));
   }
+  if (options.relay_after < 0 || options.end_pool < 0) {
+    throw InvalidArgument(fmt::format("AGAIN: relay_after = {} and end_pool = {} must be >= 0",
+                                      options.relay_after, options.end_pool));
+  }
+  if (options.relay_after > 0 && options.curriculum.mode != CurriculumMode::kReward) {
+    throw InvalidArgument(fmt::format("AGAIN: relay_after needs curriculum reward (IN-R), not {}",
+                                      to_string(options.curriculum.mode)));
+  }
   if (options.lp_refresh_every < 1 || options.lp_window < 1) {
     throw InvalidArgument(
         fmt::format("AGAIN: lp_refresh_every = {} and lp_window = {} must be >= 1",
@@ -25,19 +33,23 @@ const AgainOptions& checked(const AgainOptions& options) {
 }  // namespace
 
 AgainTeacher::AgainTeacher(TaskSpace space, AgainOptions options, PriorsProvider provider,
-                           std::uint64_t seed)
+                           std::uint64_t seed, RelayProvider relay, PoolProvider pool)
     : space_(space),
       options_(checked(options)),
       provider_(std::move(provider)),
+      relay_(std::move(relay)),
+      pool_(std::move(pool)),
       rng_(Rng(seed).split("again")),
       alp_gmm_(space, options.alp_gmm, Rng(seed).split("alp-gmm").seed()) {
   if (!provider_) throw InvalidArgument("AGAIN: KC-based selection needs a priors provider");
 }
 
 AgainTeacher::AgainTeacher(TaskSpace space, AgainOptions options, CurriculumPriors priors,
-                           std::uint64_t seed)
+                           std::uint64_t seed, RelayProvider relay, PoolProvider pool)
     : space_(space),
       options_(checked(options)),
+      relay_(std::move(relay)),
+      pool_(std::move(pool)),
       rng_(Rng(seed).split("again")),
       alp_gmm_(space, options.alp_gmm, Rng(seed).split("alp-gmm").seed()) {
   start_curriculum(std::move(priors));
@@ -97,6 +109,8 @@ void AgainTeacher::update(const Task& task, double reward) {
   const int niche = last_niche_;
   last_niche_ = -1;
   curriculum_->record(reward, niche >= 0);
+  if (relay_due()) relay();
+  pool_at_end();
 
   const bool can_refresh = options_.use_alp_gmm && options_.refresh_lp_at_end &&
                            curriculum_->mode() != CurriculumMode::kPool;
@@ -109,6 +123,33 @@ void AgainTeacher::update(const Task& task, double reward) {
     return;
   }
   if (niche >= 0) refresh_lp(niche);
+}
+
+bool AgainTeacher::relay_due() const {
+  return options_.relay_after > 0 && relay_ && !relay_exhausted_ &&
+         curriculum_->episodes_below_threshold() >= options_.relay_after;
+}
+
+// The next candidate's curriculum, from the GMM its run fitted at or after the episode at which
+// the stalled one was fitted.
+void AgainTeacher::relay() {
+  const long long reached = curriculum_->current_step().episode;
+  std::optional<CurriculumPriors> next = relay_();
+  if (!next) {
+    relay_exhausted_ = true;  // stay on the current curriculum
+    return;
+  }
+  const int start = first_step_from(*next, reached);
+  curriculum_.emplace(std::move(*next), options_.curriculum, start);
+  refreshing_ = false;  // a new last GMM: its LP refresh starts when IN gets there
+  pooled_ = false;
+  ++relays_;
+}
+
+void AgainTeacher::pool_at_end() {
+  if (options_.end_pool <= 0 || pooled_ || !pool_ || !curriculum_->at_last()) return;
+  pooled_ = true;
+  curriculum_->add_niches(pool_(options_.end_pool));
 }
 
 void AgainTeacher::refresh_lp(int niche_index) {

@@ -10,6 +10,10 @@
 //      its niches only, never uniformly.
 //   3. AGAIN-R/T, once IN reaches its last GMM: every `lp_refresh_every` IN-sampled tasks, each
 //      IN niche's LP becomes the mean of the ALPs of its last `lp_window` tasks.
+// Beyond the paper, a relay over several neighbours (`relay_after` > 0, IN-R only;
+// docs/beyond.md): when `relay_after` niche-sampled episodes pass without a step of IN-R,
+// the teacher continues on the next candidate's curriculum, at its first GMM fitted at or
+// after the episode at which the current GMM was fitted.
 #pragma once
 
 #include <cstdint>
@@ -33,17 +37,25 @@ struct AgainOptions {
   bool refresh_lp_at_end = true;   // step 3 (AGAIN-R and AGAIN-T only)
   int lp_refresh_every = 100;
   int lp_window = 100;
+  long long relay_after = 0;  // 0: no relay (the paper)
+  int end_pool = 0;           // at the last GMM, add this many other candidates' last niches
 };
 
 // Returns the priors of the earlier student chosen for this KC vector (may throw).
 using PriorsProvider = std::function<CurriculumPriors(const KcVector&)>;
+// Returns the priors of the next candidate of a relay, or nullopt when none is left.
+using RelayProvider = std::function<std::optional<CurriculumPriors>()>;
+// Returns the niches an end pool adds.
+using PoolProvider = std::function<std::vector<Niche>(int count)>;
 
 class AgainTeacher : public Teacher {
  public:
   // KC-based selection: pre-trains with ALP-GMM until observe_kc().
-  AgainTeacher(TaskSpace space, AgainOptions options, PriorsProvider provider, std::uint64_t seed);
+  AgainTeacher(TaskSpace space, AgainOptions options, PriorsProvider provider, std::uint64_t seed,
+               RelayProvider relay = nullptr, PoolProvider pool = nullptr);
   // Priors chosen before training (random or ground-truth selection): no pre-training.
-  AgainTeacher(TaskSpace space, AgainOptions options, CurriculumPriors priors, std::uint64_t seed);
+  AgainTeacher(TaskSpace space, AgainOptions options, CurriculumPriors priors, std::uint64_t seed,
+               RelayProvider relay = nullptr, PoolProvider pool = nullptr);
 
   Task sample() override;
   void update(const Task& task, double reward) override;
@@ -56,14 +68,23 @@ class AgainTeacher : public Teacher {
   const InSchedule* curriculum() const { return curriculum_ ? &*curriculum_ : nullptr; }
   const AlpGmmTeacher& alp_gmm() const { return alp_gmm_; }
   bool refreshing_lp() const { return refreshing_; }
+  int relays() const { return relays_; }  // how many times the curriculum moved on
 
  private:
   void start_curriculum(CurriculumPriors priors);
   void refresh_lp(int niche_index);
+  bool relay_due() const;
+  void relay();
+  void pool_at_end();
 
   TaskSpace space_;
   AgainOptions options_;
   PriorsProvider provider_;
+  RelayProvider relay_;
+  bool relay_exhausted_ = false;
+  PoolProvider pool_;
+  bool pooled_ = false;  // the end pool joined the current last GMM
+  int relays_ = 0;
   Rng rng_;
   AlpGmmTeacher alp_gmm_;
   std::optional<InSchedule> curriculum_;

@@ -39,13 +39,17 @@ std::unique_ptr<Teacher> make_again(const TeacherOptions& options, const TaskSpa
   AgainOptions again = options.again;
   again.use_alp_gmm = options.kind == TeacherKind::kAgain;
   again.alp_gmm = options.alp_gmm;
+  RelayProvider relay = [source] { return source->next_priors(); };
+  PoolProvider pool = [source](int count) { return source->neighbours_last_niches(count); };
   if (source->selects_at_pretest()) {
     auto provider = [source](const KcVector& kc) { return source->priors_for(kc); };
-    return std::make_unique<AgainTeacher>(space, again, std::move(provider), seed);
+    return std::make_unique<AgainTeacher>(space, again, std::move(provider), seed,
+                                          std::move(relay), std::move(pool));
   }
   std::optional<CurriculumPriors> priors = source->priors_before_training();
   if (!priors) return std::make_unique<AlpGmmTeacher>(space, options.alp_gmm, seed);
-  return std::make_unique<AgainTeacher>(space, again, std::move(*priors), seed);
+  return std::make_unique<AgainTeacher>(space, again, std::move(*priors), seed, std::move(relay),
+                                        std::move(pool));
 }
 
 }  // namespace

@@ -37,7 +37,7 @@ char mode_letter(CurriculumMode mode) {
   return mode == CurriculumMode::kTime ? 'T' : mode == CurriculumMode::kPool ? 'P' : 'R';
 }
 
-InSchedule::InSchedule(CurriculumPriors priors, InScheduleOptions options)
+InSchedule::InSchedule(CurriculumPriors priors, InScheduleOptions options, int start)
     : priors_(std::move(priors)), options_(options), window_(options.reward_window) {
   if (priors_.empty()) throw InvalidArgument("IN: the curriculum priors are empty (no GMM kept)");
   if (options_.period < 1 || options_.reward_window < 1) {
@@ -48,13 +48,27 @@ InSchedule::InSchedule(CurriculumPriors priors, InScheduleOptions options)
     for (const auto& step : priors_.steps)
       current_.insert(current_.end(), step.niches.begin(), step.niches.end());
   } else {
-    set_index(0);
+    if (start < 0 || start > last_index())
+      throw InvalidArgument(fmt::format("IN: start GMM {} is not in [0, {}]", start, last_index()));
+    set_index(start);
   }
 }
 
 void InSchedule::set_index(int index) {
   index_ = index;
   current_ = priors_.steps[index].niches;
+  episodes_below_threshold_ = 0;
+}
+
+void InSchedule::add_niches(const std::vector<Niche>& niches) {
+  if (!at_last()) throw InvalidArgument("IN: niches join the last GMM only");
+  current_.insert(current_.end(), niches.begin(), niches.end());
+}
+
+int first_step_from(const CurriculumPriors& priors, long long episode) {
+  for (std::size_t t = 0; t < priors.steps.size(); ++t)
+    if (priors.steps[t].episode >= episode) return static_cast<int>(t);
+  return static_cast<int>(priors.steps.size()) - 1;
 }
 
 bool InSchedule::record(double reward, bool from_niche) {
@@ -71,11 +85,13 @@ bool InSchedule::record(double reward, bool from_niche) {
     }
     case CurriculumMode::kReward: {
       if (!from_niche) return false;
+      ++episodes_below_threshold_;
       window_.push(reward);
       if (!window_.reached(priors_.steps[index_].reward_threshold * options_.tolerance_ratio)) {
         return false;
       }
       window_.clear();
+      episodes_below_threshold_ = 0;
       if (index_ == last_index()) return false;
       set_index(index_ + 1);
       return true;

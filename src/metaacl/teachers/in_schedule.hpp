@@ -30,13 +30,20 @@ struct InScheduleOptions {
 
 class InSchedule {
  public:
-  // Throws InvalidArgument when the priors are empty.
-  InSchedule(CurriculumPriors priors, InScheduleOptions options);
+  // Starts at GMM `start` of C (a relay's matching point; 0: the beginning). Throws
+  // InvalidArgument when the priors are empty.
+  InSchedule(CurriculumPriors priors, InScheduleOptions options, int start = 0);
 
   const std::vector<Niche>& current() const { return current_; }
   // AGAIN's end-of-curriculum refresh: niche `niche` of the current GMM gets a live LP.
   void set_lp(int niche, double lp) { current_.at(static_cast<std::size_t>(niche)).lp = lp; }
+  // An end pool: `niches` join those of the last GMM (once IN is there; pool: the one pool).
+  void add_niches(const std::vector<Niche>& niches);
   int index() const { return index_; }
+  const CurriculumStep& current_step() const { return priors_.steps[index_]; }
+  // IN-R: the niche-sampled episodes since the window last reached μ_r, or since the current
+  // GMM became current (a relay's stall counter).
+  long long episodes_below_threshold() const { return episodes_below_threshold_; }
   int last_index() const { return static_cast<int>(priors_.steps.size()) - 1; }
   bool at_last() const { return mode() == CurriculumMode::kPool || index_ == last_index(); }
   CurriculumMode mode() const { return options_.mode; }
@@ -52,8 +59,13 @@ class InSchedule {
   InScheduleOptions options_;
   int index_ = 0;
   long long episodes_ = 0;
+  long long episodes_below_threshold_ = 0;
   RewardWindow window_;
   std::vector<Niche> current_;
 };
+
+// A relay's matching point: the first GMM of `priors` fitted at or after `episode` of the
+// earlier student's run (the last one when none is).
+int first_step_from(const CurriculumPriors& priors, long long episode);
 
 }  // namespace metaacl

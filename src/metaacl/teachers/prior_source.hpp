@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include "metaacl/core/kc_vector.hpp"
 #include "metaacl/teachers/curriculum_priors.hpp"
@@ -22,6 +23,15 @@ class PriorSource {
   virtual std::optional<CurriculumPriors> priors_before_training() = 0;
   // Selection at the pre-test: the priors of the student chosen for this KC vector.
   virtual CurriculumPriors priors_for(const KcVector& pretest_kc) = 0;
+  // A relay (several neighbours, docs/beyond.md): the priors of the next candidate after the
+  // ones given so far, or nullopt when none is left.
+  virtual std::optional<CurriculumPriors> next_priors() { return std::nullopt; }
+  // The niches of the last GMM of each of the first `count` candidates other than the one
+  // followed now (an end pool, docs/beyond.md).
+  virtual std::vector<Niche> neighbours_last_niches(int count) {
+    (void)count;
+    return {};
+  }
 };
 
 }  // namespace metaacl
