@@ -123,7 +123,7 @@ class _FromHistory(Teacher):
     def __init__(self, low, high, names=None, *, history, seed=0, reward_range=None,
                  selection="kc", knn=5, pretest_at=None, trajectory=None, student_type=None,
                  curriculum="reward", random_ratio=0.1, random_ratio_low=0.02, fit_rate=250,
-                 bootstrap=250, reward_window=10, time_period=250):
+                 bootstrap=250, reward_window=10, time_period=250, relay_after=0, end_pool=0):
         super().__init__(low, high, names, seed=seed, reward_range=reward_range,
                          history=history, selection=selection, knn=knn, pretest_at=pretest_at,
                          trajectory=trajectory, student_type=student_type,
@@ -131,7 +131,8 @@ class _FromHistory(Teacher):
                                       # IN never samples uniformly after the selection
                                       random_ratio_low=None if self._kind == "in" else random_ratio_low,
                                       fit_rate=fit_rate, bootstrap=bootstrap,
-                                      reward_window=reward_window, time_period=time_period))
+                                      reward_window=reward_window, time_period=time_period,
+                                      relay_after=relay_after, end_pool=end_pool))
 
 
 class Again(_FromHistory):
@@ -139,7 +140,11 @@ class Again(_FromHistory):
     `observe_kc(kc)` chooses an earlier student of `history` (selection "kc": the best j_s among
     the `knn` nearest KC vectors at the history's pretest_at; "random"; "ground-truth" with
     `student_type`; or `trajectory=id`), then IN's niches of its curriculum (curriculum
-    "reward", "time" or "pool") beside ALP-GMM's Gaussians, uniform with random_ratio_low."""
+    "reward", "time" or "pool") beside ALP-GMM's Gaussians, uniform with random_ratio_low.
+    Beyond the paper (docs/beyond.md): `relay_after=N` continues on the next candidate's
+    curriculum after N niche tasks below the reward threshold (curriculum "reward"), and
+    `end_pool=M` adds M further candidates' last niches at the last GMM; `choice["relayed"]`
+    lists the students a relay went on to."""
 
     _kind = "again"
 

@@ -1,9 +1,8 @@
 // metaacl._metaacl.Teacher: every teacher, built by the one factory (teachers/factory.hpp) from
 // the experiment files' option names. The Python classes of metaacl.teachers wrap it.
+#include <fmt/format.h>
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
-
-#include <fmt/format.h>
 
 #include "convert.hpp"
 #include "metaacl/core/error.hpp"
@@ -26,15 +25,18 @@ class PyTeacher {
       : space_(make_task_space(low, high, names)), history_(std::move(history)) {
     const std::string source = fmt::format("metaacl.teachers ({})", kind);
     TeacherOptions options = parse_teacher_options(kind, options_json, source);
-    if (initial_task) options.adr.initial_task = Eigen::Map<const Eigen::VectorXd>(
-        initial_task->data(), static_cast<Eigen::Index>(initial_task->size()));
+    if (initial_task)
+      options.adr.initial_task = Eigen::Map<const Eigen::VectorXd>(
+          initial_task->data(), static_cast<Eigen::Index>(initial_task->size()));
     if (reward_range) {
       if (!(reward_range->second > reward_range->first))
-        throw InvalidArgument(fmt::format("{}: reward_range must be (low, high) with low < high", source));
+        throw InvalidArgument(
+            fmt::format("{}: reward_range must be (low, high) with low < high", source));
       range_ = RewardRange{reward_range->first, reward_range->second};
     }
     if (uses_history(options.kind)) {
-      if (!history_) throw InvalidArgument(fmt::format("{} needs history= (a metaacl.History)", source));
+      if (!history_)
+        throw InvalidArgument(fmt::format("{} needs history= (a metaacl.History)", source));
       priors_ = make_priors(*history_, selection, knn, pretest_at, trajectory, student_type, seed);
     }
     teacher_ = make_teacher(options, space_, seed, priors_.get(), &alp_gmm_);
@@ -129,6 +131,7 @@ class PyTeacher {
     py::dict d;
     d["selected"] = priors_->choice().selected;
     d["neighbours"] = priors_->choice().neighbours;
+    d["relayed"] = priors_->choice().relayed;
     return d;
   }
 
@@ -169,7 +172,8 @@ Trajectory trajectory_of(const py::object& teacher, int id, int student_type,
                          const std::vector<double>& scores, long long pretest_at,
                          long long final_step, double lp_threshold) {
   const PyTeacher& t = teacher.cast<const PyTeacher&>();
-  if (!t.alp_gmm()) throw InvalidArgument("a classroom student's teacher must be metaacl.teachers.AlpGmm");
+  if (!t.alp_gmm())
+    throw InvalidArgument("a classroom student's teacher must be metaacl.teachers.AlpGmm");
   Trajectory trajectory;
   trajectory.id = id;
   trajectory.descriptor = {"python", "", student_type, 1.0, 0};
@@ -206,8 +210,9 @@ void bind_teachers(py::module_& m) {
       .def_property_readonly("name", &PyTeacher::name)
       .def_property_readonly("origins", &PyTeacher::origins,
                              "Per sampled task: 0 uniform, 1 an ALP-GMM Gaussian, 2 an IN niche.")
-      .def_property_readonly("fits", &PyTeacher::fits,
-                             "ALP-GMM's fits: dicts of episode, weights, means, covariances, mean_alps.")
+      .def_property_readonly(
+          "fits", &PyTeacher::fits,
+          "ALP-GMM's fits: dicts of episode, weights, means, covariances, mean_alps.")
       .def_property_readonly("choice", &PyTeacher::choice,
                              "AGAIN/IN: {'selected': id, 'neighbours': [...]} once chosen.")
       .def_property_readonly("task_space",

@@ -73,6 +73,26 @@ def test_again_pretrains_selects_at_the_pretest_and_follows_the_niches(classroom
     assert follow.origins[-1] == teachers.ORIGIN_NICHE  # no pre-training
 
 
+def test_a_stalled_in_r_student_relays_to_the_other_candidates(classroom):
+    history = classroom.build()
+    kc = train_classroom_student(1, seed=98)[1]
+
+    def taught(relay_after):
+        teacher = teachers.In([0, 0], [1, 1], history=history, seed=4, relay_after=relay_after)
+        teacher.observe_kc(kc) if teacher.awaits_pretest else None
+        for _ in range(3000):
+            teacher.update(teacher.sample(), 0.0)  # never reaches a reward threshold
+        return teacher.choice
+
+    stalled = taught(100)
+    others = set(history.eligible_ids) - {stalled["selected"]}
+    assert stalled["relayed"] and set(stalled["relayed"]) == others  # every other one, once
+    assert len(stalled["relayed"]) == len(others)
+    assert taught(0)["relayed"] == []
+    with pytest.raises(ValueError, match="relay_after"):
+        teachers.In([0, 0], [1, 1], history=history, relay_after=100, curriculum="time")
+
+
 def test_a_saved_history_loads_back_and_an_experiment_file_can_use_it(classroom, tmp_path):
     path = tmp_path / "classroom.db"
     classroom.save(str(path))

@@ -21,25 +21,33 @@ void read_seed(MapReader& r, std::uint64_t& seed) {
 
 bool safe_condition_name(const std::string& name) {
   return std::all_of(name.begin(), name.end(), [](char ch) {
-    return std::isalnum(static_cast<unsigned char>(ch)) || std::string_view("_-+%()[] ").find(ch) != std::string_view::npos;
+    return std::isalnum(static_cast<unsigned char>(ch)) ||
+           std::string_view("_-+%()[] ").find(ch) != std::string_view::npos;
   });
 }
 
 const std::vector<std::string>& keys_of(TeacherKind kind) {
-  static const std::vector<std::string> none, alp_gmm = {"random_ratio"},
+  static const std::vector<std::string> none,
+      alp_gmm = {"random_ratio"},
       adr = {"adr_steps", "adr_threshold", "adr_queue", "adr_boundary_probability"},
       oracle = {"oracle_threshold"},
-      again = {"random_ratio", "random_ratio_low", "curriculum", "selection", "history_portion",
-               "relay_after", "end_pool"},
-      in = {"random_ratio", "curriculum", "selection", "history_portion", "relay_after",
-            "end_pool"};
+      again = {"random_ratio",    "random_ratio_low", "curriculum", "selection",
+               "history_portion", "relay_after",      "end_pool"},
+      in = {"random_ratio",    "curriculum",  "selection",
+            "history_portion", "relay_after", "end_pool"};
   switch (kind) {
-    case TeacherKind::kRandom: return none;
-    case TeacherKind::kAlpGmm: return alp_gmm;
-    case TeacherKind::kAdr: return adr;
-    case TeacherKind::kOracle: return oracle;
-    case TeacherKind::kAgain: return again;
-    case TeacherKind::kIn: return in;
+    case TeacherKind::kRandom:
+      return none;
+    case TeacherKind::kAlpGmm:
+      return alp_gmm;
+    case TeacherKind::kAdr:
+      return adr;
+    case TeacherKind::kOracle:
+      return oracle;
+    case TeacherKind::kAgain:
+      return again;
+    case TeacherKind::kIn:
+      return in;
   }
   return none;
 }
@@ -55,9 +63,10 @@ void refuse_unused_options(const YAML::Node& node, const ConditionConfig& c, con
   for (const auto& entry : node) {
     const auto key = entry.first.as<std::string>();
     if (!condition_uses_key(c.teacher.kind, key)) {
-      r.fail(r.key_path(key), fmt::format("is not an option of teacher {} (its options: {})",
-                                          to_string(c.teacher.kind),
-                                          used.empty() ? "none" : fmt::format("{}", fmt::join(used, ", "))));
+      r.fail(
+          r.key_path(key),
+          fmt::format("is not an option of teacher {} (its options: {})", to_string(c.teacher.kind),
+                      used.empty() ? "none" : fmt::format("{}", fmt::join(used, ", "))));
     }
   }
 }

@@ -16,19 +16,19 @@ namespace {
 nlohmann::json condition_json(const ConditionConfig& d) {
   const TeacherOptions& t = d.teacher;
   nlohmann::json json = {{"name", d.name},
-          {"teacher", to_string(t.kind)},
-          {"curriculum", to_string(t.again.curriculum.mode)},
-          {"selection", to_string(d.selection)},
-          {"random_ratio", t.alp_gmm.random_ratio},
-          {"random_ratio_low", t.again.random_ratio_low},
-          {"history_portion", d.history_portion},
-          {"adr_steps", t.adr.step_sizes},
-          {"adr_threshold", t.adr.reward_threshold},
-          {"adr_queue", t.adr.queue_length},
-          {"adr_boundary_probability", t.adr.boundary_probability},
-          {"oracle_threshold", t.oracle.reward_threshold},
-          {"budget", d.budget},
-          {"fine_tune", d.fine_tune}};
+                         {"teacher", to_string(t.kind)},
+                         {"curriculum", to_string(t.again.curriculum.mode)},
+                         {"selection", to_string(d.selection)},
+                         {"random_ratio", t.alp_gmm.random_ratio},
+                         {"random_ratio_low", t.again.random_ratio_low},
+                         {"history_portion", d.history_portion},
+                         {"adr_steps", t.adr.step_sizes},
+                         {"adr_threshold", t.adr.reward_threshold},
+                         {"adr_queue", t.adr.queue_length},
+                         {"adr_boundary_probability", t.adr.boundary_probability},
+                         {"oracle_threshold", t.oracle.reward_threshold},
+                         {"budget", d.budget},
+                         {"fine_tune", d.fine_tune}};
   // Only when set (as sac.precision below): experiments from before the key keep their
   // configuration.
   if (t.again.relay_after > 0) json["relay_after"] = t.again.relay_after;

@@ -1,10 +1,9 @@
 #include "metaacl/experiments/experiment.hpp"
 
 #include <gtest/gtest.h>
-
-#include <algorithm>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -71,7 +70,8 @@ TEST(ExperimentTest, InterruptedThenResumedGivesTheSameTable) {
     });
   };
   EXPECT_TRUE(warned("IN-T_GT"));
-  for (const auto& w : report.warnings) EXPECT_TRUE(w.rfind("ALP-GMM", 0) && w.rfind("ADR", 0)) << w;
+  for (const auto& w : report.warnings)
+    EXPECT_TRUE(w.rfind("ALP-GMM", 0) && w.rfind("ADR", 0)) << w;
   EXPECT_NE(to_markdown(report).find("> warning: IN-T_GT: meta.knn = 5"), std::string::npos);
   std::filesystem::remove_all(whole);
   std::filesystem::remove_all(parts);
@@ -106,8 +106,8 @@ TEST(ExperimentTest, HistoryFromAnotherExperimentsDatabase) {
   std::ofstream(not_sqlite) << "not a database";
   const auto empty_folder = fresh_dir("history_empty_folder");
   std::filesystem::create_directories(empty_folder);
-  for (const std::string& bad : {(source / "missing.db").string(), not_sqlite.string(),
-                                 empty_folder.string()}) {
+  for (const std::string& bad :
+       {(source / "missing.db").string(), not_sqlite.string(), empty_folder.string()}) {
     config.history = bad;
     try {
       run_experiment(config, refused);
@@ -130,7 +130,8 @@ TEST(ExperimentTest, AlpGmmScheduleComesFromTheConfig) {
     const auto dir = fresh_dir("fit_rate" + std::to_string(fit_rate));
     std::vector<std::string> overrides = {"classroom.students=4", "test.students=2"};
     if (fit_rate != 250) overrides.push_back("alp_gmm={fit_rate: 100, bootstrap: 100}");
-    const ExperimentConfig config = parse_experiment_config(kSmallExperiment, "small.yaml", overrides);
+    const ExperimentConfig config =
+        parse_experiment_config(kSmallExperiment, "small.yaml", overrides);
     EXPECT_EQ(config.alp_gmm.fit_rate, fit_rate);
     EXPECT_EQ(config.conditions[0].teacher.alp_gmm.fit_rate, fit_rate);
     ASSERT_TRUE(run_experiment(config, dir).complete);
@@ -152,9 +153,10 @@ TEST(ExperimentTest, AlpGmmScheduleComesFromTheConfig) {
 // saying what the classroom saw.
 TEST(ExperimentTest, AClassroomWithoutUsableTrajectoryIsAClearError) {
   const auto dir = fresh_dir("unusable_classroom");
-  const ExperimentConfig config = parse_experiment_config(
-      kSmallExperiment, "small.yaml",
-      {"budget=600", "eval_every=300", "pretest_at=300", "classroom.students=2", "meta.lp_threshold=0.95"});
+  const ExperimentConfig config =
+      parse_experiment_config(kSmallExperiment, "small.yaml",
+                              {"budget=600", "eval_every=300", "pretest_at=300",
+                               "classroom.students=2", "meta.lp_threshold=0.95"});
   try {
     run_experiment(config, dir);
     FAIL() << "expected an error";
@@ -225,7 +227,8 @@ TEST(ExperimentTest, ASecondWriterIsRefusedNamingTheFirstAndAStaleLockIsTakenOve
     } catch (const InvalidArgument& error) {
       const std::string message = error.what();
       EXPECT_NE(message.find("is being written by process " + std::to_string(::getpid())),
-                std::string::npos) << message;
+                std::string::npos)
+          << message;
     }
     EXPECT_FALSE(FolderLock::try_take(dir).has_value());
     EXPECT_FALSE(std::filesystem::exists(dir / "experiment.db"));  // nothing was written
@@ -255,8 +258,9 @@ TEST(ConfigTest, MalformedFilesNameFileKeyAndValue) {
   expect_config_error("budget: -5\n" + conditions, "budget = -5 must be >= 1");
   expect_config_error("classroom: {students: 4, size: 3}\n" + conditions,
                       "classroom.size is not a known key");
-  expect_config_error("conditions:\n  - {name: X, teacher: magic}\nreport: {baseline: X}\n",
-                      "conditions[0].teacher = magic: unknown teacher 'magic'; known teachers: random, alp-gmm");
+  expect_config_error(
+      "conditions:\n  - {name: X, teacher: magic}\nreport: {baseline: X}\n",
+      "conditions[0].teacher = magic: unknown teacher 'magic'; known teachers: random, alp-gmm");
   expect_config_error(
       "conditions:\n  - {name: X, teacher: again, random_ratio_low: 2}\nreport: {baseline: X}\n",
       "conditions[0].random_ratio_low = 2 must be in [0, 1]");
@@ -271,8 +275,10 @@ TEST(ConfigTest, RefusesWhatUsedToBeAcceptedSilently) {
   const std::string conditions = "conditions:\n  - {name: ALP-GMM, teacher: alp-gmm}\n";
   // Duplicate keys (the first used to win) and several documents (the later ignored).
   expect_config_error("budget: 100\nbudget: 200\n" + conditions, "budget is given twice");
-  expect_config_error("conditions:\n  - {name: A, teacher: random, teacher: adr}\n"
-                      "report: {baseline: A}\n", "conditions[0].teacher is given twice");
+  expect_config_error(
+      "conditions:\n  - {name: A, teacher: random, teacher: adr}\n"
+      "report: {baseline: A}\n",
+      "conditions[0].teacher is given twice");
   expect_config_error(conditions + "---\nbudget: 5\n", "holds 2 YAML documents");
   // A condition without a teacher (it used to become ALP-GMM).
   expect_config_error("conditions:\n  - {name: A}\nreport: {baseline: A}\n",
@@ -286,20 +292,28 @@ TEST(ConfigTest, RefusesWhatUsedToBeAcceptedSilently) {
   expect_config_error("scale: .inf\n" + conditions, "scale = .inf must be a finite number");
   expect_config_error("sac: {learning_rate: .inf}\n" + conditions,
                       "sac.learning_rate = .inf must be a finite number");
-  expect_config_error("conditions:\n  - {name: A, teacher: adr, adr_steps: [.nan, -5]}\n"
-                      "report: {baseline: A}\n", "conditions[0].adr_steps = [.nan, -5] must be a finite number");
+  expect_config_error(
+      "conditions:\n  - {name: A, teacher: adr, adr_steps: [.nan, -5]}\n"
+      "report: {baseline: A}\n",
+      "conditions[0].adr_steps = [.nan, -5] must be a finite number");
   // ADR steps positive and below the space's width.
-  expect_config_error("conditions:\n  - {name: A, teacher: adr, adr_steps: [0.05, 2]}\n"
-                      "report: {baseline: A}\n", "conditions[0].adr_steps[1] = 2 must be in (0, 1)");
-  expect_config_error("conditions:\n  - {name: A, teacher: adr, adr_steps: [0, 0.1]}\n"
-                      "report: {baseline: A}\n", "conditions[0].adr_steps[0] = 0 must be in (0, 1)");
+  expect_config_error(
+      "conditions:\n  - {name: A, teacher: adr, adr_steps: [0.05, 2]}\n"
+      "report: {baseline: A}\n",
+      "conditions[0].adr_steps[1] = 2 must be in (0, 1)");
+  expect_config_error(
+      "conditions:\n  - {name: A, teacher: adr, adr_steps: [0, 0.1]}\n"
+      "report: {baseline: A}\n",
+      "conditions[0].adr_steps[0] = 0 must be in (0, 1)");
   // Options of another teacher.
-  expect_config_error("conditions:\n  - {name: A, teacher: random, adr_steps: [0.1, 0.1]}\n"
-                      "report: {baseline: A}\n",
-                      "conditions[0].adr_steps is not an option of teacher random");
-  expect_config_error("conditions:\n  - {name: A, teacher: in, random_ratio_low: 0.1}\n"
-                      "report: {baseline: A}\nclassroom: {students: 2}\n",
-                      "conditions[0].random_ratio_low is not an option of teacher in");
+  expect_config_error(
+      "conditions:\n  - {name: A, teacher: random, adr_steps: [0.1, 0.1]}\n"
+      "report: {baseline: A}\n",
+      "conditions[0].adr_steps is not an option of teacher random");
+  expect_config_error(
+      "conditions:\n  - {name: A, teacher: in, random_ratio_low: 0.1}\n"
+      "report: {baseline: A}\nclassroom: {students: 2}\n",
+      "conditions[0].random_ratio_low is not an option of teacher in");
   // Several neighbours: a relay follows IN-R's steps; neither key is ALP-GMM's.
   const std::string in_r = "classroom: {students: 2}\nreport: {baseline: A}\nconditions:\n";
   expect_config_error(in_r + "  - {name: A, teacher: in, curriculum: time, relay_after: 500}\n",
@@ -319,9 +333,10 @@ TEST(ConfigTest, RefusesWhatUsedToBeAcceptedSilently) {
                       "conditions[0].name = 'A.B' may hold only letters, digits");
   expect_config_error("conditions:\n  - {name: \"A/B\", teacher: random}\n", "may hold only");
   // A budget at or below pretest_at names the key that was written.
-  expect_config_error("budget: 30000\npretest_at: 20000\neval_every: 10000\nclassroom: {students: 2}\n"
-                      "conditions:\n  - {name: A, teacher: again, budget: 20000}\nreport: {baseline: A}\n",
-                      "conditions[0].budget = 20000 must be above pretest_at = 20000");
+  expect_config_error(
+      "budget: 30000\npretest_at: 20000\neval_every: 10000\nclassroom: {students: 2}\n"
+      "conditions:\n  - {name: A, teacher: again, budget: 20000}\nreport: {baseline: A}\n",
+      "conditions[0].budget = 20000 must be above pretest_at = 20000");
   expect_config_error("budget: 20000\npretest_at: 20000\n" + conditions,
                       "pretest_at = 20000 must be below budget = 20000");
   // The largest seed is accepted.

@@ -104,8 +104,7 @@ void History::fill_relay_order(const std::vector<int>& ranked, SelectionOutcome&
     outcome.relay_order.push_back(ranked[i]);
 }
 
-SelectionOutcome History::select_by_kc(const KcVector& kc, long long pretest_steps,
-                                               int k) const {
+SelectionOutcome History::select_by_kc(const KcVector& kc, long long pretest_steps, int k) const {
   if (trajectories_.empty()) throw InvalidArgument("prior selection: the history is empty");
   std::vector<std::pair<double, int>> distances;
   for (int i = 0; i < static_cast<int>(size()); ++i) {

@@ -21,7 +21,8 @@ namespace metaacl {
 // kSelf: the trajectory of the same student's own earlier run (trying AGAIN, paper §4.3).
 enum class PriorSelection { kKnowledgeComponents, kRandom, kGroundTruth, kSelf };
 
-PriorSelection parse_prior_selection(const std::string& text);  // "kc", "random", "ground-truth", "self"
+PriorSelection parse_prior_selection(
+    const std::string& text);  // "kc", "random", "ground-truth", "self"
 std::string to_string(PriorSelection selection);
 const std::vector<std::string>& prior_selection_names();  // kc, random, ground-truth, self
 
@@ -52,8 +53,7 @@ class History {
   // A seeded random subset with round(portion · size) trajectories (at least 1), in order.
   History subset(double portion, std::uint64_t seed) const;
 
-  SelectionOutcome select_by_kc(const KcVector& kc, long long pretest_steps,
-                                        int k) const;
+  SelectionOutcome select_by_kc(const KcVector& kc, long long pretest_steps, int k) const;
   SelectionOutcome select_random(Rng& rng) const;
   SelectionOutcome select_ground_truth(const StudentDescriptor& student, int k, Rng& rng) const;
 

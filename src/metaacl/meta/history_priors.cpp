@@ -48,7 +48,8 @@ std::vector<Niche> HistoryPriors::neighbours_last_niches(int count) {
   for (std::size_t i = 0; i < candidates_.size() && added < count; ++i) {
     if (i == followed_) continue;
     ++added;
-    const CurriculumPriors priors = extract_priors(history_.at(candidates_[i]), options_.lp_threshold);
+    const CurriculumPriors priors =
+        extract_priors(history_.at(candidates_[i]), options_.lp_threshold);
     if (priors.empty()) continue;
     const auto& last = priors.steps.back().niches;
     pool.insert(pool.end(), last.begin(), last.end());

@@ -55,7 +55,6 @@ class HistoryPriors : public PriorSource {
   PriorChoice choice_;
   std::vector<int> candidates_;  // indices into history_: the chosen one, then the relay order
   std::size_t followed_ = 0;     // the candidate whose curriculum is followed now
-
 };
 
 }  // namespace metaacl

@@ -18,7 +18,8 @@ Trajectory student(int id, int type, double lp, Eigen::Vector2d kc, double score
   t.descriptor = {"toy", "v1", type, 1.0, 0};
   Eigen::VectorXd mean(3);
   mean << 0.1 * id, 0.5, lp;
-  t.fits.push_back({250, gmm::GaussianMixture({1.0}, {mean}, {Eigen::MatrixXd::Identity(3, 3) * 0.01})});
+  t.fits.push_back(
+      {250, gmm::GaussianMixture({1.0}, {mean}, {Eigen::MatrixXd::Identity(3, 3) * 0.01})});
   t.fit_reward_means = {0.5};
   t.kc_steps = {100};
   t.kc = {kc};

@@ -96,8 +96,7 @@ TEST(HistoryTest, KnnPicksTheBestScoreAmongTheNearest) {
   EXPECT_EQ(outcome.chosen, 1);
   // With k = 4 the far student with the best score wins.
   EXPECT_EQ(history.select_by_kc(KcVector::Constant(4, 1.2), 20000, 4).chosen, 3);
-  EXPECT_THROW(history.select_by_kc(KcVector::Constant(4, 1.2), 10000, 3),
-               InvalidArgument);
+  EXPECT_THROW(history.select_by_kc(KcVector::Constant(4, 1.2), 10000, 3), InvalidArgument);
 }
 
 TEST(HistoryTest, GroundTruthKeepsTheSameType) {
@@ -146,7 +145,8 @@ TEST(HistoryTest, KcSelectionMatchesBruteForce) {
   for (int round = 0; round < 200; ++round) {
     std::vector<Trajectory> trajectories;
     for (int i = 0; i < 12; ++i) {
-      Trajectory t = make_trajectory(i, 0, static_cast<double>(rng.below(3)), {make_fit(250, {0.5})}, 0);
+      Trajectory t =
+          make_trajectory(i, 0, static_cast<double>(rng.below(3)), {make_fit(250, {0.5})}, 0);
       t.kc_steps = {100, 200};
       KcVector pretest(5), last(5);
       for (int d = 0; d < 5; ++d) {

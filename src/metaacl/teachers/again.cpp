@@ -93,9 +93,8 @@ Task AgainTeacher::sample() {
   if (chosen < niche_count) {
     last_niche_ = chosen;
     record_origin(TaskOrigin::kNiche);
-    return sample_gaussian_task(niches[chosen].mean,
-                                task_cholesky(niches[chosen].covariance, space_.size()), space_,
-                                rng_);
+    return sample_gaussian_task(
+        niches[chosen].mean, task_cholesky(niches[chosen].covariance, space_.size()), space_, rng_);
   }
   record_origin(TaskOrigin::kAlpGmm);
   return alp_gmm_.sample_gaussian(chosen - niche_count);

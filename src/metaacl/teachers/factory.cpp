@@ -32,9 +32,9 @@ std::unique_ptr<Teacher> make_adr(AdrOptions options, const TaskSpace& space, st
 std::unique_ptr<Teacher> make_again(const TeacherOptions& options, const TaskSpace& space,
                                     std::uint64_t seed, PriorSource* source) {
   if (source == nullptr) {
-    throw InvalidArgument(fmt::format(
-        "teacher {} needs a history of earlier students (H) to take its priors from",
-        to_string(options.kind)));
+    throw InvalidArgument(
+        fmt::format("teacher {} needs a history of earlier students (H) to take its priors from",
+                    to_string(options.kind)));
   }
   AgainOptions again = options.again;
   again.use_alp_gmm = options.kind == TeacherKind::kAgain;
@@ -43,8 +43,8 @@ std::unique_ptr<Teacher> make_again(const TeacherOptions& options, const TaskSpa
   PoolProvider pool = [source](int count) { return source->neighbours_last_niches(count); };
   if (source->selects_at_pretest()) {
     auto provider = [source](const KcVector& kc) { return source->priors_for(kc); };
-    return std::make_unique<AgainTeacher>(space, again, std::move(provider), seed,
-                                          std::move(relay), std::move(pool));
+    return std::make_unique<AgainTeacher>(space, again, std::move(provider), seed, std::move(relay),
+                                          std::move(pool));
   }
   std::optional<CurriculumPriors> priors = source->priors_before_training();
   if (!priors) return std::make_unique<AlpGmmTeacher>(space, options.alp_gmm, seed);
@@ -78,7 +78,9 @@ const std::vector<std::string>& teacher_kind_names() {
   return names;
 }
 
-bool uses_history(TeacherKind kind) { return kind == TeacherKind::kAgain || kind == TeacherKind::kIn; }
+bool uses_history(TeacherKind kind) {
+  return kind == TeacherKind::kAgain || kind == TeacherKind::kIn;
+}
 
 std::unique_ptr<Teacher> make_teacher(const TeacherOptions& options, const TaskSpace& space,
                                       std::uint64_t seed, PriorSource* priors,

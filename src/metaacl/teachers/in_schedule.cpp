@@ -14,7 +14,8 @@ const std::vector<std::string>& curriculum_mode_names() {
 }
 
 CurriculumMode parse_curriculum_mode(const std::string& text) {
-  for (CurriculumMode mode : {CurriculumMode::kReward, CurriculumMode::kTime, CurriculumMode::kPool}) {
+  for (CurriculumMode mode :
+       {CurriculumMode::kReward, CurriculumMode::kTime, CurriculumMode::kPool}) {
     if (text == to_string(mode)) return mode;
   }
   throw InvalidArgument(fmt::format("curriculum '{}' is not one of {}", text,
