@@ -119,7 +119,9 @@ TEST(HistoryPriors, ARelayAfterRandomSelectionVisitsEveryOtherStudentOnce) {
     visited.push_back(source.choice().selected);
     std::sort(visited.begin(), visited.end());
     // Student 3 kept no Gaussian: it is never followed.
-    if (source.choice().selected != 3) EXPECT_EQ(visited, (std::vector<int>{0, 1, 2}));
+    if (source.choice().selected != 3) {
+      EXPECT_EQ(visited, (std::vector<int>{0, 1, 2}));
+    }
   }
 }
 
