@@ -240,6 +240,8 @@ void validate_conditions(const ExperimentConfig& c, const MapReader& r) {
     }
     if (again.relay_after > 0 && condition.selection == PriorSelection::kSelf)
       r.fail(at + ".relay_after", "does not apply to selection: self (one trajectory only)");
+    if (again.end_pool > 0 && condition.selection == PriorSelection::kSelf)
+      r.fail(at + ".end_pool", "does not apply to selection: self (one trajectory only)");
     if (kc_selection && c.pretest_at % c.eval_every != 0) {
       r.fail("pretest_at",
              fmt::format("= {} must be a multiple of eval_every = {} (the classroom's "

@@ -324,6 +324,10 @@ TEST(ConfigTest, RefusesWhatUsedToBeAcceptedSilently) {
                       "conditions[0].end_pool = -2 must be >= 0");
   expect_config_error(in_r + "  - {name: A, teacher: alp-gmm, end_pool: 3}\n",
                       "conditions[0].end_pool is not an option of teacher alp-gmm");
+  expect_config_error(
+      "classroom: {students: 2, paired: true}\nreport: {baseline: A}\n"
+      "conditions:\n  - {name: A, teacher: in, selection: self, end_pool: 3}\n",
+      "conditions[0].end_pool does not apply to selection: self");
   // Seeds outside [0, 2^64).
   expect_config_error("seed: -1\n" + conditions, "seed = -1 must be an integer in [0, 2^64)");
   expect_config_error("seed: 18446744073709551616\n" + conditions,
