@@ -5,8 +5,8 @@
 #include <chrono>
 #include <optional>
 
-#include "metaacl/core/error.hpp"
 #include "metaacl/core/check.hpp"
+#include "metaacl/core/error.hpp"
 #include "metaacl/experiments/student_factory.hpp"
 #include "metaacl/experiments/student_run.hpp"
 #include "metaacl/experiments/training_loop.hpp"
@@ -53,6 +53,7 @@ std::unique_ptr<HistoryPriors> history_priors(const ExperimentConfig& config, co
 void record_choice(const PriorChoice& choice, store::RunRecord& record) {
   record.selected = choice.selected;
   record.neighbours = choice.neighbours;
+  record.relayed = choice.relayed;
   record.pretest_kc = choice.pretest_kc;
 }
 
@@ -127,7 +128,8 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
   record.seed = spec.seed;
 
   const bool fine_tuned = !spec.load_networks_from.empty();
-  std::unique_ptr<Student> owned_student = make_student(config, spec.student, spec.seed, fine_tuned);
+  std::unique_ptr<Student> owned_student =
+      make_student(config, spec.student, spec.seed, fine_tuned);
   if (fine_tuned) owned_student->load_networks(spec.load_networks_from);
   std::unique_ptr<HistoryPriors> priors = history_priors(config, spec, history);
   // From here on the run sees the student through the run's checkpoint session: after a
@@ -144,8 +146,8 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
   if (spec.record_trajectory) {
     // The classroom is ALP-GMM by definition (paper §3); its fits make the trajectory.
     METAACL_CHECK(run.alp_gmm() != nullptr, "a classroom run without ALP-GMM");
-    record.trajectory = classroom_trajectory(config, spec, *run.alp_gmm(), observer.rewards,
-                                             result, std::move(observer.trajectory));
+    record.trajectory = classroom_trajectory(config, spec, *run.alp_gmm(), observer.rewards, result,
+                                             std::move(observer.trajectory));
   }
   if (!spec.save_networks_to.empty()) owned_student->save_networks(spec.save_networks_to);
   record.wall_time_s = run.wall_time_s();

@@ -17,17 +17,16 @@ std::string join_ints(const std::vector<int>& values) {
   return fmt::format("{}", fmt::join(values, ","));
 }
 
-// A stored neighbour list "3,17,4": anything else is an error naming the text.
-std::vector<int> split_ints(const std::string& text) {
+// A stored list of ids "3,17,4" in `column`: anything else is an error naming the text.
+std::vector<int> split_ints(const std::string& text, const char* column) {
   std::vector<int> values;
   std::size_t start = 0;
   while (start < text.size()) {
     const auto comma = std::min(text.find(',', start), text.size());
     const auto value = parse_integer<int>(std::string_view(text).substr(start, comma - start));
     if (!value || comma + 1 == text.size()) {
-      throw StoreError(fmt::format("column neighbours holds '{}', not a comma-separated list of "
-                                   "integers",
-                                   text));
+      throw StoreError(fmt::format("column {} holds '{}', not a comma-separated list of integers",
+                                   column, text));
     }
     values.push_back(*value);
     start = comma + 1;
@@ -59,6 +58,14 @@ ExperimentStore::ExperimentStore(const std::filesystem::path& db_path, Database:
   check.step();
   if (check.column_int(0) == 0)
     throw StoreError(fmt::format("{} is not a metaacl experiment database", db_path.string()));
+  has_relayed_ = runs_have_column("relayed");
+}
+
+bool ExperimentStore::runs_have_column(const char* name) {
+  auto columns = db_.prepare("SELECT count(*) FROM pragma_table_info('runs') WHERE name = ?");
+  columns.bind(1, std::string(name));
+  columns.step();
+  return columns.column_int(0) > 0;
 }
 
 void ExperimentStore::create_schema() {
@@ -68,7 +75,7 @@ void ExperimentStore::create_schema() {
       phase TEXT NOT NULL, condition TEXT NOT NULL, student INTEGER NOT NULL,
       student_type INTEGER NOT NULL, seed INTEGER NOT NULL, final_score REAL NOT NULL,
       episodes INTEGER NOT NULL, wall_time_s REAL NOT NULL,
-      selected INTEGER, neighbours TEXT, pretest_kc BLOB,
+      selected INTEGER, neighbours TEXT, pretest_kc BLOB, relayed TEXT,
       PRIMARY KEY (phase, condition, student));
     CREATE TABLE IF NOT EXISTS curves (
       phase TEXT NOT NULL, condition TEXT NOT NULL, student INTEGER NOT NULL,
@@ -79,6 +86,8 @@ void ExperimentStore::create_schema() {
       phase TEXT NOT NULL, condition TEXT NOT NULL, student INTEGER NOT NULL, data BLOB NOT NULL,
       PRIMARY KEY (phase, condition, student));
   )sql");
+  // A database from before relays gets the column (NULL in its rows: no relay).
+  if (!runs_have_column("relayed")) db_.execute("ALTER TABLE runs ADD COLUMN relayed TEXT");
 }
 
 std::optional<std::string> ExperimentStore::config_json() {
@@ -117,7 +126,9 @@ void ExperimentStore::save(const RunRecord& r) {
     auto insert = db_.prepare(
         "INSERT OR REPLACE INTO runs (phase, condition, student, student_type, seed, final_score, "
         "episodes, "
-        "wall_time_s, selected, neighbours, pretest_kc) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        "wall_time_s, selected, neighbours, pretest_kc, relayed) VALUES (?, ?, ?, ?, ?, ?, ?, ?, "
+        "?, "
+        "?, ?, ?)");
     insert.bind(1, r.key.phase).bind(2, r.key.condition).bind(3, std::int64_t{r.key.student});
     insert.bind(4, std::int64_t{r.student_type}).bind(5, static_cast<std::int64_t>(r.seed));
     insert.bind(6, r.final_score)
@@ -126,6 +137,7 @@ void ExperimentStore::save(const RunRecord& r) {
     if (r.selected >= 0) insert.bind(9, std::int64_t{r.selected});
     if (!r.neighbours.empty()) insert.bind(10, join_ints(r.neighbours));
     if (r.pretest_kc) insert.bind_blob(11, encode_vector(*r.pretest_kc));
+    if (!r.relayed.empty()) insert.bind(12, join_ints(r.relayed));
     insert.run();
   }
   auto curve = db_.prepare(
@@ -160,8 +172,9 @@ std::vector<RunRecord> ExperimentStore::runs(const std::string& phase) {
   std::vector<RunRecord> records;
   auto statement = db_.prepare(
       "SELECT condition, student, student_type, seed, final_score, episodes, wall_time_s, "
-      "selected, neighbours, "
-      "pretest_kc, rowid FROM runs WHERE phase = ? ORDER BY condition, student");
+      "selected, neighbours, pretest_kc, rowid, " +
+      std::string(has_relayed_ ? "relayed" : "NULL") +
+      " FROM runs WHERE phase = ? ORDER BY condition, student");
   statement.bind(1, phase);
   while (statement.step()) {
     RunRecord r;
@@ -173,8 +186,11 @@ std::vector<RunRecord> ExperimentStore::runs(const std::string& phase) {
       r.episodes = statement.column_int(5);
       r.wall_time_s = statement.column_double(6);
       if (!statement.column_is_null(7)) r.selected = static_cast<int>(statement.column_int(7));
-      if (!statement.column_is_null(8)) r.neighbours = split_ints(statement.column_text(8));
+      if (!statement.column_is_null(8))
+        r.neighbours = split_ints(statement.column_text(8), "neighbours");
       if (!statement.column_is_null(9)) r.pretest_kc = decode_vector(statement.column_blob(9));
+      if (!statement.column_is_null(11))
+        r.relayed = split_ints(statement.column_text(11), "relayed");
     });
     records.push_back(std::move(r));
   }
@@ -197,8 +213,7 @@ std::vector<RunRecord> ExperimentStore::runs(const std::string& phase) {
 std::vector<Trajectory> ExperimentStore::trajectories() {
   std::lock_guard lock(mutex_);
   std::vector<Trajectory> trajectories;
-  auto statement =
-      db_.prepare("SELECT student, data, rowid FROM trajectories ORDER BY student");
+  auto statement = db_.prepare("SELECT student, data, rowid FROM trajectories ORDER BY student");
   while (statement.step()) {
     read_row(db_, "trajectories", statement, 2, [&] {
       Trajectory trajectory = decode_trajectory(statement.column_blob(1));
@@ -214,12 +229,13 @@ std::vector<Trajectory> ExperimentStore::trajectories() {
 
 std::vector<SampledTask> ExperimentStore::samples(const RunKey& key) {
   std::lock_guard lock(mutex_);
-  auto statement =
-      db_.prepare("SELECT data, rowid FROM samples WHERE phase = ? AND condition = ? AND student = ?");
+  auto statement = db_.prepare(
+      "SELECT data, rowid FROM samples WHERE phase = ? AND condition = ? AND student = ?");
   statement.bind(1, key.phase).bind(2, key.condition).bind(3, std::int64_t{key.student});
   if (!statement.step()) return {};
   std::vector<SampledTask> samples;
-  read_row(db_, "samples", statement, 1, [&] { samples = decode_samples(statement.column_blob(0)); });
+  read_row(db_, "samples", statement, 1,
+           [&] { samples = decode_samples(statement.column_blob(0)); });
   return samples;
 }
 

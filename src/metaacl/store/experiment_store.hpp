@@ -42,6 +42,7 @@ struct RunRecord {
   // Test runs of conditions that select priors.
   int selected = -1;            // the classroom id chosen
   std::vector<int> neighbours;  // the candidates considered
+  std::vector<int> relayed;     // the ids a relay went on to, in order (docs/beyond.md)
   std::optional<Eigen::VectorXd> pretest_kc;
   // Classroom runs.
   std::optional<Trajectory> trajectory;
@@ -71,7 +72,9 @@ class ExperimentStore {
 
  private:
   void create_schema();
+  bool runs_have_column(const char* name);
   Database db_;
+  bool has_relayed_ = false;  // databases written before relays have no runs.relayed
   std::mutex mutex_;
 };
 

@@ -92,7 +92,7 @@ TEST(ExperimentStore, ADatabaseWithoutItsWriteAheadLogIsRecognised) {
     r.key = {"test", "A", 0};
     store.save(r);
     std::filesystem::copy_file(db, dir / "copy" / "experiment.db");  // the writer is still open
-    EXPECT_FALSE(write_ahead_log_missing(db));  // its log is there
+    EXPECT_FALSE(write_ahead_log_missing(db));                       // its log is there
   }
   EXPECT_TRUE(write_ahead_log_missing(dir / "copy" / "experiment.db"));
   EXPECT_FALSE(write_ahead_log_missing(db));  // closed cleanly: rollback-journal mode
@@ -155,6 +155,52 @@ TEST(ExperimentStore, AStoredValueThatDoesNotParseNamesTheDatabaseTableAndRow) {
   expect_row_error("row_trajectory",
                    "INSERT INTO trajectories (student, data) VALUES (1, x'00010203')",
                    "table trajectories, row 1", true);
+}
+
+TEST(ExperimentStore, KeepsRelaysAndReadsADatabaseFromBeforeThem) {
+  const auto dir = testing::scratch_path("store_relays");
+  std::filesystem::create_directories(dir);
+  const auto db = dir / "experiment.db";
+  {
+    // The runs table as written before relays existed, with one run.
+    Database raw(db, Database::Mode::kReadWrite);
+    raw.execute(R"sql(
+      CREATE TABLE config (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+      CREATE TABLE runs (
+        phase TEXT NOT NULL, condition TEXT NOT NULL, student INTEGER NOT NULL,
+        student_type INTEGER NOT NULL, seed INTEGER NOT NULL, final_score REAL NOT NULL,
+        episodes INTEGER NOT NULL, wall_time_s REAL NOT NULL,
+        selected INTEGER, neighbours TEXT, pretest_kc BLOB,
+        PRIMARY KEY (phase, condition, student));
+      CREATE TABLE curves (
+        phase TEXT NOT NULL, condition TEXT NOT NULL, student INTEGER NOT NULL,
+        step INTEGER NOT NULL, score REAL NOT NULL,
+        PRIMARY KEY (phase, condition, student, step));
+      INSERT INTO runs VALUES ('test', 'IN-R', 0, 1, 7, 50.0, 10, 0.5, 3, '3,4', NULL);
+    )sql");
+  }
+  {
+    ExperimentStore old(db, Database::Mode::kReadOnly);  // read as it is
+    const auto runs = old.runs("test");
+    ASSERT_EQ(runs.size(), 1u);
+    EXPECT_EQ(runs[0].neighbours, (std::vector<int>{3, 4}));
+    EXPECT_TRUE(runs[0].relayed.empty());
+  }
+  {
+    ExperimentStore store(db);  // gains the column
+    RunRecord r;
+    r.key = {"test", "IN-R-kNN", 1};
+    r.selected = 3;
+    r.relayed = {4, 12};
+    store.save(r);
+  }
+  ExperimentStore store(db, Database::Mode::kReadOnly);
+  const auto runs = store.runs("test");
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_TRUE(runs[0].relayed.empty());  // IN-R: none
+  EXPECT_EQ(runs[1].relayed, (std::vector<int>{4, 12}));
+  std::filesystem::remove_all(dir);
+  expect_row_error("row_relayed", "UPDATE runs SET relayed = '4;5'", "column relayed holds '4;5'");
 }
 
 TEST(ExperimentStore, RefusesAFileThatIsNotAMetaaclDatabase) {

@@ -8,7 +8,10 @@ namespace metaacl::store {
 namespace {
 
 constexpr std::uint64_t kMagic = 0x314e55524c43414dULL;  // "MACLRUN1"
+// Version 2 adds the ids a relay went on to (docs/beyond.md) after the neighbours; a record
+// without any is written as version 1, as before, so that every record has one encoding.
 constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersionWithRelays = 2;
 
 }  // namespace
 
@@ -43,7 +46,7 @@ std::vector<SampledTask> decode_samples(const std::vector<std::uint8_t>& blob) {
 std::vector<std::uint8_t> encode_run_record(const RunRecord& record) {
   Writer w;
   w.put(kMagic);
-  w.put(kVersion);
+  w.put(record.relayed.empty() ? kVersion : kVersionWithRelays);
   w.put_string(record.key.phase);
   w.put_string(record.key.condition);
   w.put<std::int32_t>(record.key.student);
@@ -60,6 +63,10 @@ std::vector<std::uint8_t> encode_run_record(const RunRecord& record) {
   w.put<std::int32_t>(record.selected);
   w.put<std::uint32_t>(static_cast<std::uint32_t>(record.neighbours.size()));
   for (const int n : record.neighbours) w.put<std::int32_t>(n);
+  if (!record.relayed.empty()) {
+    w.put<std::uint32_t>(static_cast<std::uint32_t>(record.relayed.size()));
+    for (const int id : record.relayed) w.put<std::int32_t>(id);
+  }
   w.put<std::uint8_t>(record.pretest_kc.has_value());
   if (record.pretest_kc) w.put_vector(*record.pretest_kc);
   w.put<std::uint8_t>(record.trajectory.has_value());
@@ -73,7 +80,8 @@ namespace {
 // A presence flag: 0 or 1, anything else is a damaged record (and would not encode back).
 bool get_flag(Reader& r, const char* what) {
   const auto flag = r.get<std::uint8_t>();
-  if (flag > 1) throw StoreError(fmt::format("corrupted run record: the {} flag is {}", what, flag));
+  if (flag > 1)
+    throw StoreError(fmt::format("corrupted run record: the {} flag is {}", what, flag));
   return flag == 1;
 }
 
@@ -83,8 +91,10 @@ RunRecord decode_run_record(const std::vector<std::uint8_t>& blob) {
   Reader r(blob);
   if (r.get<std::uint64_t>() != kMagic) throw StoreError("not a metaacl run record");
   const auto version = r.get<std::uint32_t>();
-  if (version != kVersion)
-    throw StoreError(fmt::format("run record version {}, expected {}", version, kVersion));
+  if (version != kVersion && version != kVersionWithRelays) {
+    throw StoreError(fmt::format("run record version {}, expected {} or {}", version, kVersion,
+                                 kVersionWithRelays));
+  }
   RunRecord record;
   record.key.phase = r.get_string();
   record.key.condition = r.get_string();
@@ -102,6 +112,11 @@ RunRecord decode_run_record(const std::vector<std::uint8_t>& blob) {
   record.selected = r.get<std::int32_t>();
   const auto neighbours = r.get<std::uint32_t>();
   for (std::uint32_t i = 0; i < neighbours; ++i) record.neighbours.push_back(r.get<std::int32_t>());
+  if (version == kVersionWithRelays) {
+    const auto relayed = r.get<std::uint32_t>();
+    if (relayed == 0) throw StoreError("corrupted run record: version 2 without relays");
+    for (std::uint32_t i = 0; i < relayed; ++i) record.relayed.push_back(r.get<std::int32_t>());
+  }
   if (get_flag(r, "pre-test KC")) record.pretest_kc = r.get_vector();
   if (get_flag(r, "trajectory")) record.trajectory = decode_trajectory(r.get_bytes());
   record.samples = decode_samples(r.get_bytes());

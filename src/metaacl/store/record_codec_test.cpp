@@ -54,14 +54,45 @@ TEST(RecordCodec, RefusesForeignTruncatedAndPaddedBlobs) {
   foreign[0] ^= 0x01;
   EXPECT_THROW(decode_run_record(foreign), StoreError);
   auto newer = good;
-  newer[8] += 1;  // the version follows the 8-byte magic
+  newer[8] += 2;  // the version follows the 8-byte magic; 3 is unknown
   EXPECT_THROW(decode_run_record(newer), StoreError);
   for (std::size_t cut = 0; cut < good.size(); cut += 7)
-    EXPECT_THROW(decode_run_record({good.begin(), good.begin() + static_cast<long>(cut)}), StoreError)
+    EXPECT_THROW(decode_run_record({good.begin(), good.begin() + static_cast<long>(cut)}),
+                 StoreError)
         << cut;
   auto padded = good;
   padded.push_back(0);
   EXPECT_THROW(decode_run_record(padded), StoreError);
+}
+
+TEST(RecordCodec, ARelayedListIsVersionTwoAndARecordWithoutOneStaysVersionOne) {
+  RunRecord record = sample_record();
+  EXPECT_EQ(encode_run_record(record)[8], 1);  // as written before relays existed
+  record.relayed = {5, 9, 77};
+  const auto blob = encode_run_record(record);
+  EXPECT_EQ(blob[8], 2);
+  const RunRecord out = decode_run_record(blob);
+  EXPECT_EQ(out.relayed, record.relayed);
+  EXPECT_EQ(out.neighbours, record.neighbours);
+  EXPECT_EQ(encode_run_record(out), blob);
+  // Version 2 with an empty list would not encode back to itself: refused.
+  std::vector<std::uint8_t> empty = encode_run_record(sample_record());
+  empty[8] = 2;
+  // magic, version, "test", "AGAIN-R", student, type, seed, score, episodes, wall time, the
+  // curve's size and 3 points, selected, the neighbours' count and 3 ids.
+  const std::size_t after_neighbours =
+      8 + 4 + (4 + 4) + (4 + 7) + 4 + 4 + 8 + 8 + 8 + 8 + 8 + 3 * 16 + 4 + 4 + 3 * 4;
+  const std::uint8_t zero[4] = {0, 0, 0, 0};
+  empty.insert(empty.begin() + static_cast<long>(after_neighbours), zero, zero + 4);
+  try {
+    decode_run_record(empty);
+    ADD_FAILURE() << "a version 2 record without relays was accepted";
+  } catch (const StoreError& error) {
+    EXPECT_NE(std::string(error.what()).find("version 2 without relays"), std::string::npos)
+        << error.what();
+  }
+  empty[after_neighbours] = 1;  // one relay: the next 4 bytes become its id, the rest misread
+  EXPECT_THROW(decode_run_record(empty), StoreError);
 }
 
 // Found by fuzz/codec_fuzz: a presence flag of 2 was read as "present" and written back as 1.
@@ -77,7 +108,8 @@ TEST(RecordCodec, RefusesAFlagThatIsNeitherZeroNorOne) {
     decode_run_record(blob);
     FAIL() << "accepted";
   } catch (const StoreError& error) {
-    EXPECT_NE(std::string(error.what()).find("the pre-test KC flag is 2"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("the pre-test KC flag is 2"), std::string::npos)
+        << error.what();
   }
 }
 
