@@ -213,8 +213,9 @@ void bind_teachers(py::module_& m) {
       .def_property_readonly(
           "fits", &PyTeacher::fits,
           "ALP-GMM's fits: dicts of episode, weights, means, covariances, mean_alps.")
-      .def_property_readonly("choice", &PyTeacher::choice,
-                             "AGAIN/IN: {'selected': id, 'neighbours': [...]} once chosen.")
+      .def_property_readonly(
+          "choice", &PyTeacher::choice,
+          "AGAIN/IN: {'selected': id, 'neighbours': [...], 'relayed': [...]} once chosen.")
       .def_property_readonly("task_space",
                              [](const PyTeacher& t) { return describe_task_space(t.space()); })
       .def("_log", &PyTeacher::log, "The calls so far (pickling keeps them).")

@@ -125,10 +125,8 @@ void ExperimentStore::save(const RunRecord& r) {
   {
     auto insert = db_.prepare(
         "INSERT OR REPLACE INTO runs (phase, condition, student, student_type, seed, final_score, "
-        "episodes, "
-        "wall_time_s, selected, neighbours, pretest_kc, relayed) VALUES (?, ?, ?, ?, ?, ?, ?, ?, "
-        "?, "
-        "?, ?, ?)");
+        "episodes, wall_time_s, selected, neighbours, pretest_kc, relayed) "
+        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     insert.bind(1, r.key.phase).bind(2, r.key.condition).bind(3, std::int64_t{r.key.student});
     insert.bind(4, std::int64_t{r.student_type}).bind(5, static_cast<std::int64_t>(r.seed));
     insert.bind(6, r.final_score)

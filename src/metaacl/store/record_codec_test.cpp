@@ -21,6 +21,16 @@ RunRecord sample_record() {
   return r;
 }
 
+// Decoding `blob` must fail with a message holding `fragment`.
+void expect_decode_error(const std::vector<std::uint8_t>& blob, const std::string& fragment) {
+  try {
+    decode_run_record(blob);
+    ADD_FAILURE() << "accepted; expected an error with '" << fragment << "'";
+  } catch (const StoreError& error) {
+    EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
+  }
+}
+
 TEST(RecordCodec, RoundTripKeepsEveryField) {
   const RunRecord in = sample_record();
   const RunRecord out = decode_run_record(encode_run_record(in));
@@ -84,13 +94,7 @@ TEST(RecordCodec, ARelayedListIsVersionTwoAndARecordWithoutOneStaysVersionOne) {
       8 + 4 + (4 + 4) + (4 + 7) + 4 + 4 + 8 + 8 + 8 + 8 + 8 + 3 * 16 + 4 + 4 + 3 * 4;
   const std::uint8_t zero[4] = {0, 0, 0, 0};
   empty.insert(empty.begin() + static_cast<long>(after_neighbours), zero, zero + 4);
-  try {
-    decode_run_record(empty);
-    ADD_FAILURE() << "a version 2 record without relays was accepted";
-  } catch (const StoreError& error) {
-    EXPECT_NE(std::string(error.what()).find("version 2 without relays"), std::string::npos)
-        << error.what();
-  }
+  expect_decode_error(empty, "version 2 without relays");
   empty[after_neighbours] = 1;  // one relay: the next 4 bytes become its id, the rest misread
   EXPECT_THROW(decode_run_record(empty), StoreError);
 }
@@ -104,13 +108,7 @@ TEST(RecordCodec, RefusesAFlagThatIsNeitherZeroNorOne) {
   const std::size_t kc_flag = blob.size() - 2 - 8 - 4;
   ASSERT_EQ(blob[kc_flag], 0);
   blob[kc_flag] = 2;
-  try {
-    decode_run_record(blob);
-    FAIL() << "accepted";
-  } catch (const StoreError& error) {
-    EXPECT_NE(std::string(error.what()).find("the pre-test KC flag is 2"), std::string::npos)
-        << error.what();
-  }
+  expect_decode_error(blob, "the pre-test KC flag is 2");
 }
 
 TEST(RecordCodec, SampledTasksRoundTripAndRefuseTrailingBytes) {

@@ -28,10 +28,7 @@ class PriorSource {
   virtual std::optional<CurriculumPriors> next_priors() { return std::nullopt; }
   // The niches of the last GMM of each of the first `count` candidates other than the one
   // followed now (an end pool, docs/beyond.md).
-  virtual std::vector<Niche> neighbours_last_niches(int count) {
-    (void)count;
-    return {};
-  }
+  virtual std::vector<Niche> neighbours_last_niches(int /*count*/) { return {}; }
 };
 
 }  // namespace metaacl
