@@ -6,7 +6,8 @@ Rewards given to `update` are in [0, 1], or in `reward_range=(low, high)` when y
 (the paper's Box2D returns: (-150, 350)), mapped linearly and clipped.
 
 Every teacher has `sample()`, `update(task, reward)`, `observe_kc(kc)`, and the records
-`origins` (per task: 0 uniform, 1 an ALP-GMM Gaussian, 2 an IN niche), `fits` (ALP-GMM) and
+`origins` (per task: 0 uniform, 1 an ALP-GMM Gaussian, 2 an IN niche), `fits` (of the ALP-GMM it
+runs: ALP-GMM itself, AGAIN's own, IN's while it pre-trains) and
 `choice` (AGAIN, IN: the earlier student followed).
 """
 import json as _json

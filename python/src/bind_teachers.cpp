@@ -136,6 +136,8 @@ class PyTeacher {
   }
 
   const AlpGmmTeacher* alp_gmm() const { return alp_gmm_; }
+  // True when the teacher is ALP-GMM itself (not AGAIN or IN running one).
+  bool is_alp_gmm() const { return alp_gmm_ != nullptr && alp_gmm_ == teacher_.get(); }
   // The normalised rewards the teacher was given, one per update (a classroom's R_raw).
   std::vector<double> rewards() const {
     std::vector<double> normalised;
@@ -172,7 +174,7 @@ Trajectory trajectory_of(const py::object& teacher, int id, int student_type,
                          const std::vector<double>& scores, long long pretest_at,
                          long long final_step, double lp_threshold) {
   const PyTeacher& t = teacher.cast<const PyTeacher&>();
-  if (!t.alp_gmm())
+  if (!t.is_alp_gmm())
     throw InvalidArgument("a classroom student's teacher must be metaacl.teachers.AlpGmm");
   Trajectory trajectory;
   trajectory.id = id;
@@ -212,7 +214,8 @@ void bind_teachers(py::module_& m) {
                              "Per sampled task: 0 uniform, 1 an ALP-GMM Gaussian, 2 an IN niche.")
       .def_property_readonly(
           "fits", &PyTeacher::fits,
-          "ALP-GMM's fits: dicts of episode, weights, means, covariances, mean_alps.")
+          "The fits of the ALP-GMM the teacher runs (ALP-GMM itself, AGAIN's own, IN's while it "
+          "pre-trains): dicts of episode, weights, means, covariances, mean_alps.")
       .def_property_readonly(
           "choice", &PyTeacher::choice,
           "AGAIN/IN: {'selected': id, 'neighbours': [...], 'relayed': [...]} once chosen.")

@@ -67,6 +67,10 @@ def test_again_pretrains_selects_at_the_pretest_and_follows_the_niches(classroom
     assert set(origins[:PRETEST]) <= {teachers.ORIGIN_UNIFORM, teachers.ORIGIN_ALP_GMM}
     assert (origins[PRETEST:] == teachers.ORIGIN_NICHE).mean() > 0.1  # IN's niches, after it
     assert student.score() > 0.0
+    assert teacher.fits and teacher.fits[-1]["episode"] == BUDGET  # AGAIN's ALP-GMM fits
+    with pytest.raises(ValueError, match="AlpGmm"):  # a classroom student is ALP-GMM's
+        classroom.add(teacher, student.kc(), student.kc(), [0.0, 1.0], student_type=1,
+                      final_step=BUDGET)
     follow = teachers.In([0, 0], [1, 1], history=history, trajectory=history.eligible_ids[0])
     assert not follow.awaits_pretest and follow.choice["selected"] == history.eligible_ids[0]
     follow.sample()

@@ -129,6 +129,8 @@ void read_shared_teacher_settings(MapReader& r, ExperimentConfig& c, const std::
 void read_phases(MapReader& r, ExperimentConfig& c, const std::string& source) {
   auto types = [](const std::string& v) { return v == "random" || v == "each"; };
   if (YAML::Node classroom = r.child("classroom")) {
+    if (c.online_history())
+      r.fail("classroom", "has no use with history: online (the test students make H)");
     MapReader m(classroom, source, "classroom");
     m.read("students", c.classroom_students, at_least(0), ">= 0");
     m.read<std::string>("types", c.classroom_types, types, "random or each");
@@ -142,6 +144,9 @@ void read_phases(MapReader& r, ExperimentConfig& c, const std::string& source) {
     MapReader m(test, source, "test");
     m.read("students", c.test_students, at_least(1), ">= 1");
     m.read<std::string>("types", c.test_types, types, "random or each");
+    if (m.child("wave") && !c.online_history())
+      m.fail(m.key_path("wave"), "applies to history: online only");
+    m.read("wave", c.online_wave, at_least(1), ">= 1");
     m.finish();
   }
   if (YAML::Node report = r.child("report")) {
@@ -242,6 +247,14 @@ void validate_conditions(const ExperimentConfig& c, const MapReader& r) {
       r.fail(at + ".relay_after", "does not apply to selection: self (one trajectory only)");
     if (again.end_pool > 0 && condition.selection == PriorSelection::kSelf)
       r.fail(at + ".end_pool", "does not apply to selection: self (one trajectory only)");
+    if (c.online_history() && condition.uses_history() &&
+        (condition.selection == PriorSelection::kGroundTruth ||
+         condition.selection == PriorSelection::kSelf)) {
+      r.fail(at + ".selection",
+             fmt::format("= {} does not apply to history: online (an early wave may hold no "
+                         "student of the type; use kc or random)",
+                         to_string(condition.selection)));
+    }
     if (kc_selection && c.pretest_at % c.eval_every != 0) {
       r.fail("pretest_at",
              fmt::format("= {} must be a multiple of eval_every = {} (the classroom's "
@@ -371,7 +384,8 @@ ExperimentConfig load_experiment_config(const std::filesystem::path& path,
   text << file.rdbuf();
   ExperimentConfig config = parse_experiment_config(text.str(), path.string(), overrides);
   if (config.name.empty()) config.name = path.stem().string();
-  if (config.history != "classroom" && std::filesystem::path(config.history).is_relative()) {
+  if (config.history != "classroom" && !config.online_history() &&
+      std::filesystem::path(config.history).is_relative()) {
     config.history = (path.parent_path() / config.history).string();
   }
   return config;

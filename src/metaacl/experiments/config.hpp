@@ -67,10 +67,14 @@ struct ExperimentConfig {
   // Trying AGAIN: one classroom run per test student, of the same student and seed as the
   // test phase's runs; conditions with `selection: self` take their priors from it.
   bool classroom_paired = false;
-  std::string history = "classroom";  // "classroom" or another experiment's .db file
+  // "classroom", another experiment's folder or .db file, or "online": no classroom; the test
+  // students are taught in waves of `online_wave` (index order), and each condition's H holds
+  // the trajectories of its own students of the earlier waves (docs/beyond.md).
+  std::string history = "classroom";
   // Test phase.
   int test_students = 48;
   std::string test_types = "random";  // random | each
+  int online_wave = 8;                // test.wave: students per wave of an online history
   std::vector<ConditionConfig> conditions;
   std::string baseline = "ALP-GMM";
   int jobs = 0;  // 0: all cores
@@ -80,6 +84,7 @@ struct ExperimentConfig {
   long long checkpoint_every = -1;
 
   bool box2d() const { return env == "parkour" || env == "bipedal-walker"; }
+  bool online_history() const { return history == "online"; }
   long long condition_budget(const ConditionConfig& c) const { return c.budget > 0 ? c.budget : budget; }
 };
 

@@ -73,7 +73,7 @@ nlohmann::json to_json(const ExperimentConfig& c) {
   for (const auto& d : c.conditions) conditions.push_back(condition_json(d));
   const nlohmann::json leg_scale =
       c.leg_scale < 0 ? nlohmann::json("random") : nlohmann::json(c.leg_scale);
-  return {{"name", c.name},
+  nlohmann::json json = {{"name", c.name},
           {"seed", c.seed},
           {"env",
            {{"name", c.env},
@@ -100,6 +100,11 @@ nlohmann::json to_json(const ExperimentConfig& c) {
           {"test", {{"students", c.test_students}, {"types", c.test_types}}},
           {"report", {{"baseline", c.baseline}}},
           {"conditions", conditions}};
+  if (c.online_history()) {  // no classroom; the wave decides which trajectories H holds
+    json.erase("classroom");
+    json["test"]["wave"] = c.online_wave;
+  }
+  return json;
 }
 
 ExperimentConfig read_saved_config(store::ExperimentStore& store, const std::filesystem::path& db) {

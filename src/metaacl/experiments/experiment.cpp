@@ -9,6 +9,7 @@
 #include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/experiments/executor.hpp"
 #include "metaacl/experiments/experiment_plan.hpp"
+#include "metaacl/experiments/online_history.hpp"
 #include "metaacl/experiments/run_files.hpp"
 #include "metaacl/students/drl_plugin.hpp"
 
@@ -139,7 +140,7 @@ std::string lost_log_warning(const std::filesystem::path& dir_or_db) {
 }
 
 void check_history_source(const ExperimentConfig& config) {
-  if (!needs_history(config) || config.history == "classroom") return;
+  if (!needs_history(config) || config.history == "classroom" || config.online_history()) return;
   const std::filesystem::path db = history_database(config);
   if (!std::filesystem::exists(db)) {
     throw InvalidArgument(fmt::format("history: {} does not exist (an experiment folder or its "
@@ -192,50 +193,78 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
   std::atomic<bool> stop{false};
   std::atomic<long long> new_runs{0};
 
-  auto run_phase = [&](const std::string& phase, const History& history) {
+  // Runs `specs`, some of phase `phase`'s runs, each with the H `history_of` gives it; `done`
+  // counts the phase's finished runs.
+  auto run_specs = [&](const std::string& phase, const std::vector<const RunSpec*>& specs,
+                       const std::function<const History&(const RunSpec&)>& history_of,
+                       std::atomic<long long>& done) {
+    const long long total = static_cast<long long>(plan.phase(phase).size());
     std::vector<const RunSpec*> todo;
-    for (const RunSpec& spec : plan.phase(phase)) {
-      if (finished.count(spec.key)) {
+    for (const RunSpec* spec : specs) {
+      if (finished.count(spec->key)) {
         ++outcome.runs_skipped;
+        ++done;
       } else {
-        todo.push_back(&spec);
+        todo.push_back(spec);
       }
     }
-    const long long total = static_cast<long long>(plan.phase(phase).size());
-    std::atomic<long long> done{total - static_cast<long long>(todo.size())};
     std::mutex progress_mutex;
     if (options.on_progress) options.on_progress({phase, done, total, nullptr});
     executor.run(
         todo.size(),
         [&](std::size_t i) {
-          run_and_commit(config, dir, *todo[i], history, options.interrupt,
+          run_and_commit(config, dir, *todo[i], history_of(*todo[i]), options.interrupt,
                          [&](const store::RunRecord& record) {
                            store.save(record);
                            ++done;
                            if (options.stop_after_runs >= 0 &&
                                ++new_runs >= options.stop_after_runs)
                              stop = true;
-                           if (options.on_progress) {
-                             std::lock_guard lock(progress_mutex);
+                           std::lock_guard lock(progress_mutex);
+                           ++outcome.runs_done;
+                           if (options.on_progress)
                              options.on_progress({phase, done, total, &record});
-                           }
                          });
         },
         &stop);
-    outcome.runs_done += done - (total - static_cast<long long>(todo.size()));
+  };
+  auto whole_phase = [&](const std::string& phase) {
+    std::vector<const RunSpec*> specs;
+    for (const RunSpec& spec : plan.phase(phase)) specs.push_back(&spec);
+    return specs;
   };
 
   if (!plan.classroom_runs.empty()) {
-    run_phase("classroom", History());
+    const History none;
+    std::atomic<long long> done{0};
+    run_specs("classroom", whole_phase("classroom"),
+              [&](const RunSpec&) -> const History& { return none; }, done);
     if (stop) return outcome;
   }
-  run_phase("test", test_history(config, history_trajectories(config, store)));
+  std::atomic<long long> done{0};
+  if (config.online_history()) {
+    // Wave after wave: a wave's runs see the trajectories of the waves before it.
+    for (int wave = 0; wave < online_wave_count(config) && !stop; ++wave) {
+      const OnlineHistories histories(config, store, wave);
+      run_specs("test", online_wave_runs(plan, config, wave),
+                [&](const RunSpec& spec) -> const History& {
+                  return histories.of(spec.condition->name);
+                },
+                done);
+    }
+  } else {
+    const History history = test_history(config, history_trajectories(config, store));
+    run_specs("test", whole_phase("test"),
+              [&](const RunSpec&) -> const History& { return history; }, done);
+  }
   outcome.complete = !stop;
   return outcome;
 }
 
 void run_experiment_task(const ExperimentConfig& config, const std::filesystem::path& dir,
                          const store::RunKey& key, const std::atomic<bool>* interrupt) {
+  if (config.online_history())
+    throw InvalidArgument("history: online runs with metaacl run only (its waves are chained)");
   const ExperimentPlan plan = plan_experiment(config, dir);
   const RunSpec* spec = plan.find(key);
   if (!spec) {

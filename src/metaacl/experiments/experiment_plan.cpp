@@ -58,6 +58,8 @@ std::vector<RunSpec> test_runs(const ExperimentConfig& config, const std::filesy
       spec.condition = &condition;
       spec.budget = config.condition_budget(condition);
       spec.keep_samples = j == 0;
+      // An online history grows from the trajectories of the test runs that use it.
+      spec.record_trajectory = config.online_history() && condition.uses_history();
       if (condition.fine_tune) spec.load_networks_from = classroom_networks(dir, j);
       specs.push_back(std::move(spec));
     }

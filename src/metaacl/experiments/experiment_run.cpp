@@ -57,15 +57,32 @@ void record_choice(const PriorChoice& choice, store::RunRecord& record) {
   record.pretest_kc = choice.pretest_kc;
 }
 
-// A classroom run's trajectory: the ALP-GMM fits and, per fit, R's reward mean.
-Trajectory classroom_trajectory(const ExperimentConfig& config, const RunSpec& spec,
-                                const AlpGmmTeacher& teacher, const std::vector<double>& rewards,
-                                const TrainingResult& result, Trajectory trajectory) {
+// A run's trajectory: the fits of the ALP-GMM that heard every episode (the teacher itself in
+// the classroom, AGAIN's or IN's own in an online history) and, per fit, R's reward mean.
+Trajectory run_trajectory(const ExperimentConfig& config, const RunSpec& spec,
+                          const AlpGmmTeacher& alp_gmm, const std::vector<double>& source_lps,
+                          const std::vector<double>& rewards, const TrainingResult& result,
+                          Trajectory trajectory) {
   trajectory.id = spec.key.student;
   trajectory.descriptor = describe_student(spec);
-  complete_trajectory(trajectory, teacher, rewards, config.lp_threshold);
+  complete_trajectory(trajectory, alp_gmm.fits(), source_lps, rewards, config.lp_threshold);
   for (const auto& point : result.curve) trajectory.curve_scores.push_back(point.score);
   return trajectory;
+}
+
+// The teacher a run is built with. In an online history (docs/beyond.md), AGAIN and IN teach
+// as ALP-GMM (with their ρ_high) while H holds no eligible trajectory, and IN's ALP-GMM keeps
+// fitting after pre-training so that the run leaves a trajectory.
+TeacherOptions run_teacher(const ExperimentConfig& config, const RunSpec& spec,
+                           const History& history) {
+  TeacherOptions teacher = spec.condition->teacher;
+  if (!config.online_history() || !spec.condition->uses_history()) return teacher;
+  if (history.size() == 0) {
+    teacher.kind = TeacherKind::kAlpGmm;
+    return teacher;
+  }
+  teacher.again.fit_alp_gmm_throughout = spec.record_trajectory;
+  return teacher;
 }
 
 // What a checkpoint must have been written for: this run of this configuration.
@@ -84,6 +101,7 @@ struct RunObserver {
   store::RunRecord& record;
   Trajectory trajectory;
   std::vector<double> rewards;
+  std::vector<double> source_lps;  // per task: Teacher::last_source_lp (R_raw)
   long long episode = 0;
 
   TrainingHooks hooks() {
@@ -103,7 +121,10 @@ struct RunObserver {
   }
 
   void on_update(const Task& task, double reward) {
-    if (spec.record_trajectory) rewards.push_back(reward);
+    if (spec.record_trajectory) {
+      rewards.push_back(reward);
+      source_lps.push_back(teacher.last_source_lp());
+    }
     // Every 10th of the toy's 200k episodes; every episode of a Box2D run, which has far fewer.
     if (spec.keep_samples && (config.box2d() || episode % 10 == 0)) {
       record.samples.push_back({static_cast<float>(task[0]), static_cast<float>(task[1]),
@@ -131,12 +152,14 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
   std::unique_ptr<Student> owned_student =
       make_student(config, spec.student, spec.seed, fine_tuned);
   if (fine_tuned) owned_student->load_networks(spec.load_networks_from);
-  std::unique_ptr<HistoryPriors> priors = history_priors(config, spec, history);
+  const TeacherOptions teacher = run_teacher(config, spec, history);
+  std::unique_ptr<HistoryPriors> priors =
+      uses_history(teacher.kind) ? history_priors(config, spec, history) : nullptr;
   // From here on the run sees the student through the run's checkpoint session: after a
   // resume it replays the checkpoint's tape first (run_checkpoint.hpp).
-  StudentRun run(*owned_student, spec.condition->teacher, spec.seed, priors.get(), checkpoints,
+  StudentRun run(*owned_student, teacher, spec.seed, priors.get(), checkpoints,
                  run_fingerprint(config, spec));
-  RunObserver observer{config, spec, run.student(), run.teacher(), record, {}, {}, 0};
+  RunObserver observer{config, spec, run.student(), run.teacher(), record, {}, {}, {}, 0};
   const TrainingResult result =
       run.train(spec.budget, config.eval_every, config.pretest_at, observer.hooks());
   record.final_score = result.final_score;
@@ -145,9 +168,10 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
   if (priors) record_choice(priors->choice(), record);
   if (spec.record_trajectory) {
     // The classroom is ALP-GMM by definition (paper §3); its fits make the trajectory.
-    METAACL_CHECK(run.alp_gmm() != nullptr, "a classroom run without ALP-GMM");
-    record.trajectory = classroom_trajectory(config, spec, *run.alp_gmm(), observer.rewards, result,
-                                             std::move(observer.trajectory));
+    METAACL_CHECK(run.alp_gmm() != nullptr, "a run that records a trajectory without ALP-GMM");
+    record.trajectory =
+        run_trajectory(config, spec, *run.alp_gmm(), observer.source_lps, observer.rewards, result,
+                       std::move(observer.trajectory));
   }
   if (!spec.save_networks_to.empty()) owned_student->save_networks(spec.save_networks_to);
   record.wall_time_s = run.wall_time_s();

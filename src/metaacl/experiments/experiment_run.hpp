@@ -19,7 +19,7 @@ struct RunSpec {
   std::uint64_t seed = 0;  // the teacher's seed; the student's derives from it
   const ConditionConfig* condition = nullptr;
   long long budget = 0;
-  bool record_trajectory = false;  // classroom runs
+  bool record_trajectory = false;  // classroom runs; again/in test runs of an online history
   bool keep_samples = false;       // keep every 10th sampled task (for the plots)
   std::filesystem::path save_networks_to;    // DRL classroom runs that a fine-tuning run reuses
   std::filesystem::path load_networks_from;  // fine-tuning runs

@@ -88,6 +88,42 @@ std::filesystem::path final_scores(const std::vector<store::RunRecord>& runs,
   return path;
 }
 
+// An online history: the final score of the n-th student taught against n, per condition (points),
+// and the mean of each wave (line).
+std::optional<std::filesystem::path> scores_by_student(const std::vector<store::RunRecord>& runs,
+                                                       const ExperimentConfig& config,
+                                                       const std::filesystem::path& dir) {
+  if (!config.online_history() || runs.empty()) return std::nullopt;
+  Figure figure(1000, 560,
+                fmt::format("{}: the n-th student's final score (points), mean of each wave of {} "
+                            "(lines)",
+                            config.name, config.online_wave),
+                "n (students taught so far by the condition, + 1)", "% mastered at the end");
+  const auto names = condition_names(config);
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    std::vector<double> x, y;
+    std::map<int, std::vector<double>> by_wave;
+    for (const auto& run : runs) {
+      if (run.key.condition != names[c]) continue;
+      x.push_back(run.key.student + 1.0);
+      y.push_back(run.final_score);
+      by_wave[run.key.student / config.online_wave].push_back(run.final_score);
+    }
+    std::vector<double> wave_x, wave_mean;
+    for (const auto& [wave, scores] : by_wave) {
+      wave_x.push_back((wave + 0.5) * config.online_wave + 0.5);
+      wave_mean.push_back(stats::mean(scores));
+    }
+    const Color color = plot::palette(static_cast<int>(c % 10));
+    figure.points(x, y, color.with_alpha(0.35), 2.5);
+    figure.line(wave_x, wave_mean, color, names[c], 2.0, (c / 10) % 2 == 1);
+  }
+  figure.y_range(0, 105);
+  const auto path = dir / "scores_by_student.png";
+  figure.save_png(path);
+  return path;
+}
+
 std::optional<std::filesystem::path> kc_pca(const std::vector<Trajectory>& classroom,
                                             const std::vector<store::RunRecord>& runs,
                                             const ExperimentConfig& config,
@@ -230,6 +266,7 @@ std::vector<std::filesystem::path> write_experiment_plots(const std::filesystem:
     written.push_back(learning_curves(runs, config, plots));
     written.push_back(final_scores(runs, config, plots));
   }
+  if (auto path = scores_by_student(runs, config, plots)) written.push_back(*path);
   if (auto path = kc_pca(classroom, runs, config, plots)) written.push_back(*path);
   if (auto path = task_sampling(samples, sampled, config, plots)) written.push_back(*path);
   return written;

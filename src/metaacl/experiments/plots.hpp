@@ -1,6 +1,8 @@
 // The experiment plots, PNG files in DIR/plots/:
 //   learning_curves.png  mean ± sem of the score per condition, the pre-test marked;
 //   final_scores.png     every test student's final score per condition, mean ± std;
+//   scores_by_student.png  an online history: the n-th student's final score against n, and
+//                        each wave's mean, per condition;
 //   kc_pca.png           2-D PCA of the classroom's pre-test KC vectors, with one new student's
 //                        KC-based selection (its neighbours and the student chosen) highlighted;
 //   task_sampling.png    the tasks one AGAIN run sampled, coloured by episode, marked by origin.

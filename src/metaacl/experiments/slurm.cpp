@@ -191,6 +191,12 @@ store::RunKey read_task(const std::filesystem::path& task_list, int index) {
 SlurmSubmission submit_to_slurm(const ExperimentConfig& config, const std::filesystem::path& dir,
                                 const SlurmOptions& options) {
   check_options(options);
+  if (config.online_history()) {
+    throw InvalidArgument(
+        "history: online runs its waves one after another, each reading the trajectories of the "
+        "ones before: run it with metaacl run (the local executor); --executor slurm does not "
+        "chain waves yet");
+  }
   const OpenedExperiment opened = open_experiment(config, dir);  // no local run writes meanwhile
   const std::unique_ptr<store::ExperimentStore>& store = opened.store;
   const std::filesystem::path root = std::filesystem::absolute(dir);

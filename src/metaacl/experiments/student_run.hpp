@@ -26,7 +26,7 @@ class StudentRun {
   // What the hooks may look at: the student as the loop sees it, and the teacher.
   Student& student() { return session_.student(); }
   const Teacher& teacher() const { return *teacher_; }
-  // The teacher when it is ALP-GMM (its fits and Gaussians), else nullptr.
+  // The ALP-GMM the teacher runs (ALP-GMM itself, or AGAIN's and IN's), else nullptr.
   const AlpGmmTeacher* alp_gmm() const { return alp_gmm_; }
 
   // `pretest_at` is used only when the teacher awaits a pre-test. `hooks.at_episode_end` runs

@@ -1,10 +1,29 @@
 #include "metaacl/meta/trajectory.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "metaacl/core/check.hpp"
 
 namespace metaacl {
+namespace {
+
+// The LP of each task's Gaussian in the fit it was drawn from (the last fit made before it);
+// NaN for a uniform task or an index the fit does not have.
+std::vector<double> gaussian_lps(const std::vector<AlpGmmFit>& fits,
+                                 const std::vector<int>& gaussians) {
+  std::vector<double> lps(gaussians.size(), std::numeric_limits<double>::quiet_NaN());
+  std::size_t fit = 0;
+  for (std::size_t e = 0; e < gaussians.size(); ++e) {
+    while (fit + 1 < fits.size() && fits[fit + 1].episode <= static_cast<long long>(e)) ++fit;
+    if (fits.empty() || fits[fit].episode > static_cast<long long>(e)) continue;
+    const int c = gaussians[e];
+    if (c >= 0 && c < fits[fit].gmm.size()) lps[e] = fits[fit].mean_alp(c);
+  }
+  return lps;
+}
+
+}  // namespace
 
 const KcVector* Trajectory::kc_at(long long steps) const {
   for (std::size_t i = 0; i < kc_steps.size(); ++i) {
@@ -21,23 +40,19 @@ double Trajectory::largest_lp() const {
 }
 
 std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
-                                             const std::vector<int>& gaussians,
+                                             const std::vector<double>& source_lps,
                                              const std::vector<double>& rewards,
                                              double lp_threshold, int last_tasks) {
   std::vector<double> means;
-  const long long total = static_cast<long long>(std::min(gaussians.size(), rewards.size()));
+  const long long total = static_cast<long long>(std::min(source_lps.size(), rewards.size()));
   for (std::size_t t = 0; t < fits.size(); ++t) {
     const long long begin = std::min(fits[t].episode, total);
     const long long end = t + 1 < fits.size() ? std::min(fits[t + 1].episode, total) : total;
-    std::vector<bool> kept(fits[t].gmm.size());
-    for (int c = 0; c < fits[t].gmm.size(); ++c) kept[c] = fits[t].mean_alp(c) > lp_threshold;
     double sum = 0.0, window_sum = 0.0;
     int count = 0;
     for (long long e = end - 1; e >= begin; --e) {
       window_sum += rewards[e];
-      const int origin = gaussians[e];
-      if (count < last_tasks && origin >= 0 && origin < static_cast<int>(kept.size()) &&
-          kept[origin]) {
+      if (count < last_tasks && source_lps[e] > lp_threshold) {  // false for NaN
         sum += rewards[e];
         ++count;
       }
@@ -51,14 +66,29 @@ std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
   return means;
 }
 
-void complete_trajectory(Trajectory& trajectory, const AlpGmmTeacher& teacher,
-                         const std::vector<double>& rewards, double lp_threshold) {
+std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
+                                             const std::vector<int>& gaussians,
+                                             const std::vector<double>& rewards,
+                                             double lp_threshold, int last_tasks) {
+  return compute_fit_reward_means(fits, gaussian_lps(fits, gaussians), rewards, lp_threshold,
+                                  last_tasks);
+}
+
+void complete_trajectory(Trajectory& trajectory, std::vector<AlpGmmFit> fits,
+                         const std::vector<double>& source_lps, const std::vector<double>& rewards,
+                         double lp_threshold) {
   METAACL_CHECK(!trajectory.kc.empty(), "a trajectory without its final KC vector");
-  trajectory.fits = teacher.fits();
+  trajectory.fits = std::move(fits);
   trajectory.reward_lp_threshold = lp_threshold;
   trajectory.fit_reward_means =
-      compute_fit_reward_means(trajectory.fits, teacher.gaussians(), rewards, lp_threshold);
+      compute_fit_reward_means(trajectory.fits, source_lps, rewards, lp_threshold);
   trajectory.score = trajectory.kc.back().sum();  // j_s
+}
+
+void complete_trajectory(Trajectory& trajectory, const AlpGmmTeacher& teacher,
+                         const std::vector<double>& rewards, double lp_threshold) {
+  complete_trajectory(trajectory, teacher.fits(), gaussian_lps(teacher.fits(), teacher.gaussians()),
+                      rewards, lp_threshold);
 }
 
 }  // namespace metaacl

@@ -37,18 +37,30 @@ struct Trajectory {
   double largest_lp() const;
 };
 
-// R_raw (docs/reference.md §3.1): for the fit t made at episode e_t, the mean reward of the last <= 50
-// tasks of episodes [e_t, e_{t+1}) that were drawn from one of its Gaussians with mean ALP
-// > lp_threshold. When no task of the window qualifies, the mean reward of the whole window
-// (the published code's mean of nothing is NaN, a threshold no student can reach).
+// R_raw (docs/reference.md §3.1): for the fit t made at episode e_t, the mean reward of the last
+// <= 50 tasks of episodes [e_t, e_{t+1}) that were drawn from a Gaussian (or an IN niche) whose
+// LP was above lp_threshold when the task was drawn: `source_lps` holds that LP per task (NaN
+// for a task not drawn from one, Teacher::last_source_lp). When no task of the window
+// qualifies, the mean reward of the whole window (the published code's mean of nothing is NaN,
+// a threshold no student can reach).
+std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
+                                             const std::vector<double>& source_lps,  // per task
+                                             const std::vector<double>& rewards,
+                                             double lp_threshold, int last_tasks = 50);
+// The same from the Gaussian of each task of an ALP-GMM run (AlpGmmTeacher::gaussians()): its
+// LP is the mean ALP of that Gaussian in the fit the task was drawn from.
 std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
                                              const std::vector<int>& gaussians,  // per task
                                              const std::vector<double>& rewards,
                                              double lp_threshold, int last_tasks = 50);
 
-// What an ALP-GMM run gives H once its KC vectors are in `trajectory`: C_raw (the teacher's
-// fits), R_raw from the normalised rewards it was given (one per update) at `lp_threshold`, and
-// j_s, the sum of the final KC vector.
+// What a run gives H once its KC vectors are in `trajectory`: C_raw (the fits of the ALP-GMM
+// that heard every episode), R_raw from the normalised rewards (one per update) and the
+// source LPs of the tasks at `lp_threshold`, and j_s, the sum of the final KC vector.
+void complete_trajectory(Trajectory& trajectory, std::vector<AlpGmmFit> fits,
+                         const std::vector<double>& source_lps, const std::vector<double>& rewards,
+                         double lp_threshold);
+// An ALP-GMM run's, from the teacher's fits and Gaussians.
 void complete_trajectory(Trajectory& trajectory, const AlpGmmTeacher& teacher,
                          const std::vector<double>& rewards, double lp_threshold);
 

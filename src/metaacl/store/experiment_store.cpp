@@ -54,11 +54,16 @@ ExperimentStore::ExperimentStore(const std::filesystem::path& db_path, Database:
     : db_(db_path, mode) {
   if (mode == Database::Mode::kReadWrite) create_schema();
   // A file that is SQLite but not ours is rejected by name.
-  auto check = db_.prepare("SELECT count(*) FROM sqlite_master WHERE type='table' AND name='runs'");
-  check.step();
-  if (check.column_int(0) == 0)
+  if (!has_table("runs"))
     throw StoreError(fmt::format("{} is not a metaacl experiment database", db_path.string()));
   has_relayed_ = runs_have_column("relayed");
+}
+
+bool ExperimentStore::has_table(const char* name) {
+  auto tables = db_.prepare("SELECT count(*) FROM sqlite_master WHERE type='table' AND name=?");
+  tables.bind(1, std::string(name));
+  tables.step();
+  return tables.column_int(0) > 0;
 }
 
 bool ExperimentStore::runs_have_column(const char* name) {
@@ -82,6 +87,9 @@ void ExperimentStore::create_schema() {
       step INTEGER NOT NULL, score REAL NOT NULL,
       PRIMARY KEY (phase, condition, student, step));
     CREATE TABLE IF NOT EXISTS trajectories (student INTEGER PRIMARY KEY, data BLOB NOT NULL);
+    CREATE TABLE IF NOT EXISTS test_trajectories (
+      condition TEXT NOT NULL, student INTEGER NOT NULL, data BLOB NOT NULL,
+      PRIMARY KEY (condition, student));
     CREATE TABLE IF NOT EXISTS samples (
       phase TEXT NOT NULL, condition TEXT NOT NULL, student INTEGER NOT NULL, data BLOB NOT NULL,
       PRIMARY KEY (phase, condition, student));
@@ -147,10 +155,17 @@ void ExperimentStore::save(const RunRecord& r) {
     curve.bind(4, static_cast<std::int64_t>(step)).bind(5, score);
     curve.run();
   }
-  if (r.trajectory) {
+  if (r.trajectory && r.key.phase == "classroom") {
     db_.prepare("INSERT OR REPLACE INTO trajectories (student, data) VALUES (?, ?)")
         .bind(1, std::int64_t{r.key.student})
         .bind_blob(2, encode_trajectory(*r.trajectory))
+        .run();
+  } else if (r.trajectory) {
+    db_.prepare("INSERT OR REPLACE INTO test_trajectories (condition, student, data) "
+                "VALUES (?, ?, ?)")
+        .bind(1, r.key.condition)
+        .bind(2, std::int64_t{r.key.student})
+        .bind_blob(3, encode_trajectory(*r.trajectory))
         .run();
   }
   if (!r.samples.empty()) {
@@ -218,6 +233,26 @@ std::vector<Trajectory> ExperimentStore::trajectories() {
       if (trajectory.id != statement.column_int(0)) {
         throw StoreError(fmt::format("the trajectory of classroom student {} says it is student {}",
                                      statement.column_int(0), trajectory.id));
+      }
+      trajectories.push_back(std::move(trajectory));
+    });
+  }
+  return trajectories;
+}
+
+std::vector<Trajectory> ExperimentStore::test_trajectories(const std::string& condition) {
+  std::lock_guard lock(mutex_);
+  std::vector<Trajectory> trajectories;
+  if (!has_table("test_trajectories")) return trajectories;  // a database from before them
+  auto statement = db_.prepare(
+      "SELECT student, data, rowid FROM test_trajectories WHERE condition = ? ORDER BY student");
+  statement.bind(1, condition);
+  while (statement.step()) {
+    read_row(db_, "test_trajectories", statement, 2, [&] {
+      Trajectory trajectory = decode_trajectory(statement.column_blob(1));
+      if (trajectory.id != statement.column_int(0)) {
+        throw StoreError(fmt::format("the trajectory of {} student {} says it is student {}",
+                                     condition, statement.column_int(0), trajectory.id));
       }
       trajectories.push_back(std::move(trajectory));
     });

@@ -44,7 +44,7 @@ struct RunRecord {
   std::vector<int> neighbours;  // the candidates considered
   std::vector<int> relayed;     // the ids a relay went on to, in order (docs/beyond.md)
   std::optional<Eigen::VectorXd> pretest_kc;
-  // Classroom runs.
+  // Classroom runs, and the again/in test runs of an online history.
   std::optional<Trajectory> trajectory;
   // A subsample of the tasks sampled (kept for one run per condition, for plots).
   std::vector<SampledTask> samples;
@@ -64,7 +64,9 @@ class ExperimentStore {
   void save(const RunRecord& record);  // thread-safe, one transaction
 
   std::vector<RunRecord> runs(const std::string& phase);  // without trajectories and samples
-  std::vector<Trajectory> trajectories();
+  std::vector<Trajectory> trajectories();  // the classroom's
+  // The trajectories of one condition's test runs (an online history), by student.
+  std::vector<Trajectory> test_trajectories(const std::string& condition);
   std::vector<SampledTask> samples(const RunKey& key);
   std::vector<RunKey> sampled_runs();
 
@@ -72,6 +74,7 @@ class ExperimentStore {
 
  private:
   void create_schema();
+  bool has_table(const char* name);
   bool runs_have_column(const char* name);
   Database db_;
   bool has_relayed_ = false;  // databases written before relays have no runs.relayed

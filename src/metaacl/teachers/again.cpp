@@ -71,9 +71,11 @@ void AgainTeacher::observe_kc(const KcVector& kc) {
 
 Task AgainTeacher::sample() {
   last_niche_ = -1;
+  last_source_lp_ = std::numeric_limits<double>::quiet_NaN();
   if (pretraining()) {
     const Task task = alp_gmm_.sample();
     record_origin(alp_gmm_.last_origin());
+    last_source_lp_ = alp_gmm_.last_source_lp();
     return task;
   }
   if (options_.use_alp_gmm && rng_.uniform() < options_.random_ratio_low) {
@@ -89,6 +91,7 @@ Task AgainTeacher::sample() {
     lps.insert(lps.end(), alps.begin(), alps.end());
   }
   const int chosen = proportional_choice(lps, rng_);
+  last_source_lp_ = lps[chosen];
   const int niche_count = static_cast<int>(niches.size());
   if (chosen < niche_count) {
     last_niche_ = chosen;
@@ -102,8 +105,10 @@ Task AgainTeacher::sample() {
 
 void AgainTeacher::update(const Task& task, double reward) {
   check_teacher_update(space_, task, reward);
-  // ALP-GMM hears every episode (in IN alone it only matters during pre-training).
-  if (options_.use_alp_gmm || pretraining()) alp_gmm_.update(task, reward);
+  // ALP-GMM hears every episode (in IN alone it only matters during pre-training, and for a
+  // trajectory of the run).
+  if (options_.use_alp_gmm || options_.fit_alp_gmm_throughout || pretraining())
+    alp_gmm_.update(task, reward);
   if (pretraining()) return;
   const int niche = last_niche_;
   last_niche_ = -1;

@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -39,6 +40,9 @@ struct AgainOptions {
   int lp_window = 100;
   long long relay_after = 0;  // 0: no relay (the paper)
   int end_pool = 0;           // at the last GMM, add this many other candidates' last niches
+  // IN alone: ALP-GMM keeps hearing every episode after pre-training and fitting its GMMs, for
+  // the trajectory of the run (history: online). IN samples the same tasks either way.
+  bool fit_alp_gmm_throughout = false;
 };
 
 // Returns the priors of the earlier student chosen for this KC vector (may throw).
@@ -63,6 +67,7 @@ class AgainTeacher : public Teacher {
   bool awaits_pretest() const override { return pretraining() && provider_ != nullptr; }
   const TaskSpace& task_space() const override { return space_; }
   std::string name() const override;
+  double last_source_lp() const override { return last_source_lp_; }
 
   bool pretraining() const { return !curriculum_.has_value(); }
   const InSchedule* curriculum() const { return curriculum_ ? &*curriculum_ : nullptr; }
@@ -89,6 +94,7 @@ class AgainTeacher : public Teacher {
   AlpGmmTeacher alp_gmm_;
   std::optional<InSchedule> curriculum_;
   int last_niche_ = -1;  // the IN niche of the last sampled task, -1 if it came from elsewhere
+  double last_source_lp_ = std::numeric_limits<double>::quiet_NaN();
   // End-of-curriculum LP refresh.
   bool refreshing_ = false;
   std::vector<RewardWindow> niche_alps_;  // the last lp_window ALPs of each niche's tasks

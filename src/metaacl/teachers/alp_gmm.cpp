@@ -46,11 +46,14 @@ Task AlpGmmTeacher::sample() {
   const bool bootstrap = updates() < options_.bootstrap || !has_gmm();
   if (bootstrap || sampling_rng_.uniform() < options_.random_ratio) {
     gaussians_.push_back(kUniformTask);
+    last_source_lp_ = std::numeric_limits<double>::quiet_NaN();
     record_origin(TaskOrigin::kRandom);
     return sample_uniform();
   }
-  const int component = proportional_choice(current_mean_alps(), sampling_rng_);
+  const std::vector<double> alps = current_mean_alps();
+  const int component = proportional_choice(alps, sampling_rng_);
   gaussians_.push_back(component);
+  last_source_lp_ = alps[component];
   record_origin(TaskOrigin::kAlpGmm);
   return sample_gaussian(component);
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -43,6 +44,7 @@ class AlpGmmTeacher : public Teacher {
   void update(const Task& task, double reward) override;
   const TaskSpace& task_space() const override { return space_; }
   std::string name() const override { return "alp-gmm"; }
+  double last_source_lp() const override { return last_source_lp_; }
 
   // Pieces AGAIN composes with.
   Task sample_uniform();
@@ -73,6 +75,7 @@ class AlpGmmTeacher : public Teacher {
   std::vector<double> alps_;
   std::vector<AlpGmmFit> fits_;
   std::vector<int> gaussians_;
+  double last_source_lp_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace metaacl

@@ -29,8 +29,10 @@ std::unique_ptr<Teacher> make_adr(AdrOptions options, const TaskSpace& space, st
 
 // AGAIN or IN over the priors the source chooses; ALP-GMM alone when a selection made before
 // training found a run with no Gaussian kept.
+// `*alp_gmm` is set to the ALP-GMM the teacher runs (its own, or the teacher itself).
 std::unique_ptr<Teacher> make_again(const TeacherOptions& options, const TaskSpace& space,
-                                    std::uint64_t seed, PriorSource* source) {
+                                    std::uint64_t seed, PriorSource* source,
+                                    const AlpGmmTeacher*& alp_gmm) {
   if (source == nullptr) {
     throw InvalidArgument(
         fmt::format("teacher {} needs a history of earlier students (H) to take its priors from",
@@ -41,15 +43,23 @@ std::unique_ptr<Teacher> make_again(const TeacherOptions& options, const TaskSpa
   again.alp_gmm = options.alp_gmm;
   RelayProvider relay = [source] { return source->next_priors(); };
   PoolProvider pool = [source](int count) { return source->neighbours_last_niches(count); };
+  std::unique_ptr<AgainTeacher> teacher;
   if (source->selects_at_pretest()) {
     auto provider = [source](const KcVector& kc) { return source->priors_for(kc); };
-    return std::make_unique<AgainTeacher>(space, again, std::move(provider), seed, std::move(relay),
-                                          std::move(pool));
+    teacher = std::make_unique<AgainTeacher>(space, again, std::move(provider), seed,
+                                             std::move(relay), std::move(pool));
+  } else {
+    std::optional<CurriculumPriors> priors = source->priors_before_training();
+    if (!priors) {
+      auto alone = std::make_unique<AlpGmmTeacher>(space, options.alp_gmm, seed);
+      alp_gmm = alone.get();
+      return alone;
+    }
+    teacher = std::make_unique<AgainTeacher>(space, again, std::move(*priors), seed,
+                                             std::move(relay), std::move(pool));
   }
-  std::optional<CurriculumPriors> priors = source->priors_before_training();
-  if (!priors) return std::make_unique<AlpGmmTeacher>(space, options.alp_gmm, seed);
-  return std::make_unique<AgainTeacher>(space, again, std::move(*priors), seed, std::move(relay),
-                                        std::move(pool));
+  alp_gmm = &teacher->alp_gmm();
+  return teacher;
 }
 
 }  // namespace
@@ -85,13 +95,15 @@ bool uses_history(TeacherKind kind) {
 std::unique_ptr<Teacher> make_teacher(const TeacherOptions& options, const TaskSpace& space,
                                       std::uint64_t seed, PriorSource* priors,
                                       const AlpGmmTeacher** alp_gmm) {
-  if (alp_gmm != nullptr) *alp_gmm = nullptr;
+  const AlpGmmTeacher* ignored = nullptr;
+  const AlpGmmTeacher*& runs = alp_gmm != nullptr ? *alp_gmm : ignored;
+  runs = nullptr;
   switch (options.kind) {
     case TeacherKind::kRandom:
       return std::make_unique<RandomTeacher>(space, seed);
     case TeacherKind::kAlpGmm: {
       auto teacher = std::make_unique<AlpGmmTeacher>(space, options.alp_gmm, seed);
-      if (alp_gmm != nullptr) *alp_gmm = teacher.get();
+      runs = teacher.get();
       return teacher;
     }
     case TeacherKind::kAdr:
@@ -100,7 +112,7 @@ std::unique_ptr<Teacher> make_teacher(const TeacherOptions& options, const TaskS
       return std::make_unique<GaussianOracleTeacher>(space, options.oracle, seed);
     case TeacherKind::kAgain:
     case TeacherKind::kIn:
-      return make_again(options, space, seed, priors);
+      return make_again(options, space, seed, priors, runs);
   }
   METAACL_CHECK(false, "make_teacher: a TeacherKind without a case");
   return nullptr;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,9 @@ class Teacher {
 
   virtual const TaskSpace& task_space() const = 0;
   virtual std::string name() const = 0;
+  // The LP the teacher gave the Gaussian (ALP-GMM's) or niche (IN's) the last task was drawn
+  // from; NaN for a task drawn otherwise. R_raw of a trajectory keeps the tasks above δ_LP.
+  virtual double last_source_lp() const { return std::numeric_limits<double>::quiet_NaN(); }
 
   // The origin of every task sampled so far, in order.
   const std::vector<TaskOrigin>& origins() const { return origins_; }

@@ -1,0 +1,184 @@
+// history: online (docs/beyond.md): waves of students, each condition's H grown from its own
+// earlier waves, ALP-GMM while H holds no eligible trajectory; results independent of --jobs
+// and of interruptions.
+#include "metaacl/experiments/online_history.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "metaacl/core/error.hpp"
+#include "metaacl/experiments/experiment.hpp"
+#include "metaacl/experiments/report.hpp"
+#include "metaacl/experiments/slurm.hpp"
+#include "metaacl/testing/scratch_path.hpp"
+
+namespace metaacl {
+namespace {
+
+// 6 students in waves of 2, three conditions.
+const char* kOnline = R"yaml(
+name: online
+seed: 3
+env: {name: toy, variant: v1}
+budget: 30000
+eval_every: 5000
+pretest_at: 10000
+history: online
+test: {students: 6, wave: 2}
+conditions:
+  - {name: AGAIN-R, teacher: again, curriculum: reward, selection: kc}
+  - {name: IN-R, teacher: in, curriculum: reward, selection: random}
+  - {name: ALP-GMM, teacher: alp-gmm}
+)yaml";
+
+ExperimentConfig online_config() { return parse_experiment_config(kOnline, "online.yaml"); }
+
+std::map<std::string, std::vector<store::RunRecord>> runs_by_condition(
+    const std::filesystem::path& dir) {
+  store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
+  std::map<std::string, std::vector<store::RunRecord>> by_condition;
+  for (store::RunRecord& r : store.runs("test")) by_condition[r.key.condition].push_back(r);
+  return by_condition;
+}
+
+TEST(OnlineHistoryTest, EachWaveChoosesFromTheEarlierWavesOfItsOwnCondition) {
+  const ExperimentConfig config = online_config();
+  const auto dir = testing::scratch_path("online");
+  ExperimentOptions options;
+  options.jobs = 2;
+  EXPECT_TRUE(run_experiment(config, dir, options).complete);
+  auto runs = runs_by_condition(dir);
+  ASSERT_EQ(runs["AGAIN-R"].size(), 6u);
+  int chose = 0;
+  for (const std::string condition : {"AGAIN-R", "IN-R"}) {
+    for (const store::RunRecord& r : runs[condition]) {
+      const int wave = r.key.student / 2;
+      if (wave == 0) {
+        // Nothing in H yet: the student is taught by ALP-GMM, as the ALP-GMM condition's.
+        EXPECT_EQ(r.selected, -1) << condition;
+        EXPECT_EQ(r.final_score, runs["ALP-GMM"][r.key.student].final_score) << condition;
+        EXPECT_EQ(r.episodes, runs["ALP-GMM"][r.key.student].episodes) << condition;
+        continue;
+      }
+      if (r.selected < 0) continue;
+      ++chose;
+      EXPECT_LT(r.selected / 2, wave) << condition << " student " << r.key.student;
+      for (int n : r.neighbours) EXPECT_LT(n / 2, wave) << condition;
+    }
+  }
+  EXPECT_GE(chose, 6);  // most students of waves 1 and 2 followed an earlier one
+  store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
+  EXPECT_TRUE(store.trajectories().empty());  // no classroom
+  EXPECT_TRUE(store.test_trajectories("ALP-GMM").empty());
+  for (const std::string condition : {"AGAIN-R", "IN-R"}) {
+    const std::vector<Trajectory> trajectories = store.test_trajectories(condition);
+    ASSERT_EQ(trajectories.size(), 6u) << condition;
+    for (const Trajectory& t : trajectories) {
+      // ALP-GMM fitted through the whole run, IN's too (not only its pre-training).
+      ASSERT_FALSE(t.fits.empty());
+      EXPECT_EQ(t.fits.back().episode, runs[condition][t.id].episodes / 250 * 250) << condition;
+      EXPECT_EQ(t.fit_reward_means.size(), t.fits.size());
+      EXPECT_EQ(t.score, t.kc.back().sum());
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(OnlineHistoryTest, ResultsDoNotDependOnJobsNorOnInterruptions) {
+  const ExperimentConfig config = online_config();
+  const auto whole = testing::scratch_path("online-whole");
+  const auto parts = testing::scratch_path("online-parts");
+  ExperimentOptions options;
+  options.jobs = 1;
+  run_experiment(config, whole, options);
+  options.jobs = 2;
+  options.stop_after_runs = 4;  // inside wave 1 (wave 0 has 6 runs)
+  EXPECT_FALSE(run_experiment(config, parts, options).complete);
+  options.stop_after_runs = 5;
+  EXPECT_FALSE(run_experiment(config, parts, options).complete);
+  options.stop_after_runs = -1;
+  EXPECT_TRUE(run_experiment(config, parts, options).complete);
+  auto a = runs_by_condition(whole), b = runs_by_condition(parts);
+  for (const auto& [condition, runs] : a) {
+    ASSERT_EQ(runs.size(), b[condition].size());
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      EXPECT_EQ(runs[i].final_score, b[condition][i].final_score) << condition << " " << i;
+      EXPECT_EQ(runs[i].selected, b[condition][i].selected) << condition << " " << i;
+      EXPECT_EQ(runs[i].neighbours, b[condition][i].neighbours) << condition << " " << i;
+    }
+  }
+  EXPECT_EQ(to_markdown(build_report(whole)), to_markdown(build_report(parts)));
+  std::filesystem::remove_all(whole);
+  std::filesystem::remove_all(parts);
+}
+
+TEST(OnlineHistoryTest, WavesAndTheirHistories) {
+  ExperimentConfig config = online_config();
+  config.test_students = 7;
+  EXPECT_EQ(online_wave_count(config), 4);  // 2, 2, 2, 1
+  EXPECT_EQ(online_wave_of(config, 5), 2);
+  const ExperimentPlan plan = plan_experiment(config, "unused");
+  EXPECT_TRUE(plan.classroom_runs.empty());
+  EXPECT_EQ(online_wave_runs(plan, config, 3).size(), 3u);  // student 6 of each condition
+  for (const RunSpec& spec : plan.test_runs)
+    EXPECT_EQ(spec.record_trajectory, spec.condition->uses_history()) << spec.condition->name;
+  // H of wave w: the earlier waves' trajectories that pass the classroom filter.
+  std::vector<Trajectory> trajectories(6);
+  for (int i = 0; i < 6; ++i) {
+    trajectories[i].id = i;
+    trajectories[i].curve_scores = {0.0, 1.0, 2.0};
+    trajectories[i].fits.push_back({250, gmm::GaussianMixture(
+        {1.0}, {Eigen::Vector3d(0.5, 0.5, i == 1 ? 0.0 : 0.5)}, {Eigen::Matrix3d::Identity()})});
+  }
+  EXPECT_EQ(online_history(config, trajectories, 0).size(), 0u);
+  EXPECT_EQ(online_history(config, trajectories, 1).size(), 1u);  // student 1 keeps no Gaussian
+  EXPECT_EQ(online_history(config, trajectories, 2).size(), 3u);
+  EXPECT_EQ(online_history(config, trajectories, 2).at(2).id, 3);
+}
+
+TEST(OnlineHistoryTest, WhatDoesNotApplyIsRefusedByName) {
+  const std::string base = R"yaml(
+budget: 30000
+eval_every: 5000
+pretest_at: 10000
+history: online
+report: {baseline: AGAIN-R}
+conditions: [{name: AGAIN-R, teacher: again, SELECTION}]
+)yaml";
+  auto refusal = [&](const std::string& selection, const std::string& extra) {
+    std::string text = base;
+    text.replace(text.find("SELECTION"), 9, selection);
+    try {
+      parse_experiment_config(text + extra, "o.yaml");
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refusal("selection: kc", "test: {wave: 3}\n"), "accepted");
+  EXPECT_NE(refusal("selection: ground-truth", "").find("conditions[0].selection"),
+            std::string::npos);
+  EXPECT_NE(refusal("selection: kc", "classroom: {students: 4}\n").find("classroom"),
+            std::string::npos);
+  EXPECT_NE(refusal("selection: kc", "test: {wave: 0}\n").find("test.wave"), std::string::npos);
+  std::string not_online = base;
+  not_online.replace(not_online.find("history: online"), 15, "history: classroom");
+  not_online.replace(not_online.find("SELECTION"), 9, "selection: kc");
+  try {
+    parse_experiment_config(not_online + "test: {wave: 3}\n", "c.yaml");
+    ADD_FAILURE() << "test.wave without history: online was accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("test.wave"), std::string::npos) << e.what();
+  }
+  // Slurm does not chain waves: refused before anything is written.
+  const auto dir = testing::scratch_path("online-slurm");
+  SlurmOptions slurm;
+  slurm.dry_run = true;
+  slurm.metaacl = "/bin/true";
+  EXPECT_THROW(submit_to_slurm(online_config(), dir, slurm), InvalidArgument);
+  EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
+}  // namespace
+}  // namespace metaacl
