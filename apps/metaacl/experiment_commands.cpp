@@ -35,6 +35,7 @@ struct HistoryOptions {
   bool json = false;
   bool with_kc = false;
   std::vector<int> students;
+  std::string condition;
 };
 
 struct ReportOptions {
@@ -42,10 +43,12 @@ struct ReportOptions {
   std::string baseline;
   bool json = false;
   bool no_plots = false;
+  std::filesystem::path beside;
 };
 
-void draw_plots(const std::filesystem::path& dir, bool quiet) {
-  const auto written = write_experiment_plots(dir);
+void draw_plots(const std::filesystem::path& dir, bool quiet,
+                const std::filesystem::path& beside = {}) {
+  const auto written = write_experiment_plots(dir, beside);
   if (!quiet) {
     for (const auto& path : written) fmt::print(stderr, "plot: {}\n", path.string());
   }
@@ -106,12 +109,12 @@ void report_command(const ReportOptions& options) {
   } else {
     std::cout << to_markdown(report);
   }
-  if (!options.no_plots) draw_plots(options.dir, options.json);
+  if (!options.no_plots) draw_plots(options.dir, options.json, options.beside);
 }
 
 void history_command(const HistoryOptions& options) {
   warn_about_lost_log(options.source);
-  HistoryExport history = load_history_export(options.source);
+  HistoryExport history = load_history_export(options.source, options.condition);
   if (!options.students.empty()) keep_students(history, options.students);
   if (options.json) {
     std::cout << to_json(history, options.with_kc).dump() << "\n";
@@ -168,6 +171,10 @@ void register_experiment_commands(CLI::App& app) {
                      "Condition the others are tested against (default: the file's)");
   report->add_flag("--json", report_options->json, "Print JSON instead of a Markdown table");
   report->add_flag("--no-plots", report_options->no_plots, "Do not draw the plots");
+  report->add_option("--beside", report_options->beside,
+                     "An online history (history: online): the results folder of the fixed-"
+                     "classroom protocol to draw beside it in plots/scores_by_student.png")
+      ->check(CLI::ExistingDirectory);
   report->callback([report_options] { report_command(*report_options); });
 
   auto history_options = std::make_shared<HistoryOptions>();
@@ -183,6 +190,9 @@ void register_experiment_commands(CLI::App& app) {
   history->add_option("--student", history_options->students,
                       "Only these classroom students (repeat the flag, or a,b,c)")
       ->delimiter(',');
+  history->add_option("--condition", history_options->condition,
+                      "An online history (history: online): the trajectories this condition's "
+                      "students left");
   history->add_flag("--kc", history_options->with_kc, "With --json: add the KC vectors")
       ->needs(json_flag);
   history->callback([history_options] { history_command(*history_options); });

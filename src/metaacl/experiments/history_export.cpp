@@ -27,7 +27,8 @@ double final_score(const Trajectory& t) {
 
 }  // namespace
 
-HistoryExport load_history_export(const std::filesystem::path& dir_or_db) {
+HistoryExport load_history_export(const std::filesystem::path& dir_or_db,
+                                  const std::string& condition) {
   const std::filesystem::path db =
       std::filesystem::is_directory(dir_or_db) ? dir_or_db / "experiment.db" : dir_or_db;
   if (!std::filesystem::exists(db)) {
@@ -35,14 +36,24 @@ HistoryExport load_history_export(const std::filesystem::path& dir_or_db) {
                                       db.string()));
   }
   store::ExperimentStore store(db, store::Database::Mode::kReadOnly);
-  HistoryExport history{db, 0.2, 0, store.trajectories()};
+  HistoryExport history{db, 0.2, 0,
+                        condition.empty() ? store.trajectories()
+                                          : store.test_trajectories(condition)};
   if (const auto config_text = store.config_json()) {
     const ExperimentConfig config = parse_saved_config(*config_text, db.string() + ", table config, row 'resolved'");
     history.lp_threshold = config.lp_threshold;
     history.pretest_at = config.pretest_at;
   }
+  if (history.trajectories.empty() && !condition.empty()) {
+    throw InvalidArgument(fmt::format("{} holds no trajectory of condition {} (only an online "
+                                      "history keeps those of its test runs)",
+                                      db.string(), condition));
+  }
   if (history.trajectories.empty()) {
-    throw InvalidArgument(fmt::format("{} holds no classroom trajectory yet", db.string()));
+    throw InvalidArgument(fmt::format("{} holds no classroom trajectory yet{}", db.string(),
+                                      store.has_test_trajectories()
+                                          ? " (an online history: give --condition)"
+                                          : ""));
   }
   return history;
 }

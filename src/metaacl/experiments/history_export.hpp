@@ -19,9 +19,11 @@ struct HistoryExport {
   std::vector<Trajectory> trajectories;
 };
 
-// Reads DIR/experiment.db (or the .db file itself). Throws InvalidArgument when there is no
-// database or it holds no classroom trajectory.
-HistoryExport load_history_export(const std::filesystem::path& dir_or_db);
+// Reads DIR/experiment.db (or the .db file itself): its classroom's trajectories, or with
+// `condition` those that condition's test runs left in an online history. Throws
+// InvalidArgument when there is no database or it holds no such trajectory.
+HistoryExport load_history_export(const std::filesystem::path& dir_or_db,
+                                  const std::string& condition = "");
 
 // Keeps the trajectories of these classroom students, in their order; throws InvalidArgument
 // naming a student the history does not hold.

@@ -9,6 +9,7 @@
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/experiment.hpp"
+#include "metaacl/experiments/history_export.hpp"
 #include "metaacl/experiments/report.hpp"
 #include "metaacl/experiments/slurm.hpp"
 #include "metaacl/testing/scratch_path.hpp"
@@ -81,6 +82,14 @@ TEST(OnlineHistoryTest, EachWaveChoosesFromTheEarlierWavesOfItsOwnCondition) {
       EXPECT_EQ(t.fit_reward_means.size(), t.fits.size());
       EXPECT_EQ(t.score, t.kc.back().sum());
     }
+  }
+  // `metaacl history DIR --condition IN-R` lists them; without --condition it says to give one.
+  EXPECT_EQ(load_history_export(dir, "IN-R").trajectories.size(), 6u);
+  try {
+    load_history_export(dir);
+    ADD_FAILURE() << "an online history listed as a classroom";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("give --condition"), std::string::npos) << e.what();
   }
   std::filesystem::remove_all(dir);
 }

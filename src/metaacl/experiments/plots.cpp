@@ -88,17 +88,33 @@ std::filesystem::path final_scores(const std::vector<store::RunRecord>& runs,
   return path;
 }
 
-// An online history: the final score of the n-th student taught against n, per condition (points),
-// and the mean of each wave (line).
+// The fixed-classroom protocol an online history is set beside: its ALP-GMM classroom's final
+// scores and each condition's test scores.
+struct FixedProtocol {
+  std::vector<double> classroom;
+  std::map<std::string, std::vector<double>> test;
+};
+
+FixedProtocol read_fixed_protocol(const std::filesystem::path& dir) {
+  store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
+  FixedProtocol fixed;
+  for (const auto& run : store.runs("classroom")) fixed.classroom.push_back(run.final_score);
+  for (const auto& run : store.runs("test")) fixed.test[run.key.condition].push_back(run.final_score);
+  return fixed;
+}
+
+// An online history: the final score of the n-th student taught against n, per condition
+// (points), the mean of each wave (line) and, beside it, the fixed protocol's means (dashed: its
+// classroom over n = 1..C, its test students over n = C+1..C+T).
 std::optional<std::filesystem::path> scores_by_student(const std::vector<store::RunRecord>& runs,
                                                        const ExperimentConfig& config,
+                                                       const std::optional<FixedProtocol>& fixed,
                                                        const std::filesystem::path& dir) {
   if (!config.online_history() || runs.empty()) return std::nullopt;
   Figure figure(1000, 560,
-                fmt::format("{}: the n-th student's final score (points), mean of each wave of {} "
-                            "(lines)",
-                            config.name, config.online_wave),
-                "n (students taught so far by the condition, + 1)", "% mastered at the end");
+                fmt::format("{}: final scores in teaching order, wave means{}", config.name,
+                            fixed ? " (dashed: fixed classroom)" : ""),
+                "n: the student's place in the teaching order", "% mastered at the end");
   const auto names = condition_names(config);
   for (std::size_t c = 0; c < names.size(); ++c) {
     std::vector<double> x, y;
@@ -116,7 +132,14 @@ std::optional<std::filesystem::path> scores_by_student(const std::vector<store::
     }
     const Color color = plot::palette(static_cast<int>(c % 10));
     figure.points(x, y, color.with_alpha(0.35), 2.5);
-    figure.line(wave_x, wave_mean, color, names[c], 2.0, (c / 10) % 2 == 1);
+    figure.line(wave_x, wave_mean, color, names[c], 2.0);
+    const auto test = fixed ? fixed->test.find(names[c]) : decltype(fixed->test.end()){};
+    if (!fixed || test == fixed->test.end() || fixed->classroom.empty() || names[c] == "ALP-GMM")
+      continue;
+    const double classroom = stats::mean(fixed->classroom), taught = stats::mean(test->second);
+    const double last = static_cast<double>(fixed->classroom.size());
+    figure.line({1.0, last, last + 1.0, last + static_cast<double>(test->second.size())},
+                {classroom, classroom, taught, taught}, color, "", 1.5, true);
   }
   figure.y_range(0, 105);
   const auto path = dir / "scores_by_student.png";
@@ -246,7 +269,8 @@ std::optional<std::filesystem::path> task_sampling(const std::vector<store::Samp
 
 }  // namespace
 
-std::vector<std::filesystem::path> write_experiment_plots(const std::filesystem::path& dir) {
+std::vector<std::filesystem::path> write_experiment_plots(const std::filesystem::path& dir,
+                                                          const std::filesystem::path& beside) {
   const auto db = dir / "experiment.db";
   store::ExperimentStore store(db, store::Database::Mode::kReadOnly);
   // Everything is read before the first plot is written: a damaged database leaves the plots
@@ -258,6 +282,8 @@ std::vector<std::filesystem::path> write_experiment_plots(const std::filesystem:
   const std::string sampled = sampled_condition(config);
   const auto samples =
       sampled.empty() ? std::vector<store::SampledTask>{} : store.samples({"test", sampled, 0});
+  const std::optional<FixedProtocol> fixed =
+      beside.empty() ? std::nullopt : std::optional(read_fixed_protocol(beside));
 
   const auto plots = dir / "plots";
   std::filesystem::create_directories(plots);
@@ -266,7 +292,7 @@ std::vector<std::filesystem::path> write_experiment_plots(const std::filesystem:
     written.push_back(learning_curves(runs, config, plots));
     written.push_back(final_scores(runs, config, plots));
   }
-  if (auto path = scores_by_student(runs, config, plots)) written.push_back(*path);
+  if (auto path = scores_by_student(runs, config, fixed, plots)) written.push_back(*path);
   if (auto path = kc_pca(classroom, runs, config, plots)) written.push_back(*path);
   if (auto path = task_sampling(samples, sampled, config, plots)) written.push_back(*path);
   return written;

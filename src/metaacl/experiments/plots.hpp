@@ -2,7 +2,8 @@
 //   learning_curves.png  mean ± sem of the score per condition, the pre-test marked;
 //   final_scores.png     every test student's final score per condition, mean ± std;
 //   scores_by_student.png  an online history: the n-th student's final score against n, and
-//                        each wave's mean, per condition;
+//                        each wave's mean, per condition; with `beside` (the folder of the
+//                        fixed-classroom protocol at the same number of students), its means;
 //   kc_pca.png           2-D PCA of the classroom's pre-test KC vectors, with one new student's
 //                        KC-based selection (its neighbours and the student chosen) highlighted;
 //   task_sampling.png    the tasks one AGAIN run sampled, coloured by episode, marked by origin.
@@ -14,6 +15,7 @@
 
 namespace metaacl {
 
-std::vector<std::filesystem::path> write_experiment_plots(const std::filesystem::path& dir);
+std::vector<std::filesystem::path> write_experiment_plots(const std::filesystem::path& dir,
+                                                          const std::filesystem::path& beside = {});
 
 }  // namespace metaacl

@@ -260,6 +260,14 @@ std::vector<Trajectory> ExperimentStore::test_trajectories(const std::string& co
   return trajectories;
 }
 
+bool ExperimentStore::has_test_trajectories() {
+  std::lock_guard lock(mutex_);
+  if (!has_table("test_trajectories")) return false;
+  auto statement = db_.prepare("SELECT count(*) FROM test_trajectories");
+  statement.step();
+  return statement.column_int(0) > 0;
+}
+
 std::vector<SampledTask> ExperimentStore::samples(const RunKey& key) {
   std::lock_guard lock(mutex_);
   auto statement = db_.prepare(

@@ -67,6 +67,7 @@ class ExperimentStore {
   std::vector<Trajectory> trajectories();  // the classroom's
   // The trajectories of one condition's test runs (an online history), by student.
   std::vector<Trajectory> test_trajectories(const std::string& condition);
+  bool has_test_trajectories();
   std::vector<SampledTask> samples(const RunKey& key);
   std::vector<RunKey> sampled_runs();
 
