@@ -244,8 +244,9 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
   std::atomic<long long> done{0};
   if (config.online_history()) {
     // Wave after wave: a wave's runs see the trajectories of the waves before it.
+    OnlineHistories histories(config, store);
     for (int wave = 0; wave < online_wave_count(config) && !stop; ++wave) {
-      const OnlineHistories histories(config, store, wave);
+      histories.advance_to(wave);
       run_specs("test", online_wave_runs(plan, config, wave),
                 [&](const RunSpec& spec) -> const History& {
                   return histories.of(spec.condition->name);

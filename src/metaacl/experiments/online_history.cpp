@@ -19,22 +19,25 @@ std::vector<const RunSpec*> online_wave_runs(const ExperimentPlan& plan,
   return runs;
 }
 
-History online_history(const ExperimentConfig& config, const std::vector<Trajectory>& trajectories,
-                       int wave) {
-  std::vector<Trajectory> earlier;
-  for (const Trajectory& t : trajectories) {
-    if (online_wave_of(config, t.id) < wave) earlier.push_back(t);
+OnlineHistories::OnlineHistories(const ExperimentConfig& config, store::ExperimentStore& store)
+    : config_(config), store_(store) {
+  for (const ConditionConfig& condition : config.conditions) {
+    if (condition.uses_history()) histories_.emplace(condition.name, History());
   }
-  return History(std::move(earlier)).eligible(config.lp_threshold);
 }
 
-OnlineHistories::OnlineHistories(const ExperimentConfig& config, store::ExperimentStore& store,
-                                 int wave) {
-  for (const ConditionConfig& condition : config.conditions) {
-    if (!condition.uses_history()) continue;
-    histories_.emplace(condition.name,
-                       online_history(config, store.test_trajectories(condition.name), wave));
+void OnlineHistories::advance_to(int wave) {
+  const int first = wave_ * config_.online_wave, end = wave * config_.online_wave;
+  for (auto& [condition, history] : histories_) {
+    // Trajectories pass the classroom filter one by one: the eligible ones of the new waves
+    // follow those of the earlier ones, in student order.
+    std::vector<Trajectory> added = store_.test_trajectories(condition, first, end);
+    std::erase_if(added, [&](const Trajectory& t) {
+      return !passes_classroom_filter(t, config_.lp_threshold);
+    });
+    history = history.plus(std::move(added));
   }
+  wave_ = wave;
 }
 
 const History& OnlineHistories::of(const std::string& condition) const {

@@ -22,18 +22,21 @@ int online_wave_of(const ExperimentConfig& config, int student);
 std::vector<const RunSpec*> online_wave_runs(const ExperimentPlan& plan,
                                              const ExperimentConfig& config, int wave);
 
-// The eligible trajectories of the students of waves before `wave`.
-History online_history(const ExperimentConfig& config, const std::vector<Trajectory>& trajectories,
-                       int wave);
-
-// The H of wave `wave` of every condition that uses one, from the trajectories `store` holds.
+// The H of every condition that uses one, grown wave by wave from the trajectories `store` holds:
+// at wave w, the trajectories of the condition's students of waves 0 .. w-1 that pass the
+// classroom filter, in student order. Advancing reads only those of the waves since the last.
 class OnlineHistories {
  public:
-  OnlineHistories(const ExperimentConfig& config, store::ExperimentStore& store, int wave);
-  // An empty History for a condition that uses none.
+  OnlineHistories(const ExperimentConfig& config, store::ExperimentStore& store);
+  // REQUIRES: every run of the waves before `wave` is in the store; `wave` does not go back.
+  void advance_to(int wave);
+  // The H of the current wave; an empty History for a condition that uses none.
   const History& of(const std::string& condition) const;
 
  private:
+  const ExperimentConfig& config_;
+  store::ExperimentStore& store_;
+  int wave_ = 0;
   std::map<std::string, History> histories_;
   History none_;
 };

@@ -132,18 +132,41 @@ TEST(OnlineHistoryTest, WavesAndTheirHistories) {
   EXPECT_EQ(online_wave_runs(plan, config, 3).size(), 3u);  // student 6 of each condition
   for (const RunSpec& spec : plan.test_runs)
     EXPECT_EQ(spec.record_trajectory, spec.condition->uses_history()) << spec.condition->name;
-  // H of wave w: the earlier waves' trajectories that pass the classroom filter.
-  std::vector<Trajectory> trajectories(6);
+  // H of wave w: the earlier waves' trajectories that pass the classroom filter, read from the
+  // store as the waves advance.
+  const auto dir = testing::scratch_path("online-waves");
+  std::filesystem::create_directories(dir);
+  store::ExperimentStore store(dir / "experiment.db");
   for (int i = 0; i < 6; ++i) {
-    trajectories[i].id = i;
-    trajectories[i].curve_scores = {0.0, 1.0, 2.0};
-    trajectories[i].fits.push_back({250, gmm::GaussianMixture(
-        {1.0}, {Eigen::Vector3d(0.5, 0.5, i == 1 ? 0.0 : 0.5)}, {Eigen::Matrix3d::Identity()})});
+    store::RunRecord record;
+    record.key = {"test", i % 2 ? "IN-R" : "AGAIN-R", i / 2};
+    Trajectory t;
+    t.id = i / 2;
+    t.kc_steps = {30000};
+    t.kc = {Eigen::VectorXd::Ones(2)};
+    t.curve_scores = {0.0, 1.0, 2.0};
+    const double lp = i == 2 ? 0.0 : 0.5;  // AGAIN-R's student 1 keeps no Gaussian
+    t.fits.push_back({250, gmm::GaussianMixture({1.0}, {Eigen::Vector3d(0.5, 0.5, lp)},
+                                                {Eigen::Matrix3d::Identity()})});
+    record.trajectory = t;
+    store.save(record);
   }
-  EXPECT_EQ(online_history(config, trajectories, 0).size(), 0u);
-  EXPECT_EQ(online_history(config, trajectories, 1).size(), 1u);  // student 1 keeps no Gaussian
-  EXPECT_EQ(online_history(config, trajectories, 2).size(), 3u);
-  EXPECT_EQ(online_history(config, trajectories, 2).at(2).id, 3);
+  OnlineHistories histories(config, store);
+  auto ids = [&](const std::string& condition) {
+    std::vector<int> out;
+    const History& h = histories.of(condition);
+    for (std::size_t i = 0; i < h.size(); ++i) out.push_back(h.at(i).id);
+    return out;
+  };
+  EXPECT_TRUE(ids("AGAIN-R").empty());
+  histories.advance_to(1);  // wave 0: students 0 and 1
+  EXPECT_EQ(ids("AGAIN-R"), std::vector<int>{0});
+  EXPECT_EQ(ids("IN-R"), (std::vector<int>{0, 1}));
+  histories.advance_to(2);
+  EXPECT_EQ(ids("AGAIN-R"), (std::vector<int>{0, 2}));
+  EXPECT_EQ(ids("IN-R"), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(histories.of("ALP-GMM").size(), 0u);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(OnlineHistoryTest, WhatDoesNotApplyIsRefusedByName) {

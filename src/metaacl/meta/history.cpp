@@ -67,6 +67,12 @@ History History::eligible(double lp_threshold) const {
   return History(std::move(kept));
 }
 
+History History::plus(std::vector<Trajectory> more) const {
+  std::vector<std::shared_ptr<const Trajectory>> all = trajectories_;
+  for (Trajectory& t : more) all.push_back(std::make_shared<const Trajectory>(std::move(t)));
+  return History(std::move(all));
+}
+
 History History::subset(double portion, std::uint64_t seed) const {
   if (!(portion > 0.0 && portion <= 1.0))
     throw InvalidArgument(fmt::format("history portion {} is not in (0, 1]", portion));

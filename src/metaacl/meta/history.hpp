@@ -50,6 +50,8 @@ class History {
 
   // The trajectories that pass the classroom filter.
   History eligible(double lp_threshold) const;
+  // These trajectories followed by `more`, in order (an online history's next wave).
+  History plus(std::vector<Trajectory> more) const;
   // A seeded random subset with round(portion · size) trajectories (at least 1), in order.
   History subset(double portion, std::uint64_t seed) const;
 

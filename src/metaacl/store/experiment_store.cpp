@@ -240,13 +240,17 @@ std::vector<Trajectory> ExperimentStore::trajectories() {
   return trajectories;
 }
 
-std::vector<Trajectory> ExperimentStore::test_trajectories(const std::string& condition) {
+std::vector<Trajectory> ExperimentStore::test_trajectories(const std::string& condition,
+                                                           int first_student, int end_student) {
   std::lock_guard lock(mutex_);
   std::vector<Trajectory> trajectories;
   if (!has_table("test_trajectories")) return trajectories;  // a database from before them
   auto statement = db_.prepare(
-      "SELECT student, data, rowid FROM test_trajectories WHERE condition = ? ORDER BY student");
-  statement.bind(1, condition);
+      "SELECT student, data, rowid FROM test_trajectories WHERE condition = ? AND student >= ? "
+      "AND student < ? ORDER BY student");
+  statement.bind(1, condition)
+      .bind(2, std::int64_t{first_student})
+      .bind(3, std::int64_t{end_student});
   while (statement.step()) {
     read_row(db_, "test_trajectories", statement, 2, [&] {
       Trajectory trajectory = decode_trajectory(statement.column_blob(1));

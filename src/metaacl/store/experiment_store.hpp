@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -65,8 +66,10 @@ class ExperimentStore {
 
   std::vector<RunRecord> runs(const std::string& phase);  // without trajectories and samples
   std::vector<Trajectory> trajectories();  // the classroom's
-  // The trajectories of one condition's test runs (an online history), by student.
-  std::vector<Trajectory> test_trajectories(const std::string& condition);
+  // The trajectories of one condition's test runs (an online history), by student; those of
+  // students first_student <= i < end_student only, when given.
+  std::vector<Trajectory> test_trajectories(const std::string& condition, int first_student = 0,
+                                            int end_student = std::numeric_limits<int>::max());
   bool has_test_trajectories();
   std::vector<SampledTask> samples(const RunKey& key);
   std::vector<RunKey> sampled_runs();
