@@ -6,12 +6,12 @@
 #include <memory>
 #include <optional>
 
+#include "cli_checks.hpp"
+#include "interrupt.hpp"
 #include "metaacl/experiments/experiment.hpp"
 #include "metaacl/experiments/history_export.hpp"
 #include "metaacl/experiments/plots.hpp"
 #include "metaacl/experiments/report.hpp"
-#include "cli_checks.hpp"
-#include "interrupt.hpp"
 #include "metaacl/experiments/run_files.hpp"
 #include "metaacl/experiments/slurm.hpp"
 #include "progress.hpp"
@@ -157,8 +157,9 @@ void register_experiment_commands(CLI::App& app) {
   run->add_option("--slurm-account", slurm.account, "sbatch --account");
   run->add_option("--slurm-arg", slurm.extra_args,
                   "Another sbatch option for every job, e.g. --slurm-arg=--qos=long (repeatable)");
-  run->add_flag("--dry-run", slurm.dry_run,
-                "With --executor slurm: write the job scripts, print the sbatch lines, submit nothing");
+  run->add_flag(
+      "--dry-run", slurm.dry_run,
+      "With --executor slurm: write the job scripts, print the sbatch lines, submit nothing");
   run->callback([run_options] { run_command(*run_options); });
 
   auto report_options = std::make_shared<ReportOptions>();
@@ -171,24 +172,27 @@ void register_experiment_commands(CLI::App& app) {
                      "Condition the others are tested against (default: the file's)");
   report->add_flag("--json", report_options->json, "Print JSON instead of a Markdown table");
   report->add_flag("--no-plots", report_options->no_plots, "Do not draw the plots");
-  report->add_option("--beside", report_options->beside,
-                     "An online history (history: online): the results folder of the fixed-"
-                     "classroom protocol to draw beside it in plots/scores_by_student.png")
+  report
+      ->add_option("--beside", report_options->beside,
+                   "An online history (history: online): the results folder of the fixed-"
+                   "classroom protocol to draw beside it in plots/scores_by_student.png")
       ->check(CLI::ExistingDirectory);
   report->callback([report_options] { report_command(*report_options); });
 
   auto history_options = std::make_shared<HistoryOptions>();
   auto* history = app.add_subcommand(
       "history", "List the classroom trajectories an experiment keeps (its history H)");
-  history->add_option("source", history_options->source,
-                      "Results folder of `metaacl run`, or its experiment.db")
+  history
+      ->add_option("source", history_options->source,
+                   "Results folder of `metaacl run`, or its experiment.db")
       ->required()
       ->check(CLI::ExistingPath);
-  auto* json_flag =
-      history->add_flag("--json", history_options->json,
-                        "Print every trajectory's GMM fits, Gaussians and reward thresholds as JSON");
-  history->add_option("--student", history_options->students,
-                      "Only these classroom students (repeat the flag, or a,b,c)")
+  auto* json_flag = history->add_flag(
+      "--json", history_options->json,
+      "Print every trajectory's GMM fits, Gaussians and reward thresholds as JSON");
+  history
+      ->add_option("--student", history_options->students,
+                   "Only these classroom students (repeat the flag, or a,b,c)")
       ->delimiter(',');
   history->add_option("--condition", history_options->condition,
                       "An online history (history: online): the trajectories this condition's "

@@ -85,7 +85,9 @@ struct ExperimentConfig {
 
   bool box2d() const { return env == "parkour" || env == "bipedal-walker"; }
   bool online_history() const { return history == "online"; }
-  long long condition_budget(const ConditionConfig& c) const { return c.budget > 0 ? c.budget : budget; }
+  long long condition_budget(const ConditionConfig& c) const {
+    return c.budget > 0 ? c.budget : budget;
+  }
 };
 
 // Reads and validates a file; `overrides` are "dotted.key=value" pairs applied first

@@ -26,7 +26,8 @@ void check_same_config(const std::optional<std::string>& saved, const Experiment
   if (previous.is_discarded()) {
     throw InvalidArgument(fmt::format(
         "{}: table config, row 'resolved' is not JSON; the database was changed by hand or is "
-        "damaged", (dir / "experiment.db").string()));
+        "damaged",
+        (dir / "experiment.db").string()));
   }
   if (previous == current) return;
   // A folder written by an earlier version lacks the keys added since: read its configuration
@@ -73,16 +74,16 @@ History test_history(const ExperimentConfig& config, const std::vector<Trajector
   if (!shares_history || history.size() > 0) return history;
   if (config.history != "classroom")
     throw InvalidArgument(fmt::format("history: {} holds no usable trajectory", config.history));
-  throw InvalidArgument(fmt::format(
-      "the classroom produced no usable trajectory: none of its {} students had a "
-      "GMM with a Gaussian of LP above meta.lp_threshold = {} ({}). ALP-GMM fits "
-      "every alp_gmm.fit_rate = {} episodes, so a student with few, long episodes "
-      "(Box2D walkers run up to 2000 steps) may have none. The classroom runs are "
-      "saved; in a new --out folder give the students a larger budget "
-      "(classroom.budget, or a smaller scale), or a smaller alp_gmm.fit_rate or "
-      "meta.lp_threshold",
-      config.classroom_students, config.lp_threshold, classroom_progress(trajectories),
-      config.alp_gmm.fit_rate));
+  throw InvalidArgument(
+      fmt::format("the classroom produced no usable trajectory: none of its {} students had a "
+                  "GMM with a Gaussian of LP above meta.lp_threshold = {} ({}). ALP-GMM fits "
+                  "every alp_gmm.fit_rate = {} episodes, so a student with few, long episodes "
+                  "(Box2D walkers run up to 2000 steps) may have none. The classroom runs are "
+                  "saved; in a new --out folder give the students a larger budget "
+                  "(classroom.budget, or a smaller scale), or a smaller alp_gmm.fit_rate or "
+                  "meta.lp_threshold",
+                  config.classroom_students, config.lp_threshold, classroom_progress(trajectories),
+                  config.alp_gmm.fit_rate));
 }
 
 CheckpointPolicy checkpoint_policy(const ExperimentConfig& config, const std::filesystem::path& dir,
@@ -98,11 +99,12 @@ CheckpointPolicy checkpoint_policy(const ExperimentConfig& config, const std::fi
 // its last error go once the record is committed. A failure is kept in the run's error file.
 template <class Commit>
 void run_and_commit(const ExperimentConfig& config, const std::filesystem::path& dir,
-                    const RunSpec& spec, const History& history,
-                    const std::atomic<bool>* interrupt, Commit&& commit) {
+                    const RunSpec& spec, const History& history, const std::atomic<bool>* interrupt,
+                    Commit&& commit) {
   store::RunRecord record;
   try {
-    record = execute_run(config, spec, history, checkpoint_policy(config, dir, spec.key, interrupt));
+    record =
+        execute_run(config, spec, history, checkpoint_policy(config, dir, spec.key, interrupt));
   } catch (const RunInterrupted&) {
     throw;
   } catch (const std::exception& e) {
@@ -143,8 +145,10 @@ void check_history_source(const ExperimentConfig& config) {
   if (!needs_history(config) || config.history == "classroom" || config.online_history()) return;
   const std::filesystem::path db = history_database(config);
   if (!std::filesystem::exists(db)) {
-    throw InvalidArgument(fmt::format("history: {} does not exist (an experiment folder or its "
-                                      "experiment.db)", db.string()));
+    throw InvalidArgument(
+        fmt::format("history: {} does not exist (an experiment folder or its "
+                    "experiment.db)",
+                    db.string()));
   }
   try {
     store::ExperimentStore other(db, store::Database::Mode::kReadOnly);
@@ -213,18 +217,17 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
     executor.run(
         todo.size(),
         [&](std::size_t i) {
-          run_and_commit(config, dir, *todo[i], history_of(*todo[i]), options.interrupt,
-                         [&](const store::RunRecord& record) {
-                           store.save(record);
-                           ++done;
-                           if (options.stop_after_runs >= 0 &&
-                               ++new_runs >= options.stop_after_runs)
-                             stop = true;
-                           std::lock_guard lock(progress_mutex);
-                           ++outcome.runs_done;
-                           if (options.on_progress)
-                             options.on_progress({phase, done, total, &record});
-                         });
+          run_and_commit(
+              config, dir, *todo[i], history_of(*todo[i]), options.interrupt,
+              [&](const store::RunRecord& record) {
+                store.save(record);
+                ++done;
+                if (options.stop_after_runs >= 0 && ++new_runs >= options.stop_after_runs)
+                  stop = true;
+                std::lock_guard lock(progress_mutex);
+                ++outcome.runs_done;
+                if (options.on_progress) options.on_progress({phase, done, total, &record});
+              });
         },
         &stop);
   };
@@ -237,8 +240,9 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
   if (!plan.classroom_runs.empty()) {
     const History none;
     std::atomic<long long> done{0};
-    run_specs("classroom", whole_phase("classroom"),
-              [&](const RunSpec&) -> const History& { return none; }, done);
+    run_specs(
+        "classroom", whole_phase("classroom"),
+        [&](const RunSpec&) -> const History& { return none; }, done);
     if (stop) return outcome;
   }
   std::atomic<long long> done{0};
@@ -247,16 +251,16 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
     OnlineHistories histories(config, store);
     for (int wave = 0; wave < online_wave_count(config) && !stop; ++wave) {
       histories.advance_to(wave);
-      run_specs("test", online_wave_runs(plan, config, wave),
-                [&](const RunSpec& spec) -> const History& {
-                  return histories.of(spec.condition->name);
-                },
-                done);
+      run_specs(
+          "test", online_wave_runs(plan, config, wave),
+          [&](const RunSpec& spec) -> const History& { return histories.of(spec.condition->name); },
+          done);
     }
   } else {
     const History history = test_history(config, history_trajectories(config, store));
-    run_specs("test", whole_phase("test"),
-              [&](const RunSpec&) -> const History& { return history; }, done);
+    run_specs(
+        "test", whole_phase("test"), [&](const RunSpec&) -> const History& { return history; },
+        done);
   }
   outcome.complete = !stop;
   return outcome;

@@ -169,9 +169,8 @@ store::RunRecord execute_run(const ExperimentConfig& config, const RunSpec& spec
   if (spec.record_trajectory) {
     // The classroom is ALP-GMM by definition (paper §3); its fits make the trajectory.
     METAACL_CHECK(run.alp_gmm() != nullptr, "a run that records a trajectory without ALP-GMM");
-    record.trajectory =
-        run_trajectory(config, spec, *run.alp_gmm(), observer.source_lps, observer.rewards, result,
-                       std::move(observer.trajectory));
+    record.trajectory = run_trajectory(config, spec, *run.alp_gmm(), observer.source_lps,
+                                       observer.rewards, result, std::move(observer.trajectory));
   }
   if (!spec.save_networks_to.empty()) owned_student->save_networks(spec.save_networks_to);
   record.wall_time_s = run.wall_time_s();

@@ -32,28 +32,28 @@ HistoryExport load_history_export(const std::filesystem::path& dir_or_db,
   const std::filesystem::path db =
       std::filesystem::is_directory(dir_or_db) ? dir_or_db / "experiment.db" : dir_or_db;
   if (!std::filesystem::exists(db)) {
-    throw InvalidArgument(fmt::format("{} does not exist (an experiment folder or its experiment.db)",
-                                      db.string()));
+    throw InvalidArgument(
+        fmt::format("{} does not exist (an experiment folder or its experiment.db)", db.string()));
   }
   store::ExperimentStore store(db, store::Database::Mode::kReadOnly);
-  HistoryExport history{db, 0.2, 0,
-                        condition.empty() ? store.trajectories()
-                                          : store.test_trajectories(condition)};
+  HistoryExport history{
+      db, 0.2, 0, condition.empty() ? store.trajectories() : store.test_trajectories(condition)};
   if (const auto config_text = store.config_json()) {
-    const ExperimentConfig config = parse_saved_config(*config_text, db.string() + ", table config, row 'resolved'");
+    const ExperimentConfig config =
+        parse_saved_config(*config_text, db.string() + ", table config, row 'resolved'");
     history.lp_threshold = config.lp_threshold;
     history.pretest_at = config.pretest_at;
   }
   if (history.trajectories.empty() && !condition.empty()) {
-    throw InvalidArgument(fmt::format("{} holds no trajectory of condition {} (only an online "
-                                      "history keeps those of its test runs)",
-                                      db.string(), condition));
+    throw InvalidArgument(
+        fmt::format("{} holds no trajectory of condition {} (only an online "
+                    "history keeps those of its test runs)",
+                    db.string(), condition));
   }
   if (history.trajectories.empty()) {
-    throw InvalidArgument(fmt::format("{} holds no classroom trajectory yet{}", db.string(),
-                                      store.has_test_trajectories()
-                                          ? " (an online history: give --condition)"
-                                          : ""));
+    throw InvalidArgument(
+        fmt::format("{} holds no classroom trajectory yet{}", db.string(),
+                    store.has_test_trajectories() ? " (an online history: give --condition)" : ""));
   }
   return history;
 }
@@ -81,16 +81,17 @@ std::string to_markdown(const HistoryExport& history) {
   int kept = 0;
   for (const Trajectory& t : history.trajectories) {
     const StudentDescriptor& d = t.descriptor;
-    const std::string who =
-        d.env == "toy" ? fmt::format("toy {} type {}", d.variant, d.student_type)
-                       : fmt::format("{} {} leg_s {:.2f}", d.env, d.variant, d.limb_scale);
+    const std::string who = d.env == "toy"
+                                ? fmt::format("toy {} type {}", d.variant, d.student_type)
+                                : fmt::format("{} {} leg_s {:.2f}", d.env, d.variant, d.limb_scale);
     const bool eligible = passes_classroom_filter(t, history.lp_threshold);
     kept += eligible;
     out += fmt::format("| {} | {} | {} | {} | {:.3f} | {:.1f} | {:.1f} | {} |\n", t.id, who,
                        t.fits.size(), extract_priors(t, history.lp_threshold).steps.size(),
                        t.largest_lp(), t.score, final_score(t), eligible ? "yes" : "no");
   }
-  out += fmt::format("\n{} of {} trajectories can be selected.\n", kept, history.trajectories.size());
+  out +=
+      fmt::format("\n{} of {} trajectories can be selected.\n", kept, history.trajectories.size());
   return out;
 }
 
@@ -101,18 +102,23 @@ nlohmann::json to_json(const HistoryExport& history, bool with_kc) {
     for (std::size_t f = 0; f < t.fits.size(); ++f) {
       nlohmann::json gaussians = nlohmann::json::array();
       for (const gmm::GaussianComponent& c : t.fits[f].gmm.components()) {
-        gaussians.push_back(
-            {{"weight", c.weight}, {"mean", to_std(c.mean)}, {"covariance", matrix_rows(c.covariance)}});
+        gaussians.push_back({{"weight", c.weight},
+                             {"mean", to_std(c.mean)},
+                             {"covariance", matrix_rows(c.covariance)}});
       }
       const double reward_mean = f < t.fit_reward_means.size() ? t.fit_reward_means[f] : 0.0;
       fits.push_back(
           {{"episode", t.fits[f].episode}, {"reward_mean", reward_mean}, {"gaussians", gaussians}});
     }
     const StudentDescriptor& d = t.descriptor;
-    nlohmann::json entry = {{"student", t.id},          {"env", d.env},
-                            {"variant", d.variant},     {"type", d.student_type},
-                            {"limb_scale", d.limb_scale}, {"seed", d.seed},
-                            {"score", t.score},         {"final_score", final_score(t)},
+    nlohmann::json entry = {{"student", t.id},
+                            {"env", d.env},
+                            {"variant", d.variant},
+                            {"type", d.student_type},
+                            {"limb_scale", d.limb_scale},
+                            {"seed", d.seed},
+                            {"score", t.score},
+                            {"final_score", final_score(t)},
                             {"eligible", passes_classroom_filter(t, history.lp_threshold)},
                             {"fits", fits}};
     if (with_kc) {

@@ -25,10 +25,9 @@ std::vector<std::string> condition_names(const ExperimentConfig& config) {
 std::filesystem::path learning_curves(const std::vector<store::RunRecord>& runs,
                                       const ExperimentConfig& config,
                                       const std::filesystem::path& dir) {
-  Figure figure(
-      1000, 560,
-      fmt::format("{}: learning curves (mean ± sem over test students)", config.name),
-      config.box2d() ? "env steps" : "episodes", "% mastered");
+  Figure figure(1000, 560,
+                fmt::format("{}: learning curves (mean ± sem over test students)", config.name),
+                config.box2d() ? "env steps" : "episodes", "% mastered");
   const auto names = condition_names(config);
   for (std::size_t c = 0; c < names.size(); ++c) {
     std::map<long long, std::vector<double>> by_step;
@@ -59,11 +58,11 @@ std::filesystem::path learning_curves(const std::vector<store::RunRecord>& runs,
 }
 
 std::filesystem::path final_scores(const std::vector<store::RunRecord>& runs,
-                                   const ExperimentConfig& config, const std::filesystem::path& dir) {
+                                   const ExperimentConfig& config,
+                                   const std::filesystem::path& dir) {
   const auto names = condition_names(config);
   Figure figure(std::max(600, 70 * static_cast<int>(names.size()) + 120), 560,
-                fmt::format("{}: final scores (points: students; bars: mean ± std)",
-                            config.name),
+                fmt::format("{}: final scores (points: students; bars: mean ± std)", config.name),
                 "", "% mastered at the end");
   figure.x_categories(names);
   for (std::size_t c = 0; c < names.size(); ++c) {
@@ -99,7 +98,8 @@ FixedProtocol read_fixed_protocol(const std::filesystem::path& dir) {
   store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
   FixedProtocol fixed;
   for (const auto& run : store.runs("classroom")) fixed.classroom.push_back(run.final_score);
-  for (const auto& run : store.runs("test")) fixed.test[run.key.condition].push_back(run.final_score);
+  for (const auto& run : store.runs("test"))
+    fixed.test[run.key.condition].push_back(run.final_score);
   return fixed;
 }
 

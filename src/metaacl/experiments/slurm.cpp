@@ -28,12 +28,13 @@ void check_options(const SlurmOptions& o) {
     throw InvalidArgument(fmt::format("--slurm-cpus-per-task {} must be >= 1", o.cpus_per_task));
   static const std::regex time_format(R"(^(\d+-)?\d+(:\d{1,2}){0,2}$)");
   if (!o.time.empty() && !std::regex_match(o.time, time_format)) {
-    throw InvalidArgument(fmt::format(
-        "--slurm-time '{}' is not a Slurm time (MM, HH:MM:SS or D-HH:MM:SS)", o.time));
+    throw InvalidArgument(
+        fmt::format("--slurm-time '{}' is not a Slurm time (MM, HH:MM:SS or D-HH:MM:SS)", o.time));
   }
   for (const std::string& arg : o.extra_args) {
     if (arg.rfind("-", 0) != 0 || arg.find('\n') != std::string::npos)
-      throw InvalidArgument(fmt::format("--slurm-arg '{}' must be one sbatch option (--name=value)", arg));
+      throw InvalidArgument(
+          fmt::format("--slurm-arg '{}' must be one sbatch option (--name=value)", arg));
   }
   if (o.metaacl.empty() || !o.metaacl.is_absolute())
     throw InvalidArgument("the metaacl binary's absolute path is needed for the job scripts");
@@ -49,7 +50,8 @@ std::string header(const ExperimentConfig& config, const std::filesystem::path& 
                    const SlurmOptions& o, const std::string& job, int tasks, int number) {
   const std::filesystem::path logs = dir / "slurm" / "logs";
   std::string h = "#!/bin/bash\n";
-  h += fmt::format("#SBATCH --job-name=metaacl-{}-{}\n", config.name.empty() ? "run" : config.name, job);
+  h += fmt::format("#SBATCH --job-name=metaacl-{}-{}\n", config.name.empty() ? "run" : config.name,
+                   job);
   if (tasks > 0) {
     h += fmt::format("#SBATCH --array=0-{}\n", tasks - 1);
     h += fmt::format("#SBATCH --output={}/{}-{}-%A_%a.out\n", logs.string(), job, number);
@@ -96,9 +98,10 @@ std::string array_script(const ExperimentConfig& config, const std::filesystem::
 std::string collect_script(const ExperimentConfig& config, const std::filesystem::path& dir,
                            const SlurmOptions& o, int number) {
   return header(config, dir, o, "collect", 0, number) +
-         fmt::format("# Imports every record file into experiment.db, writes report.md, report.json "
-                     "and the plots.\n{} collect {}\n",
-                     shell_quote(o.metaacl.string()), shell_quote(dir.string()));
+         fmt::format(
+             "# Imports every record file into experiment.db, writes report.md, report.json "
+             "and the plots.\n{} collect {}\n",
+             shell_quote(o.metaacl.string()), shell_quote(dir.string()));
 }
 
 void write_task_list(const std::filesystem::path& path, const std::vector<const RunSpec*>& runs) {
@@ -152,16 +155,16 @@ std::vector<SlurmSubmission> read_submissions(const std::filesystem::path& dir) 
       SlurmSubmission submission;
       submission.number = s.at("number").get<int>();
       for (const auto& j : s.at("jobs")) {
-        submission.jobs.push_back({j.at("phase").get<std::string>(),
-                                   j.at("job_id").get<std::string>(), j.at("tasks").get<int>(),
-                                   j.at("script").get<std::string>(),
-                                   j.at("task_list").get<std::string>(),
-                                   j.at("command").get<std::string>()});
+        submission.jobs.push_back(
+            {j.at("phase").get<std::string>(), j.at("job_id").get<std::string>(),
+             j.at("tasks").get<int>(), j.at("script").get<std::string>(),
+             j.at("task_list").get<std::string>(), j.at("command").get<std::string>()});
       }
       submissions.push_back(std::move(submission));
     }
   } catch (const nlohmann::json::exception& e) {
-    throw InvalidArgument(fmt::format("{}: not a list of submissions ({})", path.string(), e.what()));
+    throw InvalidArgument(
+        fmt::format("{}: not a list of submissions ({})", path.string(), e.what()));
   }
   return submissions;
 }
@@ -183,7 +186,8 @@ store::RunKey read_task(const std::filesystem::path& task_list, int index) {
       } catch (const std::exception&) {
       }
     }
-    throw InvalidArgument(fmt::format("{} line {}: not a task ('{}')", task_list.string(), i + 1, line));
+    throw InvalidArgument(
+        fmt::format("{} line {}: not a task ('{}')", task_list.string(), i + 1, line));
   }
   throw InvalidArgument(fmt::format("{} has no task {} (index from 0)", task_list.string(), index));
 }

@@ -27,7 +27,7 @@ struct Trajectory {
   std::vector<double> fit_reward_means;  // R_raw, one per fit (see compute_fit_reward_means)
   double reward_lp_threshold = 0.2;      // the δ_LP R_raw was computed with
   std::vector<long long> kc_steps;       // when each KC vector was taken
-  std::vector<KcVector> kc;      // the KC vectors
+  std::vector<KcVector> kc;              // the KC vectors
   double score = 0.0;                    // j_s: the sum of the final KC vector
   std::vector<double> curve_scores;      // the environment's score at each evaluation
 

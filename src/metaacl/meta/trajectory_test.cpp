@@ -1,11 +1,11 @@
 // R_raw from the source LPs a run records (Teacher::last_source_lp), against the rule of the
 // published code on an ALP-GMM run: the tasks of a window drawn from a Gaussian of that window's
 // fit whose mean ALP is above δ_LP.
+#include "metaacl/meta/trajectory.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "metaacl/meta/trajectory.hpp"
 
 namespace metaacl {
 namespace {
@@ -14,8 +14,7 @@ namespace {
 // whose Gaussian in fit t has mean ALP > threshold; none kept: the window's mean.
 std::vector<double> published_rule(const std::vector<AlpGmmFit>& fits,
                                    const std::vector<int>& gaussians,
-                                   const std::vector<double>& rewards, double threshold,
-                                   int last) {
+                                   const std::vector<double>& rewards, double threshold, int last) {
   std::vector<double> means;
   const long long total = static_cast<long long>(rewards.size());
   for (std::size_t t = 0; t < fits.size(); ++t) {
@@ -34,7 +33,8 @@ std::vector<double> published_rule(const std::vector<AlpGmmFit>& fits,
     if (count > 0) {
       means.push_back(kept / count);
     } else {
-      means.push_back(end > begin ? all / static_cast<double>(end - begin) : 0.0);  // a last empty window
+      means.push_back(end > begin ? all / static_cast<double>(end - begin)
+                                  : 0.0);  // a last empty window
     }
   }
   return means;

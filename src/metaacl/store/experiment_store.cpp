@@ -161,8 +161,9 @@ void ExperimentStore::save(const RunRecord& r) {
         .bind_blob(2, encode_trajectory(*r.trajectory))
         .run();
   } else if (r.trajectory) {
-    db_.prepare("INSERT OR REPLACE INTO test_trajectories (condition, student, data) "
-                "VALUES (?, ?, ?)")
+    db_.prepare(
+           "INSERT OR REPLACE INTO test_trajectories (condition, student, data) "
+           "VALUES (?, ?, ?)")
         .bind(1, r.key.condition)
         .bind(2, std::int64_t{r.key.student})
         .bind_blob(3, encode_trajectory(*r.trajectory))

@@ -65,7 +65,7 @@ class ExperimentStore {
   void save(const RunRecord& record);  // thread-safe, one transaction
 
   std::vector<RunRecord> runs(const std::string& phase);  // without trajectories and samples
-  std::vector<Trajectory> trajectories();  // the classroom's
+  std::vector<Trajectory> trajectories();                 // the classroom's
   // The trajectories of one condition's test runs (an online history), by student; those of
   // students first_student <= i < end_student only, when given.
   std::vector<Trajectory> test_trajectories(const std::string& condition, int first_student = 0,

@@ -58,7 +58,7 @@ class AlpGmmTeacher : public Teacher {
   // The record of the run.
   const std::vector<AlpGmmFit>& fits() const { return fits_; }
   const std::vector<int>& gaussians() const { return gaussians_; }  // per sampled task
-  const std::vector<double>& alps() const { return alps_; }     // per update
+  const std::vector<double>& alps() const { return alps_; }         // per update
   long long updates() const { return static_cast<long long>(alps_.size()); }
   const AlpGmmOptions& options() const { return options_; }
 

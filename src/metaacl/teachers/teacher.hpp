@@ -42,7 +42,9 @@ class Teacher {
 
   // The origin of every task sampled so far, in order.
   const std::vector<TaskOrigin>& origins() const { return origins_; }
-  TaskOrigin last_origin() const { return origins_.empty() ? TaskOrigin::kRandom : origins_.back(); }
+  TaskOrigin last_origin() const {
+    return origins_.empty() ? TaskOrigin::kRandom : origins_.back();
+  }
 
  protected:
   void record_origin(TaskOrigin origin) { origins_.push_back(origin); }
