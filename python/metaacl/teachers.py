@@ -151,7 +151,9 @@ class Again(_FromHistory):
 
 
 class In(_FromHistory):
-    """IN: the same pre-training and selection as Again, then only the chosen student's niches."""
+    """IN: the same pre-training and selection as Again, then only the chosen student's niches.
+    Its ALP-GMM keeps hearing every episode after the pre-training (it draws no task), so that
+    its student can join a history (`HistoryBuilder.add`), as Again's and AlpGmm's can."""
 
     _kind = "in"
 

@@ -189,7 +189,7 @@ void bind_history(py::module_& m) {
       .def("add", &HistoryBuilder::add, py::arg("teacher"), py::arg("pretest_kc"),
            py::arg("final_kc"), py::arg("scores"), py::arg("student_type") = 0,
            py::arg("final_step"),
-           "Add one classroom student: its AlpGmm teacher, its KC vectors at pretest_at and at "
+           "Add one student: its AlpGmm, Again or In teacher, its KC vectors at pretest_at and at "
            "final_step, and its scores at each evaluation (the filter compares the second with "
            "the last). Returns its id.")
       .def("build", &HistoryBuilder::build, "The History of the students added.")

@@ -39,6 +39,9 @@ class PyTeacher {
         throw InvalidArgument(fmt::format("{} needs history= (a metaacl.History)", source));
       priors_ = make_priors(*history_, selection, knn, pretest_at, trajectory, student_type, seed);
     }
+    // IN's ALP-GMM hears every episode, not only the pre-training ones, so that its student can
+    // join a history (HistoryBuilder.add); IN samples the same tasks either way.
+    options.again.fit_alp_gmm_throughout = options.kind == TeacherKind::kIn;
     teacher_ = make_teacher(options, space_, seed, priors_.get(), &alp_gmm_);
   }
 
@@ -136,8 +139,8 @@ class PyTeacher {
   }
 
   const AlpGmmTeacher* alp_gmm() const { return alp_gmm_; }
-  // True when the teacher is ALP-GMM itself (not AGAIN or IN running one).
-  bool is_alp_gmm() const { return alp_gmm_ != nullptr && alp_gmm_ == teacher_.get(); }
+  // Per update, the LP of the Gaussian or niche of the task sampled last (R_raw).
+  const std::vector<double>& source_lps() const { return source_lps_; }
   // The normalised rewards the teacher was given, one per update (a classroom's R_raw).
   std::vector<double> rewards() const {
     std::vector<double> normalised;
@@ -153,6 +156,7 @@ class PyTeacher {
     calls_.push_back(kUpdate);
     update_tasks_.insert(update_tasks_.end(), task.data(), task.data() + task.size());
     update_rewards_.push_back(reward);
+    source_lps_.push_back(teacher_->last_source_lp());
   }
 
   TaskSpace space_;
@@ -163,7 +167,7 @@ class PyTeacher {
   std::optional<RewardRange> range_;
   // The call log.
   std::vector<std::int8_t> calls_;
-  std::vector<double> update_tasks_, update_rewards_;
+  std::vector<double> update_tasks_, update_rewards_, source_lps_;
   std::vector<Eigen::VectorXd> kcs_;
 };
 
@@ -174,15 +178,17 @@ Trajectory trajectory_of(const py::object& teacher, int id, int student_type,
                          const std::vector<double>& scores, long long pretest_at,
                          long long final_step, double lp_threshold) {
   const PyTeacher& t = teacher.cast<const PyTeacher&>();
-  if (!t.is_alp_gmm())
-    throw InvalidArgument("a classroom student's teacher must be metaacl.teachers.AlpGmm");
+  // The fits of an ALP-GMM that heard every episode make C_raw: ALP-GMM's own, AGAIN's or IN's.
+  if (!t.alp_gmm() || t.alp_gmm()->updates() != static_cast<long long>(t.rewards().size()))
+    throw InvalidArgument(
+        "a student added to a history must be taught by metaacl.teachers.AlpGmm, Again or In");
   Trajectory trajectory;
   trajectory.id = id;
   trajectory.descriptor = {"python", "", student_type, 1.0, 0};
   trajectory.kc_steps = {pretest_at, final_step};
   trajectory.kc = {pretest_kc, final_kc};
   trajectory.curve_scores = scores;
-  complete_trajectory(trajectory, *t.alp_gmm(), t.rewards(), lp_threshold);
+  complete_trajectory(trajectory, t.alp_gmm()->fits(), t.source_lps(), t.rewards(), lp_threshold);
   return trajectory;
 }
 

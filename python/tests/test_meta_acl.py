@@ -68,9 +68,6 @@ def test_again_pretrains_selects_at_the_pretest_and_follows_the_niches(classroom
     assert (origins[PRETEST:] == teachers.ORIGIN_NICHE).mean() > 0.1  # IN's niches, after it
     assert student.score() > 0.0
     assert teacher.fits and teacher.fits[-1]["episode"] == BUDGET  # AGAIN's ALP-GMM fits
-    with pytest.raises(ValueError, match="AlpGmm"):  # a classroom student is ALP-GMM's
-        classroom.add(teacher, student.kc(), student.kc(), [0.0, 1.0], student_type=1,
-                      final_step=BUDGET)
     follow = teachers.In([0, 0], [1, 1], history=history, trajectory=history.eligible_ids[0])
     assert not follow.awaits_pretest and follow.choice["selected"] == history.eligible_ids[0]
     follow.sample()
@@ -139,3 +136,34 @@ def test_an_experiment_file_takes_the_saved_history(classroom, tmp_path):
         assert history.select(kc, k=5)["selected"] == selected
         checked += 1
     assert checked == 2
+
+
+def test_a_history_grows_with_the_students_again_and_in_teach(classroom):
+    """An online history in your own loop: AGAIN's and IN's students join H as ALP-GMM's do,
+    their C_raw from the ALP-GMM each runs (docs/beyond.md)."""
+    builder = metaacl.HistoryBuilder(pretest_at=PRETEST)
+    for i in range(2):
+        teacher, pretest_kc, final_kc, scores = train_classroom_student(i, seed=30 + i)
+        builder.add(teacher, pretest_kc, final_kc, scores, student_type=i, final_step=BUDGET)
+    for i, kind in enumerate([teachers.Again, teachers.In]):
+        teacher = kind([0, 0], [1, 1], history=builder.build(), seed=40 + i)
+        student = metaacl.envs.Toy("v1", i)
+        scores, pretest_kc = [student.score()], None
+        for episode in range(1, BUDGET + 1):
+            task = teacher.sample()
+            teacher.update(task, student.train_episode(task))
+            if episode % PRETEST == 0:
+                scores.append(student.score())
+            if episode == PRETEST:
+                pretest_kc = student.kc()
+                teacher.observe_kc(pretest_kc)
+        assert teacher.choice["selected"] in (0, 1)
+        assert teacher.fits[-1]["episode"] == BUDGET  # IN's ALP-GMM fitted to the end too
+        assert builder.add(teacher, pretest_kc, student.kc(), scores, student_type=i,
+                           final_step=BUDGET) == 2 + i
+    grown = builder.build()
+    assert len(grown) == 4
+    assert set(grown.eligible_ids) >= {2, 3}
+    with pytest.raises(ValueError, match="AlpGmm, Again or In"):
+        builder.add(teachers.Random([0, 0], [1, 1]), pretest_kc, student.kc(), scores,
+                    final_step=BUDGET)
