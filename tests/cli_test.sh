@@ -56,6 +56,30 @@ for plot in learning_curves final_scores kc_pca task_sampling; do
   [ -s "$work/tiny/plots/$plot.png" ] || fail "missing plot $plot.png"
 done
 [ -s "$work/tiny/config.resolved.yaml" ] || fail "missing config.resolved.yaml"
+[ ! -e "$work/tiny/plots/scores_by_student.png" ] || fail "scores_by_student.png without an online history"
+# An online history: its plot beside the fixed protocol, its trajectories per condition.
+cat > "$work/online.yaml" <<'YAML'
+budget: 12000
+eval_every: 3000
+pretest_at: 3000
+history: online
+test: {students: 4, wave: 2}
+conditions:
+  - {name: AGAIN-R, teacher: again}
+  - {name: ALP-GMM, teacher: alp-gmm}
+YAML
+"$metaacl" run "$work/online.yaml" --out "$work/online" --quiet --no-plots > /dev/null
+"$metaacl" report "$work/online" --beside "$work/tiny" --pair AGAIN-R=AGAIN-R > /dev/null 2>&1 \
+  || fail "report --beside failed"
+[ -s "$work/online/plots/scores_by_student.png" ] || fail "missing plot scores_by_student.png"
+"$metaacl" history "$work/online" --condition AGAIN-R | grep -q "(4 students" \
+  || fail "history --condition did not list the online trajectories"
+set +e
+"$metaacl" report "$work/online" --beside "$work/tiny" --pair AGAIN-R > /dev/null 2> "$work/err"
+[ $? -eq 2 ] && grep -q "give ONLINE=FIXED" "$work/err" || fail "a bad --pair was not refused"
+"$metaacl" run "$work/online.yaml" --out "$work/online_slurm" --executor slurm > /dev/null 2> "$work/err"
+[ $? -eq 2 ] && grep -q "does not chain waves" "$work/err" || fail "slurm took an online history"
+set -e
 "$metaacl" report "$work/tiny" --json --no-plots > "$work/report.json"
 grep -q '"p_vs_baseline"' "$work/report.json" || fail "report --json lacks p_vs_baseline"
 # A database in WAL mode without its -wal file (a crash, then the log lost): read, with a warning.

@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 
 #include "cli_checks.hpp"
+#include "metaacl/core/error.hpp"
 #include "interrupt.hpp"
 #include "metaacl/experiments/experiment.hpp"
 #include "metaacl/experiments/history_export.hpp"
@@ -44,11 +46,13 @@ struct ReportOptions {
   bool json = false;
   bool no_plots = false;
   std::filesystem::path beside;
+  std::vector<std::string> pairs;  // ONLINE=FIXED condition names
 };
 
 void draw_plots(const std::filesystem::path& dir, bool quiet,
-                const std::filesystem::path& beside = {}) {
-  const auto written = write_experiment_plots(dir, beside);
+                const std::filesystem::path& beside = {},
+                const std::map<std::string, std::string>& beside_names = {}) {
+  const auto written = write_experiment_plots(dir, beside, beside_names);
   if (!quiet) {
     for (const auto& path : written) fmt::print(stderr, "plot: {}\n", path.string());
   }
@@ -100,7 +104,20 @@ void run_command(const RunOptions& options) {
   if (!options.no_plots) draw_plots(options.out, options.quiet);
 }
 
+// --pair ONLINE=FIXED values as a map; a malformed one is refused by name.
+std::map<std::string, std::string> beside_names(const std::vector<std::string>& pairs) {
+  std::map<std::string, std::string> names;
+  for (const std::string& pair : pairs) {
+    const auto equals = pair.find('=');
+    if (equals == std::string::npos || equals == 0 || equals + 1 == pair.size())
+      throw InvalidArgument(fmt::format("--pair {}: give ONLINE=FIXED condition names", pair));
+    names[pair.substr(0, equals)] = pair.substr(equals + 1);
+  }
+  return names;
+}
+
 void report_command(const ReportOptions& options) {
+  const auto renamed = beside_names(options.pairs);
   warn_about_lost_log(options.dir);
   import_record_files(options.dir);
   const ExperimentReport report = build_report(options.dir, options.baseline);
@@ -109,7 +126,7 @@ void report_command(const ReportOptions& options) {
   } else {
     std::cout << to_markdown(report);
   }
-  if (!options.no_plots) draw_plots(options.dir, options.json, options.beside);
+  if (!options.no_plots) draw_plots(options.dir, options.json, options.beside, renamed);
 }
 
 void history_command(const HistoryOptions& options) {
@@ -177,6 +194,9 @@ void register_experiment_commands(CLI::App& app) {
                    "An online history (history: online): the results folder of the fixed-"
                    "classroom protocol to draw beside it in plots/scores_by_student.png")
       ->check(CLI::ExistingDirectory);
+  report->add_option("--pair", report_options->pairs,
+                     "With --beside: ONLINE=FIXED, a condition named otherwise in the fixed "
+                     "experiment (repeatable), e.g. --pair AGAIN-R=AGAIN-R_100%");
   report->callback([report_options] { report_command(*report_options); });
 
   auto history_options = std::make_shared<HistoryOptions>();

@@ -5,11 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/experiment.hpp"
 #include "metaacl/experiments/history_export.hpp"
+#include "metaacl/experiments/plots.hpp"
 #include "metaacl/experiments/report.hpp"
 #include "metaacl/experiments/slurm.hpp"
 #include "metaacl/testing/scratch_path.hpp"
@@ -83,6 +85,9 @@ TEST(OnlineHistoryTest, EachWaveChoosesFromTheEarlierWavesOfItsOwnCondition) {
       EXPECT_EQ(t.score, t.kc.back().sum());
     }
   }
+  // The plot of the scores in teaching order is drawn for an online history (only).
+  const auto plots = write_experiment_plots(dir);
+  EXPECT_EQ(std::count(plots.begin(), plots.end(), dir / "plots" / "scores_by_student.png"), 1);
   // `metaacl history DIR --condition IN-R` lists them; without --condition it says to give one.
   EXPECT_EQ(load_history_export(dir, "IN-R").trajectories.size(), 6u);
   try {

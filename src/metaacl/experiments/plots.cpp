@@ -94,12 +94,19 @@ struct FixedProtocol {
   std::map<std::string, std::vector<double>> test;
 };
 
-FixedProtocol read_fixed_protocol(const std::filesystem::path& dir) {
+// `renamed`: the fixed experiment's name of an online condition, where they differ.
+FixedProtocol read_fixed_protocol(const std::filesystem::path& dir,
+                                  const std::map<std::string, std::string>& renamed) {
   store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
   FixedProtocol fixed;
   for (const auto& run : store.runs("classroom")) fixed.classroom.push_back(run.final_score);
-  for (const auto& run : store.runs("test"))
-    fixed.test[run.key.condition].push_back(run.final_score);
+  std::map<std::string, std::string> online_name;
+  for (const auto& [online, fixed_name] : renamed) online_name[fixed_name] = online;
+  for (const auto& run : store.runs("test")) {
+    const auto found = online_name.find(run.key.condition);
+    fixed.test[found == online_name.end() ? run.key.condition : found->second].push_back(
+        run.final_score);
+  }
   return fixed;
 }
 
@@ -269,8 +276,9 @@ std::optional<std::filesystem::path> task_sampling(const std::vector<store::Samp
 
 }  // namespace
 
-std::vector<std::filesystem::path> write_experiment_plots(const std::filesystem::path& dir,
-                                                          const std::filesystem::path& beside) {
+std::vector<std::filesystem::path> write_experiment_plots(
+    const std::filesystem::path& dir, const std::filesystem::path& beside,
+    const std::map<std::string, std::string>& beside_names) {
   const auto db = dir / "experiment.db";
   store::ExperimentStore store(db, store::Database::Mode::kReadOnly);
   // Everything is read before the first plot is written: a damaged database leaves the plots
@@ -283,7 +291,7 @@ std::vector<std::filesystem::path> write_experiment_plots(const std::filesystem:
   const auto samples =
       sampled.empty() ? std::vector<store::SampledTask>{} : store.samples({"test", sampled, 0});
   const std::optional<FixedProtocol> fixed =
-      beside.empty() ? std::nullopt : std::optional(read_fixed_protocol(beside));
+      beside.empty() ? std::nullopt : std::optional(read_fixed_protocol(beside, beside_names));
 
   const auto plots = dir / "plots";
   std::filesystem::create_directories(plots);
