@@ -149,6 +149,15 @@ def config_cases():
     add(("100,000 conditions, the last one bad", "budget: 6000\neval_every: 2000\npretest_at: 2000\n"
          "report: {baseline: C0}\nconditions:\n" + many + "  - {name: bad, teacher: nope}\n",
          "conditions[100000].teacher = nope"))
+    # An online history (docs/beyond.md): what does not apply to it is refused by name.
+    online = "budget: 6000\neval_every: 2000\npretest_at: 2000\nhistory: online\n"
+    add(("online history with a classroom", online + "classroom: {students: 2}\n" + CONDITIONS,
+         "classroom has no use with history: online"))
+    add(("online history, wave 0", online + "test: {wave: 0}\n" + CONDITIONS, "test.wave = 0 must be >= 1"))
+    add(("wave without an online history", "test: {wave: 4}\n" + CONDITIONS, "test.wave applies to history: online only"))
+    add(("online history, ground-truth selection",
+         online + condition("teacher: again, selection: ground-truth"),
+         "conditions[0].selection = ground-truth does not apply to history: online"))
     add(("condition budget at pretest_at", TINY.replace("{name: AGAIN-R, teacher: again}", "{name: AGAIN-R, teacher: again, budget: 2000}"),
          "conditions[0].budget = 2000 must be above pretest_at"))
     return c
