@@ -14,8 +14,9 @@ from metaacl import teachers
 BUDGET, PRETEST = 20000, 4000
 
 
-def train_classroom_student(student_type, seed):
-    teacher = teachers.AlpGmm([0, 0], [1, 1], seed=seed)
+def train(teacher, student_type):
+    """A toy student trained by `teacher` for BUDGET episodes (the pre-test at PRETEST goes to
+    a teacher that awaits it): the teacher, the KC vectors at PRETEST and at the end, scores."""
     student = metaacl.envs.Toy("v1", student_type)
     scores, pretest_kc = [student.score()], None
     for episode in range(1, BUDGET + 1):
@@ -25,7 +26,13 @@ def train_classroom_student(student_type, seed):
             scores.append(student.score())
         if episode == PRETEST:
             pretest_kc = student.kc()
+            if teacher.awaits_pretest:
+                teacher.observe_kc(pretest_kc)
     return teacher, pretest_kc, student.kc(), scores
+
+
+def train_classroom_student(student_type, seed):
+    return train(teachers.AlpGmm([0, 0], [1, 1], seed=seed), student_type)
 
 
 @pytest.fixture(scope="module")
@@ -146,24 +153,15 @@ def test_a_history_grows_with_the_students_again_and_in_teach(classroom):
         teacher, pretest_kc, final_kc, scores = train_classroom_student(i, seed=30 + i)
         builder.add(teacher, pretest_kc, final_kc, scores, student_type=i, final_step=BUDGET)
     for i, kind in enumerate([teachers.Again, teachers.In]):
-        teacher = kind([0, 0], [1, 1], history=builder.build(), seed=40 + i)
-        student = metaacl.envs.Toy("v1", i)
-        scores, pretest_kc = [student.score()], None
-        for episode in range(1, BUDGET + 1):
-            task = teacher.sample()
-            teacher.update(task, student.train_episode(task))
-            if episode % PRETEST == 0:
-                scores.append(student.score())
-            if episode == PRETEST:
-                pretest_kc = student.kc()
-                teacher.observe_kc(pretest_kc)
+        teacher, pretest_kc, final_kc, scores = train(
+            kind([0, 0], [1, 1], history=builder.build(), seed=40 + i), i)
         assert teacher.choice["selected"] in (0, 1)
         assert teacher.fits[-1]["episode"] == BUDGET  # IN's ALP-GMM fitted to the end too
-        assert builder.add(teacher, pretest_kc, student.kc(), scores, student_type=i,
+        assert builder.add(teacher, pretest_kc, final_kc, scores, student_type=i,
                            final_step=BUDGET) == 2 + i
     grown = builder.build()
     assert len(grown) == 4
     assert set(grown.eligible_ids) >= {2, 3}
     with pytest.raises(ValueError, match="AlpGmm, Again or In"):
-        builder.add(teachers.Random([0, 0], [1, 1]), pretest_kc, student.kc(), scores,
+        builder.add(teachers.Random([0, 0], [1, 1]), pretest_kc, final_kc, scores,
                     final_step=BUDGET)
