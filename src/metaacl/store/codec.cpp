@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "metaacl/core/check.hpp"
 #include "metaacl/core/error.hpp"
 #include "metaacl/store/sqlite.hpp"
 
@@ -151,6 +152,7 @@ std::vector<std::uint8_t> encode_trajectory(const Trajectory& t) {
   w.put<std::uint32_t>(static_cast<std::uint32_t>(t.fit_reward_means.size()));
   for (double value : t.fit_reward_means) w.put<double>(value);
   w.put<double>(t.reward_lp_threshold);
+  METAACL_CHECK(t.kc_steps.size() == t.kc.size(), "a trajectory with a step per KC vector");
   w.put<std::uint32_t>(static_cast<std::uint32_t>(t.kc.size()));
   for (std::size_t i = 0; i < t.kc.size(); ++i) {
     w.put<std::int64_t>(t.kc_steps[i]);
