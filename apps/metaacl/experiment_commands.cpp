@@ -8,8 +8,8 @@
 #include <optional>
 
 #include "cli_checks.hpp"
-#include "metaacl/core/error.hpp"
 #include "interrupt.hpp"
+#include "metaacl/core/error.hpp"
 #include "metaacl/experiments/experiment.hpp"
 #include "metaacl/experiments/history_export.hpp"
 #include "metaacl/experiments/plots.hpp"

@@ -14,6 +14,7 @@
 #include "metaacl/experiments/plots.hpp"
 #include "metaacl/experiments/report.hpp"
 #include "metaacl/experiments/slurm.hpp"
+#include "metaacl/experiments/status.hpp"
 #include "metaacl/testing/scratch_path.hpp"
 
 namespace metaacl {
@@ -107,10 +108,15 @@ TEST(OnlineHistoryTest, ResultsDoNotDependOnJobsNorOnInterruptions) {
   options.jobs = 1;
   run_experiment(config, whole, options);
   options.jobs = 2;
-  options.stop_after_runs = 4;  // inside wave 1 (wave 0 has 6 runs)
+  options.stop_after_runs = 4;  // inside wave 0 (6 runs: 2 students, 3 conditions)
   EXPECT_FALSE(run_experiment(config, parts, options).complete);
-  options.stop_after_runs = 5;
+  EXPECT_EQ(experiment_status(parts).online_waves_finished, 0);
+  options.stop_after_runs = 5;  // 9 runs: inside wave 1
   EXPECT_FALSE(run_experiment(config, parts, options).complete);
+  const ExperimentStatus partway = experiment_status(parts);
+  EXPECT_EQ(partway.online_waves, 3);
+  EXPECT_EQ(partway.online_waves_finished, 1);
+  EXPECT_NE(to_text(partway).find("online history: 1 of 3 waves finished"), std::string::npos);
   options.stop_after_runs = -1;
   EXPECT_TRUE(run_experiment(config, parts, options).complete);
   auto a = runs_by_condition(whole), b = runs_by_condition(parts);
@@ -123,6 +129,7 @@ TEST(OnlineHistoryTest, ResultsDoNotDependOnJobsNorOnInterruptions) {
     }
   }
   EXPECT_EQ(to_markdown(build_report(whole)), to_markdown(build_report(parts)));
+  EXPECT_EQ(experiment_status(parts).online_waves_finished, 3);
   std::filesystem::remove_all(whole);
   std::filesystem::remove_all(parts);
 }

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/config.hpp"
 #include "metaacl/experiments/experiment_plan.hpp"
+#include "metaacl/experiments/online_history.hpp"
 #include "metaacl/experiments/run_files.hpp"
 #include "metaacl/experiments/shell_command.hpp"
 #include "metaacl/experiments/slurm.hpp"
@@ -68,6 +70,19 @@ std::set<store::RunKey> slurm_running(const SlurmSubmission& submission, const s
   return running;
 }
 
+// The waves of an online history, and how many of the first ones have every run finished.
+void count_online_waves(const ExperimentConfig& config, const ExperimentPlan& plan,
+                        const std::map<store::RunKey, double>& finished, ExperimentStatus& status) {
+  status.online_waves = online_wave_count(config);
+  while (status.online_waves_finished < status.online_waves) {
+    const auto runs = online_wave_runs(plan, config, status.online_waves_finished);
+    if (!std::all_of(runs.begin(), runs.end(),
+                     [&](const RunSpec* spec) { return finished.count(spec->key) > 0; }))
+      break;
+    ++status.online_waves_finished;
+  }
+}
+
 }  // namespace
 
 ExperimentStatus experiment_status(const std::filesystem::path& dir, const SqueueRunner& squeue) {
@@ -89,7 +104,8 @@ ExperimentStatus experiment_status(const std::filesystem::path& dir, const Squeu
       if (!job.job_id.empty()) ids.push_back(job.job_id);
     }
     try {
-      const std::string lines = (squeue ? squeue : run_squeue)(fmt::format("{}", fmt::join(ids, ",")));
+      const std::string lines =
+          (squeue ? squeue : run_squeue)(fmt::format("{}", fmt::join(ids, ",")));
       running = slurm_running(submissions.back(), lines, status.jobs);
       status.slurm_answered = true;
     } catch (const std::exception&) {
@@ -127,8 +143,8 @@ ExperimentStatus experiment_status(const std::filesystem::path& dir, const Squeu
       ConditionStatus& c = by_condition[name];
       if (c.finished > 0) {
         c.mean_wall_s /= c.finished;
-        c.remaining_core_hours = c.mean_wall_s * (c.total - c.finished) *
-                                 std::max(1, config.sac.threads) / 3600.0;
+        c.remaining_core_hours =
+            c.mean_wall_s * (c.total - c.finished) * std::max(1, config.sac.threads) / 3600.0;
         status.remaining_core_hours += c.remaining_core_hours;
       } else if (c.total > 0) {
         status.remaining_complete = false;
@@ -136,6 +152,7 @@ ExperimentStatus experiment_status(const std::filesystem::path& dir, const Squeu
       status.conditions.push_back(std::move(c));
     }
   }
+  if (config.online_history()) count_online_waves(config, plan, wall, status);
   return status;
 }
 
@@ -144,17 +161,24 @@ std::string to_text(const ExperimentStatus& status) {
       "| phase | condition | finished | running | pending | failed | mean run | left (core-h) |\n"
       "|---|---|---|---|---|---|---|---|\n";
   for (const ConditionStatus& c : status.conditions) {
-    text += fmt::format("| {} | {} | {} of {} | {} | {} | {} | {} | {} |\n", c.phase, c.condition,
-                        c.finished, c.total, c.running, c.pending, c.failed,
-                        c.finished ? fmt::format("{:.1f} s", c.mean_wall_s) : "—",
-                        c.remaining_core_hours >= 0 ? fmt::format("{:.2f}", c.remaining_core_hours)
-                                                    : "?");
+    text += fmt::format(
+        "| {} | {} | {} of {} | {} | {} | {} | {} | {} |\n", c.phase, c.condition, c.finished,
+        c.total, c.running, c.pending, c.failed,
+        c.finished ? fmt::format("{:.1f} s", c.mean_wall_s) : "—",
+        c.remaining_core_hours >= 0 ? fmt::format("{:.2f}", c.remaining_core_hours) : "?");
+  }
+  if (status.online_waves > 0) {
+    text += fmt::format("\nonline history: {} of {} waves finished\n", status.online_waves_finished,
+                        status.online_waves);
   }
   text += fmt::format("\nremaining: {:.2f} core-hours{}\n", status.remaining_core_hours,
-                      status.remaining_complete ? "" : " (at least: conditions without a finished run are not counted)");
+                      status.remaining_complete
+                          ? ""
+                          : " (at least: conditions without a finished run are not counted)");
   for (const SlurmJobStatus& job : status.jobs) {
     std::vector<std::string> states;
-    for (const auto& [state, count] : job.states) states.push_back(fmt::format("{} {}", count, state));
+    for (const auto& [state, count] : job.states)
+      states.push_back(fmt::format("{} {}", count, state));
     text += fmt::format("slurm job {} ({}, {} task{}): {}\n", job.job_id.empty() ? "-" : job.job_id,
                         job.phase, job.tasks, job.tasks == 1 ? "" : "s",
                         !status.slurm_answered ? "squeue did not answer"
@@ -173,29 +197,32 @@ nlohmann::json to_json(const ExperimentStatus& status) {
   for (const ConditionStatus& c : status.conditions) {
     nlohmann::json errors = nlohmann::json::object();
     for (const auto& [student, error] : c.errors) errors[std::to_string(student)] = error;
-    conditions.push_back({{"phase", c.phase},
-                          {"condition", c.condition},
-                          {"total", c.total},
-                          {"finished", c.finished},
-                          {"running", c.running},
-                          {"pending", c.pending},
-                          {"failed", c.failed},
-                          {"mean_wall_s", c.finished ? nlohmann::json(c.mean_wall_s) : nlohmann::json()},
-                          {"remaining_core_hours", c.remaining_core_hours >= 0
-                                                       ? nlohmann::json(c.remaining_core_hours)
-                                                       : nlohmann::json()},
-                          {"errors", errors}});
+    conditions.push_back(
+        {{"phase", c.phase},
+         {"condition", c.condition},
+         {"total", c.total},
+         {"finished", c.finished},
+         {"running", c.running},
+         {"pending", c.pending},
+         {"failed", c.failed},
+         {"mean_wall_s", c.finished ? nlohmann::json(c.mean_wall_s) : nlohmann::json()},
+         {"remaining_core_hours",
+          c.remaining_core_hours >= 0 ? nlohmann::json(c.remaining_core_hours) : nlohmann::json()},
+         {"errors", errors}});
   }
   nlohmann::json jobs = nlohmann::json::array();
   for (const SlurmJobStatus& job : status.jobs) {
     nlohmann::json states = nlohmann::json::object();
     for (const auto& [state, count] : job.states) states[state] = count;
-    jobs.push_back({{"phase", job.phase}, {"job_id", job.job_id}, {"tasks", job.tasks}, {"states", states}});
+    jobs.push_back(
+        {{"phase", job.phase}, {"job_id", job.job_id}, {"tasks", job.tasks}, {"states", states}});
   }
   return {{"conditions", conditions},
           {"slurm", {{"answered", status.slurm_answered}, {"jobs", jobs}}},
           {"remaining_core_hours", status.remaining_core_hours},
-          {"remaining_complete", status.remaining_complete}};
+          {"remaining_complete", status.remaining_complete},
+          {"online_waves", status.online_waves},
+          {"online_waves_finished", status.online_waves_finished}};
 }
 
 }  // namespace metaacl

@@ -15,7 +15,7 @@ namespace metaacl {
 struct ConditionStatus {
   std::string phase, condition;
   int total = 0, finished = 0, running = 0, pending = 0, failed = 0;
-  double mean_wall_s = 0.0;  // of the finished runs (0 when none)
+  double mean_wall_s = 0.0;                         // of the finished runs (0 when none)
   std::vector<std::pair<int, std::string>> errors;  // failed student -> its last error
   double remaining_core_hours = -1.0;  // -1: unknown (no finished run to estimate from)
 };
@@ -32,6 +32,9 @@ struct ExperimentStatus {
   bool slurm_answered = false;
   double remaining_core_hours = 0.0;  // over the conditions whose cost is known
   bool remaining_complete = true;     // false when a condition's cost is unknown
+  // An online history (history: online): its waves, and how many of the first ones are whole.
+  int online_waves = 0;
+  int online_waves_finished = 0;
 };
 
 // `squeue(job_ids)` returns squeue's "%i|%T" lines for those jobs, or throws when it does not

@@ -30,8 +30,10 @@ AlpGmmFit decode_fit(Reader& r, std::uint32_t index) {
     covariances.push_back(r.get_matrix());
     if (!(weights.back() > 0.0 && std::isfinite(weights.back())) || !means.back().allFinite() ||
         !covariances.back().allFinite() || means.back().size() < 2) {
-      throw StoreError(fmt::format("corrupted blob: fit {}, Gaussian {} is not a GMM component "
-                                   "over (task, ALP) with finite numbers", index, c));
+      throw StoreError(
+          fmt::format("corrupted blob: fit {}, Gaussian {} is not a GMM component "
+                      "over (task, ALP) with finite numbers",
+                      index, c));
     }
   }
   try {
