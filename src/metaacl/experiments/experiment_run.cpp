@@ -39,7 +39,6 @@ StudentDescriptor describe_student(const RunSpec& spec) {
 std::unique_ptr<HistoryPriors> history_priors(const ExperimentConfig& config, const RunSpec& spec,
                                               const History& history) {
   const ConditionConfig& c = *spec.condition;
-  if (!c.uses_history()) return nullptr;
   const HistoryPriorsOptions options{c.selection, config.knn, config.pretest_at,
                                      config.lp_threshold};
   const History chosen_from =

@@ -140,9 +140,11 @@ std::optional<std::filesystem::path> scores_by_student(const std::vector<store::
     const Color color = plot::palette(static_cast<int>(c % 10));
     figure.points(x, y, color.with_alpha(0.35), 2.5);
     figure.line(wave_x, wave_mean, color, names[c], 2.0);
-    const auto test = fixed ? fixed->test.find(names[c]) : decltype(fixed->test.end()){};
-    if (!fixed || test == fixed->test.end() || fixed->classroom.empty() || names[c] == "ALP-GMM")
-      continue;
+    // The fixed protocol's means, for the conditions that use H (the others run the same way in
+    // both protocols).
+    if (!fixed || fixed->classroom.empty() || !config.conditions[c].uses_history()) continue;
+    const auto test = fixed->test.find(names[c]);
+    if (test == fixed->test.end()) continue;
     const double classroom = stats::mean(fixed->classroom), taught = stats::mean(test->second);
     const double last = static_cast<double>(fixed->classroom.size());
     figure.line({1.0, last, last + 1.0, last + static_cast<double>(test->second.size())},

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/meta/history.hpp"
@@ -27,17 +28,19 @@ AlpGmmFit make_fit(long long episode, const std::vector<double>& alps) {
 TEST(TrajectoryTest, RewardMeansUseTheLastFiftyTasksOfKeptGaussians) {
   // Two fits at episodes 0 and 100, 200 episodes in all.
   const std::vector<AlpGmmFit> fits = {make_fit(0, {0.1, 0.3}), make_fit(100, {0.05, 0.1})};
-  std::vector<int> origins(200);
+  // Each task's source LP: that of the Gaussian of the current fit it was drawn from.
+  const double uniform = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> source_lps(200);
   std::vector<double> rewards(200);
   for (int e = 0; e < 100; ++e) {
-    origins[e] = e % 2;             // Gaussian 0 (ALP 0.1, dropped) and 1 (ALP 0.3, kept) alternate
-    rewards[e] = e % 2 ? e : 1000;  // kept tasks' reward = their episode
+    source_lps[e] = e % 2 ? 0.3 : 0.1;  // Gaussian 0 (ALP 0.1, dropped) and 1 (0.3, kept) alternate
+    rewards[e] = e % 2 ? e : 1000;      // kept tasks' reward = their episode
   }
   for (int e = 100; e < 200; ++e) {
-    origins[e] = e % 3 == 0 ? kUniformTask : 0;
+    source_lps[e] = e % 3 == 0 ? uniform : 0.05;
     rewards[e] = 2.0;
   }
-  const auto means = compute_fit_reward_means(fits, origins, rewards, 0.2);
+  const auto means = compute_fit_reward_means(fits, source_lps, rewards, 0.2);
   ASSERT_EQ(means.size(), 2u);
   // The last 50 kept tasks of the first window are the odd episodes 1..99: mean 50.
   EXPECT_DOUBLE_EQ(means[0], 50.0);
@@ -49,11 +52,11 @@ TEST(TrajectoryTest, RewardMeansKeepOnlyTheLastFiftyOfManyKeptTasks) {
   // One fit; 150 tasks of its kept Gaussian, rewarded by their episode: the last 50 are
   // episodes 100..149 (mean 124.5), not the first 50 (24.5) nor all of them (74.5).
   const std::vector<AlpGmmFit> fits = {make_fit(0, {0.5})};
-  std::vector<int> origins(150, 0);
+  const std::vector<double> source_lps(150, 0.5);
   std::vector<double> rewards(150);
   for (int e = 0; e < 150; ++e) rewards[e] = e;
-  EXPECT_DOUBLE_EQ(compute_fit_reward_means(fits, origins, rewards, 0.2)[0], 124.5);
-  EXPECT_DOUBLE_EQ(compute_fit_reward_means(fits, origins, rewards, 0.2, 10)[0], 144.5);
+  EXPECT_DOUBLE_EQ(compute_fit_reward_means(fits, source_lps, rewards, 0.2)[0], 124.5);
+  EXPECT_DOUBLE_EQ(compute_fit_reward_means(fits, source_lps, rewards, 0.2, 10)[0], 144.5);
 }
 
 Trajectory make_trajectory(int id, int type, double score, std::vector<AlpGmmFit> fits,

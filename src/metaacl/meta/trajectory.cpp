@@ -1,29 +1,10 @@
 #include "metaacl/meta/trajectory.hpp"
 
 #include <algorithm>
-#include <limits>
 
 #include "metaacl/core/check.hpp"
 
 namespace metaacl {
-namespace {
-
-// The LP of each task's Gaussian in the fit it was drawn from (the last fit made before it);
-// NaN for a uniform task or an index the fit does not have.
-std::vector<double> gaussian_lps(const std::vector<AlpGmmFit>& fits,
-                                 const std::vector<int>& gaussians) {
-  std::vector<double> lps(gaussians.size(), std::numeric_limits<double>::quiet_NaN());
-  std::size_t fit = 0;
-  for (std::size_t e = 0; e < gaussians.size(); ++e) {
-    while (fit + 1 < fits.size() && fits[fit + 1].episode <= static_cast<long long>(e)) ++fit;
-    if (fits.empty() || fits[fit].episode > static_cast<long long>(e)) continue;
-    const int c = gaussians[e];
-    if (c >= 0 && c < fits[fit].gmm.size()) lps[e] = fits[fit].mean_alp(c);
-  }
-  return lps;
-}
-
-}  // namespace
 
 const KcVector* Trajectory::kc_at(long long steps) const {
   for (std::size_t i = 0; i < kc_steps.size(); ++i) {
@@ -66,14 +47,6 @@ std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
   return means;
 }
 
-std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
-                                             const std::vector<int>& gaussians,
-                                             const std::vector<double>& rewards,
-                                             double lp_threshold, int last_tasks) {
-  return compute_fit_reward_means(fits, gaussian_lps(fits, gaussians), rewards, lp_threshold,
-                                  last_tasks);
-}
-
 void complete_trajectory(Trajectory& trajectory, std::vector<AlpGmmFit> fits,
                          const std::vector<double>& source_lps, const std::vector<double>& rewards,
                          double lp_threshold) {
@@ -83,12 +56,6 @@ void complete_trajectory(Trajectory& trajectory, std::vector<AlpGmmFit> fits,
   trajectory.fit_reward_means =
       compute_fit_reward_means(trajectory.fits, source_lps, rewards, lp_threshold);
   trajectory.score = trajectory.kc.back().sum();  // j_s
-}
-
-void complete_trajectory(Trajectory& trajectory, const AlpGmmTeacher& teacher,
-                         const std::vector<double>& rewards, double lp_threshold) {
-  complete_trajectory(trajectory, teacher.fits(), gaussian_lps(teacher.fits(), teacher.gaussians()),
-                      rewards, lp_threshold);
 }
 
 }  // namespace metaacl

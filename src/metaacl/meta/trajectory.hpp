@@ -47,21 +47,11 @@ std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
                                              const std::vector<double>& source_lps,  // per task
                                              const std::vector<double>& rewards,
                                              double lp_threshold, int last_tasks = 50);
-// The same from the Gaussian of each task of an ALP-GMM run (AlpGmmTeacher::gaussians()): its
-// LP is the mean ALP of that Gaussian in the fit the task was drawn from.
-std::vector<double> compute_fit_reward_means(const std::vector<AlpGmmFit>& fits,
-                                             const std::vector<int>& gaussians,  // per task
-                                             const std::vector<double>& rewards,
-                                             double lp_threshold, int last_tasks = 50);
-
 // What a run gives H once its KC vectors are in `trajectory`: C_raw (the fits of the ALP-GMM
 // that heard every episode), R_raw from the normalised rewards (one per update) and the
 // source LPs of the tasks at `lp_threshold`, and j_s, the sum of the final KC vector.
 void complete_trajectory(Trajectory& trajectory, std::vector<AlpGmmFit> fits,
                          const std::vector<double>& source_lps, const std::vector<double>& rewards,
                          double lp_threshold);
-// An ALP-GMM run's, from the teacher's fits and Gaussians.
-void complete_trajectory(Trajectory& trajectory, const AlpGmmTeacher& teacher,
-                         const std::vector<double>& rewards, double lp_threshold);
 
 }  // namespace metaacl

@@ -58,7 +58,6 @@ TEST(TrajectoryTest, SourceLpsGiveTheRewardMeansOfThePublishedRuleOnAnAlpGmmRun)
   ASSERT_EQ(fits.size(), 30u);
   const auto expected = published_rule(fits, teacher.gaussians(), rewards, 0.2, 50);
   EXPECT_EQ(compute_fit_reward_means(fits, source_lps, rewards, 0.2), expected);
-  EXPECT_EQ(compute_fit_reward_means(fits, teacher.gaussians(), rewards, 0.2), expected);
   // Not the window means everywhere: some window kept tasks of high-LP Gaussians only.
   const auto window_means = published_rule(fits, teacher.gaussians(), rewards, 2.0, 50);
   int differ = 0;

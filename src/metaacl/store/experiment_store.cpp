@@ -224,16 +224,15 @@ std::vector<RunRecord> ExperimentStore::runs(const std::string& phase) {
   return records;
 }
 
-std::vector<Trajectory> ExperimentStore::trajectories() {
-  std::lock_guard lock(mutex_);
+std::vector<Trajectory> ExperimentStore::read_trajectories(Statement& rows, const char* table,
+                                                           const std::string& whose) {
   std::vector<Trajectory> trajectories;
-  auto statement = db_.prepare("SELECT student, data, rowid FROM trajectories ORDER BY student");
-  while (statement.step()) {
-    read_row(db_, "trajectories", statement, 2, [&] {
-      Trajectory trajectory = decode_trajectory(statement.column_blob(1));
-      if (trajectory.id != statement.column_int(0)) {
-        throw StoreError(fmt::format("the trajectory of classroom student {} says it is student {}",
-                                     statement.column_int(0), trajectory.id));
+  while (rows.step()) {
+    read_row(db_, table, rows, 2, [&] {
+      Trajectory trajectory = decode_trajectory(rows.column_blob(1));
+      if (trajectory.id != rows.column_int(0)) {
+        throw StoreError(fmt::format("the trajectory of {} student {} says it is student {}", whose,
+                                     rows.column_int(0), trajectory.id));
       }
       trajectories.push_back(std::move(trajectory));
     });
@@ -241,28 +240,23 @@ std::vector<Trajectory> ExperimentStore::trajectories() {
   return trajectories;
 }
 
+std::vector<Trajectory> ExperimentStore::trajectories() {
+  std::lock_guard lock(mutex_);
+  auto statement = db_.prepare("SELECT student, data, rowid FROM trajectories ORDER BY student");
+  return read_trajectories(statement, "trajectories", "classroom");
+}
+
 std::vector<Trajectory> ExperimentStore::test_trajectories(const std::string& condition,
                                                            int first_student, int end_student) {
   std::lock_guard lock(mutex_);
-  std::vector<Trajectory> trajectories;
-  if (!has_table("test_trajectories")) return trajectories;  // a database from before them
+  if (!has_table("test_trajectories")) return {};  // a database from before them
   auto statement = db_.prepare(
       "SELECT student, data, rowid FROM test_trajectories WHERE condition = ? AND student >= ? "
       "AND student < ? ORDER BY student");
   statement.bind(1, condition)
       .bind(2, std::int64_t{first_student})
       .bind(3, std::int64_t{end_student});
-  while (statement.step()) {
-    read_row(db_, "test_trajectories", statement, 2, [&] {
-      Trajectory trajectory = decode_trajectory(statement.column_blob(1));
-      if (trajectory.id != statement.column_int(0)) {
-        throw StoreError(fmt::format("the trajectory of {} student {} says it is student {}",
-                                     condition, statement.column_int(0), trajectory.id));
-      }
-      trajectories.push_back(std::move(trajectory));
-    });
-  }
-  return trajectories;
+  return read_trajectories(statement, "test_trajectories", condition);
 }
 
 bool ExperimentStore::has_test_trajectories() {

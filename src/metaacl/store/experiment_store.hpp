@@ -79,6 +79,10 @@ class ExperimentStore {
  private:
   void create_schema();
   bool has_table(const char* name);
+  // The rows (student, data, rowid) of `table` decoded, each checked to be the student it is
+  // stored as; `whose` names them in errors ("classroom", a condition).
+  std::vector<Trajectory> read_trajectories(Statement& rows, const char* table,
+                                            const std::string& whose);
   bool runs_have_column(const char* name);
   Database db_;
   bool has_relayed_ = false;  // databases written before relays have no runs.relayed
