@@ -84,15 +84,12 @@ Task AgainTeacher::sample() {
   }
   // The composite GMM: IN niches first, then ALP-GMM's Gaussians, weighed by their LP.
   const auto& niches = curriculum_->current();
-  std::vector<double> lps;
-  for (const auto& niche : niches) lps.push_back(niche.lp);
-  if (options_.use_alp_gmm && alp_gmm_.has_gmm()) {
-    const auto alps = alp_gmm_.current_mean_alps();
-    lps.insert(lps.end(), alps.begin(), alps.end());
-  }
-  const int chosen = proportional_choice(lps, rng_);
-  last_source_lp_ = lps[chosen];
+  const bool with_alp_gmm = options_.use_alp_gmm && alp_gmm_.has_gmm();
+  const std::span<const double> alps =
+      with_alp_gmm ? std::span<const double>(alp_gmm_.current_mean_alps()) : std::span<const double>();
+  const int chosen = curriculum_->lp_weights().choose(rng_, alps);
   const int niche_count = static_cast<int>(niches.size());
+  last_source_lp_ = chosen < niche_count ? niches[chosen].lp : alps[chosen - niche_count];
   if (chosen < niche_count) {
     last_niche_ = chosen;
     record_origin(TaskOrigin::kNiche);

@@ -34,13 +34,6 @@ Task AlpGmmTeacher::sample_gaussian(int component) {
   return sample_gaussian_task(gaussian.mean, gaussian.cholesky, space_, sampling_rng_);
 }
 
-std::vector<double> AlpGmmTeacher::current_mean_alps() const {
-  std::vector<double> alps;
-  const auto& fit = fits_.back();
-  for (int c = 0; c < fit.gmm.size(); ++c) alps.push_back(fit.mean_alp(c));
-  return alps;
-}
-
 Task AlpGmmTeacher::sample() {
   // As the reference: no ρ_rnd draw during the bootstrap (short-circuit).
   const bool bootstrap = updates() < options_.bootstrap || !has_gmm();
@@ -50,7 +43,7 @@ Task AlpGmmTeacher::sample() {
     record_origin(TaskOrigin::kRandom);
     return sample_uniform();
   }
-  const std::vector<double> alps = current_mean_alps();
+  const std::vector<double>& alps = current_mean_alps_;
   const int component = proportional_choice(alps, sampling_rng_);
   gaussians_.push_back(component);
   last_source_lp_ = alps[component];
@@ -79,6 +72,9 @@ void AlpGmmTeacher::fit() {
   }
   auto selection = gmm::select_gaussian_mixture(points, options_.selection, fit_seed_);
   fits_.push_back(AlpGmmFit{updates(), std::move(selection.model)});
+  current_mean_alps_.clear();
+  for (int c = 0; c < fits_.back().gmm.size(); ++c)
+    current_mean_alps_.push_back(fits_.back().mean_alp(c));
 }
 
 }  // namespace metaacl

@@ -52,7 +52,8 @@ class AlpGmmTeacher : public Teacher {
   Task sample_gaussian(int component);
   bool has_gmm() const { return !fits_.empty(); }
   const gmm::GaussianMixture& current_gmm() const { return fits_.back().gmm; }
-  std::vector<double> current_mean_alps() const;
+  // LP of each Gaussian of the current GMM: its mean ALP.
+  const std::vector<double>& current_mean_alps() const { return current_mean_alps_; }
   double last_alp() const { return alps_.empty() ? 0.0 : alps_.back(); }
 
   // The record of the run.
@@ -74,6 +75,7 @@ class AlpGmmTeacher : public Teacher {
   std::vector<double> window_;  // the points [task, ALP] of every update, flattened
   std::vector<double> alps_;
   std::vector<AlpGmmFit> fits_;
+  std::vector<double> current_mean_alps_;  // of fits_.back()
   std::vector<int> gaussians_;
   double last_source_lp_ = std::numeric_limits<double>::quiet_NaN();
 };

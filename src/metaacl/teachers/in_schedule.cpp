@@ -46,8 +46,7 @@ InSchedule::InSchedule(CurriculumPriors priors, InScheduleOptions options, int s
                                       options_.period, options_.reward_window));
   }
   if (options_.mode == CurriculumMode::kPool) {
-    for (const auto& step : priors_.steps)
-      current_.insert(current_.end(), step.niches.begin(), step.niches.end());
+    for (const auto& step : priors_.steps) add_niches(step.niches);
   } else {
     if (start < 0 || start > last_index())
       throw InvalidArgument(fmt::format("IN: start GMM {} is not in [0, {}]", start, last_index()));
@@ -58,12 +57,23 @@ InSchedule::InSchedule(CurriculumPriors priors, InScheduleOptions options, int s
 void InSchedule::set_index(int index) {
   index_ = index;
   current_ = priors_.steps[index].niches;
+  lp_weights_.truncate(0);
+  for (const auto& niche : current_) lp_weights_.push_back(niche.lp);
   episodes_below_threshold_ = 0;
 }
 
 void InSchedule::add_niches(const std::vector<Niche>& niches) {
   if (!at_last()) throw InvalidArgument("IN: niches join the last GMM only");
   current_.insert(current_.end(), niches.begin(), niches.end());
+  for (const auto& niche : niches) lp_weights_.push_back(niche.lp);
+}
+
+void InSchedule::set_lp(int niche, double lp) {
+  current_.at(static_cast<std::size_t>(niche)).lp = lp;
+  // The sums from this niche on change.
+  lp_weights_.truncate(static_cast<std::size_t>(niche));
+  for (std::size_t i = static_cast<std::size_t>(niche); i < current_.size(); ++i)
+    lp_weights_.push_back(current_[i].lp);
 }
 
 int first_step_from(const CurriculumPriors& priors, long long episode) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "metaacl/teachers/curriculum_priors.hpp"
+#include "metaacl/teachers/proportional_choice.hpp"
 #include "metaacl/teachers/reward_window.hpp"
 
 namespace metaacl {
@@ -35,8 +36,10 @@ class InSchedule {
   InSchedule(CurriculumPriors priors, InScheduleOptions options, int start = 0);
 
   const std::vector<Niche>& current() const { return current_; }
+  // The cumulative LPs of current(), for a proportional choice among them.
+  const CumulativeWeights& lp_weights() const { return lp_weights_; }
   // AGAIN's end-of-curriculum refresh: niche `niche` of the current GMM gets a live LP.
-  void set_lp(int niche, double lp) { current_.at(static_cast<std::size_t>(niche)).lp = lp; }
+  void set_lp(int niche, double lp);
   // An end pool: `niches` join those of the last GMM (once IN is there; pool: the one pool).
   void add_niches(const std::vector<Niche>& niches);
   int index() const { return index_; }
@@ -62,6 +65,7 @@ class InSchedule {
   long long episodes_below_threshold_ = 0;
   RewardWindow window_;
   std::vector<Niche> current_;
+  CumulativeWeights lp_weights_;  // of current_'s LPs
 };
 
 // A relay's matching point: the first GMM of `priors` fitted at or after `episode` of the

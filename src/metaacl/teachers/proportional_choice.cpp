@@ -6,19 +6,43 @@
 
 namespace metaacl {
 
-int proportional_choice(const std::vector<double>& values, Rng& rng) {
-  METAACL_CHECK(!values.empty(), "proportional choice over an empty set");
-  double total = 0.0;
-  for (double v : values) total += std::max(v, 0.0);
-  if (!(total > 0.0)) return static_cast<int>(rng.below(values.size()));
-  double target = rng.uniform() * total;
-  int last_positive = 0;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    const double v = std::max(values[i], 0.0);
+void CumulativeWeights::assign(std::span<const double> values) {
+  sums_.clear();
+  for (double v : values) push_back(v);
+}
+
+void CumulativeWeights::push_back(double value) {
+  sums_.push_back(total() + std::max(value, 0.0));
+}
+
+void CumulativeWeights::truncate(std::size_t count) {
+  METAACL_CHECK(count <= sums_.size(), "cumulative weights: truncate beyond the end");
+  sums_.resize(count);
+}
+
+int CumulativeWeights::choose(Rng& rng, std::span<const double> more) const {
+  const std::size_t count = sums_.size() + more.size();
+  METAACL_CHECK(count > 0, "proportional choice over an empty set");
+  const double kept_total = total();
+  double grand_total = kept_total;
+  for (double v : more) grand_total += std::max(v, 0.0);
+  if (!(grand_total > 0.0)) return static_cast<int>(rng.below(count));
+  const double target = rng.uniform() * grand_total;
+  if (target < kept_total)
+    return static_cast<int>(std::upper_bound(sums_.begin(), sums_.end(), target) - sums_.begin());
+  // The last kept value with a positive weight (if any) answers for a target at the very top.
+  int last_positive =
+      kept_total > 0.0
+          ? static_cast<int>(std::lower_bound(sums_.begin(), sums_.end(), kept_total) -
+                             sums_.begin())
+          : 0;
+  double sum = kept_total;
+  for (std::size_t i = 0; i < more.size(); ++i) {
+    const double v = std::max(more[i], 0.0);
     if (v <= 0.0) continue;
-    last_positive = static_cast<int>(i);
-    if (target < v) return last_positive;
-    target -= v;
+    sum += v;
+    last_positive = static_cast<int>(sums_.size() + i);
+    if (target < sum) return last_positive;
   }
   return last_positive;  // rounding at the top end
 }
