@@ -85,8 +85,9 @@ Task AgainTeacher::sample() {
   // The composite GMM: IN niches first, then ALP-GMM's Gaussians, weighed by their LP.
   const auto& niches = curriculum_->current();
   const bool with_alp_gmm = options_.use_alp_gmm && alp_gmm_.has_gmm();
-  const std::span<const double> alps =
-      with_alp_gmm ? std::span<const double>(alp_gmm_.current_mean_alps()) : std::span<const double>();
+  const std::span<const double> alps = with_alp_gmm
+                                           ? std::span<const double>(alp_gmm_.current_mean_alps())
+                                           : std::span<const double>();
   const int chosen = curriculum_->lp_weights().choose(rng_, alps);
   const int niche_count = static_cast<int>(niches.size());
   last_source_lp_ = chosen < niche_count ? niches[chosen].lp : alps[chosen - niche_count];

@@ -11,9 +11,7 @@ void CumulativeWeights::assign(std::span<const double> values) {
   for (double v : values) push_back(v);
 }
 
-void CumulativeWeights::push_back(double value) {
-  sums_.push_back(total() + std::max(value, 0.0));
-}
+void CumulativeWeights::push_back(double value) { sums_.push_back(total() + std::max(value, 0.0)); }
 
 void CumulativeWeights::truncate(std::size_t count) {
   METAACL_CHECK(count <= sums_.size(), "cumulative weights: truncate beyond the end");
@@ -32,10 +30,9 @@ int CumulativeWeights::choose(Rng& rng, std::span<const double> more) const {
     return static_cast<int>(std::upper_bound(sums_.begin(), sums_.end(), target) - sums_.begin());
   // The last kept value with a positive weight (if any) answers for a target at the very top.
   int last_positive =
-      kept_total > 0.0
-          ? static_cast<int>(std::lower_bound(sums_.begin(), sums_.end(), kept_total) -
-                             sums_.begin())
-          : 0;
+      kept_total > 0.0 ? static_cast<int>(std::lower_bound(sums_.begin(), sums_.end(), kept_total) -
+                                          sums_.begin())
+                       : 0;
   double sum = kept_total;
   for (std::size_t i = 0; i < more.size(); ++i) {
     const double v = std::max(more[i], 0.0);
