@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "metaacl/core/check.hpp"
 #include "metaacl/core/error.hpp"
 #include "metaacl/teachers/gaussian_task.hpp"
 #include "metaacl/teachers/proportional_choice.hpp"
@@ -65,12 +66,15 @@ void AlpGmmTeacher::fit() {
   const int dim = space_.size() + 1;
   const int n = options_.fit_rate;
   // The last N points, as a D × N block (one row per dimension).
-  const double* last = window_.data() + window_.size() - static_cast<std::size_t>(n) * dim;
+  METAACL_CHECK(window_.size() == static_cast<std::size_t>(n) * dim,
+                "ALP-GMM: a fit reads the N points since the last one");
+  const double* last = window_.data();
   gmm::PointBlock points(dim, n);
   for (int i = 0; i < n; ++i) {
     for (int d = 0; d < dim; ++d) points(d, i) = last[static_cast<std::size_t>(i) * dim + d];
   }
   auto selection = gmm::select_gaussian_mixture(points, options_.selection, fit_seed_);
+  window_.clear();  // fits come every N updates: the next one reads only the points to come
   fits_.push_back(AlpGmmFit{updates(), std::move(selection.model)});
   current_mean_alps_.clear();
   for (int c = 0; c < fits_.back().gmm.size(); ++c)

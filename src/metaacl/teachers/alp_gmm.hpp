@@ -72,7 +72,7 @@ class AlpGmmTeacher : public Teacher {
   Rng uniform_rng_;   // uniform tasks
   Rng sampling_rng_;  // ρ_rnd draws, Gaussian choice and Gaussian draws
   AlpComputer alp_;
-  std::vector<double> window_;  // the points [task, ALP] of every update, flattened
+  std::vector<double> window_;  // the points [task, ALP] since the last fit, flattened
   std::vector<double> alps_;
   std::vector<AlpGmmFit> fits_;
   std::vector<double> current_mean_alps_;  // of fits_.back()
