@@ -57,8 +57,7 @@ InSchedule::InSchedule(CurriculumPriors priors, InScheduleOptions options, int s
 void InSchedule::set_index(int index) {
   index_ = index;
   current_ = priors_.steps[index].niches;
-  lp_weights_.truncate(0);
-  for (const auto& niche : current_) lp_weights_.push_back(niche.lp);
+  update_lp_weights_from(0);
   episodes_below_threshold_ = 0;
 }
 
@@ -70,10 +69,12 @@ void InSchedule::add_niches(const std::vector<Niche>& niches) {
 
 void InSchedule::set_lp(int niche, double lp) {
   current_.at(static_cast<std::size_t>(niche)).lp = lp;
-  // The sums from this niche on change.
-  lp_weights_.truncate(static_cast<std::size_t>(niche));
-  for (std::size_t i = static_cast<std::size_t>(niche); i < current_.size(); ++i)
-    lp_weights_.push_back(current_[i].lp);
+  update_lp_weights_from(static_cast<std::size_t>(niche));  // the sums from this niche on change
+}
+
+void InSchedule::update_lp_weights_from(std::size_t first) {
+  lp_weights_.truncate(first);
+  for (std::size_t i = first; i < current_.size(); ++i) lp_weights_.push_back(current_[i].lp);
 }
 
 int first_step_from(const CurriculumPriors& priors, long long episode) {

@@ -57,6 +57,8 @@ class InSchedule {
 
  private:
   void set_index(int index);
+  // lp_weights_ from niche `first` of current_ on (the earlier ones stay).
+  void update_lp_weights_from(std::size_t first);
 
   CurriculumPriors priors_;
   InScheduleOptions options_;

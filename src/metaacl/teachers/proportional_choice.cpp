@@ -28,12 +28,8 @@ int CumulativeWeights::choose(Rng& rng, std::span<const double> more) const {
   const double target = rng.uniform() * grand_total;
   if (target < kept_total)
     return static_cast<int>(std::upper_bound(sums_.begin(), sums_.end(), target) - sums_.begin());
-  // The last kept value with a positive weight (if any) answers for a target at the very top.
-  int last_positive =
-      kept_total > 0.0 ? static_cast<int>(std::lower_bound(sums_.begin(), sums_.end(), kept_total) -
-                                          sums_.begin())
-                       : 0;
   double sum = kept_total;
+  int last_positive = -1;
   for (std::size_t i = 0; i < more.size(); ++i) {
     const double v = std::max(more[i], 0.0);
     if (v <= 0.0) continue;
@@ -41,7 +37,10 @@ int CumulativeWeights::choose(Rng& rng, std::span<const double> more) const {
     last_positive = static_cast<int>(sums_.size() + i);
     if (target < sum) return last_positive;
   }
-  return last_positive;  // rounding at the top end
+  // Rounding at the top end: the last value with a positive weight (a kept one when none of
+  // `more` has one).
+  if (last_positive >= 0) return last_positive;
+  return static_cast<int>(std::lower_bound(sums_.begin(), sums_.end(), kept_total) - sums_.begin());
 }
 
 }  // namespace metaacl
