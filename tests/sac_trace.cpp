@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "metaacl/students/sac/sac_agent.hpp"
+#include "metaacl/students/sac/sac_gradients.hpp"
 
 int main() {
   using namespace metaacl;
@@ -18,7 +19,8 @@ int main() {
   config.polyak = 0.9;
   config.entropy_coefficient = 0.2;
   config.threads = 1;
-  const int observations = 3, actions = 2, n = 8;
+  // Two whole chunks of the update and part of a third (SacGradients::kChunkRows rows each).
+  const int observations = 3, actions = 2, n = 2 * SacGradients::kChunkRows + 37;
   SacAgent agent(observations, actions, config, 11);
 
   TransitionBatch batch;

@@ -61,12 +61,15 @@ metaacl_module(experiments DIRS experiments
                     nlohmann_json::nlohmann_json yaml-cpp Threads::Threads)
 
 # libmetaacl_drl.so: SAC (students/sac), the DRL student and its test sets.
-add_library(metaacl_drl SHARED students/sac/sac_agent.cpp students/drl_student.cpp
-            students/drl_plugin.cpp)
+add_library(metaacl_drl SHARED students/sac/sac_agent.cpp students/sac/sac_gradients.cpp
+            students/sac/dense_net.cpp students/sac/matmul.cpp
+            students/sac/squashed_gaussian.cpp students/drl_student.cpp students/drl_plugin.cpp)
 target_include_directories(metaacl_drl PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # libtorch's headers are not warning-clean: include them as system headers.
 target_include_directories(metaacl_drl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_link_libraries(metaacl_drl PUBLIC metaacl_students metaacl_envs_box2d PRIVATE ${TORCH_LIBRARIES})
+# oneDNN (the one libtorch itself links) runs the SAC update's matrix products (sac/matmul.cpp).
+target_link_libraries(metaacl_drl PUBLIC metaacl_students metaacl_envs_box2d
+                      PRIVATE ${TORCH_LIBRARIES} DNNL::dnnl)
 set_target_properties(metaacl_drl PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS metaacl_drl LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 

@@ -9,17 +9,15 @@
 #include <cmath>
 #include <cstring>
 #include <mutex>
-#include <numbers>
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/core/rng.hpp"
 #include "metaacl/students/sac/mlp.hpp"
+#include "metaacl/students/sac/sac_gradients.hpp"
+#include "metaacl/students/sac/squashed_gaussian.hpp"
 
 namespace metaacl {
 namespace {
-
-constexpr double kLogStdMin = -20.0, kLogStdMax = 2.0;
-constexpr double kEpsilon = 1e-8;
 
 using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -31,9 +29,10 @@ Eigen::VectorXf dense(const torch::Tensor& weight, const torch::Tensor& bias,
   return w * x + b;
 }
 
-// libtorch frees its activation buffers (hundreds of KB each) after every update; above glibc's
-// mmap threshold each one is a fresh mmap whose pages fault in again. Keeping them in the heap
-// halved the update time (56 -> 27 ms, batch 1000, one thread; bench/sac_step).
+// libtorch frees its temporaries (hundreds of KB each: Adam's, the noise) after every update;
+// above glibc's mmap threshold each one is a fresh mmap whose pages fault in again. Keeping them
+// in the heap halved the update time when libtorch ran the whole update (56 -> 27 ms, batch
+// 1000, one thread; bench/sac_step).
 void keep_large_buffers_in_heap() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -53,19 +52,6 @@ void set_blas_threads(int threads) {
   }
 }
 
-// log π(a|s) of a = tanh(u), u ~ N(μ, σ²), summed over action dimensions:
-// Σ log N(u; μ, σ) − Σ log(clip(1 − a², 0, 1) + 1e-6), the clip passing the gradient through.
-torch::Tensor squashed_log_prob(const torch::Tensor& mu, const torch::Tensor& log_std,
-                                const torch::Tensor& pre_squash) {
-  const torch::Tensor gaussian =
-      (-0.5 * (((pre_squash - mu) / (torch::exp(log_std) + kEpsilon)).pow(2) + 2 * log_std +
-               std::log(2 * std::numbers::pi)))
-          .sum(1);
-  const torch::Tensor one_minus = 1 - torch::tanh(pre_squash).pow(2);
-  const torch::Tensor clipped = one_minus + (one_minus.clamp(0, 1) - one_minus).detach();
-  return gaussian - torch::log(clipped + 1e-6).sum(1);
-}
-
 }  // namespace
 
 bool cpu_has_bf16() {
@@ -79,8 +65,17 @@ bool cpu_has_bf16() {
 
 namespace {
 
-torch::Tensor rows(const std::vector<float>& data, int n, int width) {
-  return torch::from_blob(const_cast<float*>(data.data()), {n, width}, torch::kFloat32);
+// A network's layers for DenseNet, over the Mlp's tensors (and their gradients when `trained`).
+DenseNet dense_net(const Mlp& net, bool trained, ElementType compute) {
+  std::vector<DenseLayer> layers;
+  for (std::size_t i = 0; i < net.weights.size(); ++i) {
+    const torch::Tensor &w = net.weights[i], &b = net.biases[i];
+    layers.push_back({w.data_ptr<float>(), b.data_ptr<float>(),
+                      trained ? w.grad().data_ptr<float>() : nullptr,
+                      trained ? b.grad().data_ptr<float>() : nullptr, static_cast<int>(w.size(1)),
+                      static_cast<int>(w.size(0))});
+  }
+  return DenseNet(std::move(layers), net.activate_last, compute);
 }
 
 }  // namespace
@@ -88,18 +83,17 @@ torch::Tensor rows(const std::vector<float>& data, int n, int width) {
 struct SacAgent::Impl {
   int observation_size, action_size;
   SacConfig config;
-  torch::ScalarType compute;  // of the update's layers: fp32, or bfloat16
-  at::Generator generator;
-  Rng rng;
+  at::Generator generator;  // ξ of the updates (and of sample_policy)
+  Rng rng;                  // act()'s exploration noise
   Mlp trunk, mu_head, log_std_head, q1, q2, v, v_target;
   std::unique_ptr<torch::optim::Adam> policy_optimizer, value_optimizer;
+  std::unique_ptr<SacGradients> gradients;  // computes on the tensors above
   long long updates = 0;
 
   Impl(int obs, int act, const SacConfig& c, std::uint64_t seed)
       : observation_size(obs),
         action_size(act),
         config(c),
-        compute(c.precision == "bf16" ? torch::kBFloat16 : torch::kFloat32),
         generator(at::detail::createCPUGenerator(seed)),
         rng(Rng(seed).split("sac-actions")) {
     const int last = c.hidden_sizes.back();
@@ -118,6 +112,13 @@ struct SacAgent::Impl {
         policy_parameters(), torch::optim::AdamOptions(c.learning_rate));
     value_optimizer = std::make_unique<torch::optim::Adam>(
         value_parameters(), torch::optim::AdamOptions(c.learning_rate));
+    const ElementType compute = c.precision == "bf16" ? ElementType::kBF16 : ElementType::kF32;
+    gradients = std::make_unique<SacGradients>(
+        SacNetworks{dense_net(trunk, true, compute), dense_net(mu_head, true, compute),
+                    dense_net(log_std_head, true, compute), dense_net(q1, true, compute),
+                    dense_net(q2, true, compute), dense_net(v, true, compute),
+                    dense_net(v_target, false, compute)},
+        obs, act, c);
   }
 
   std::vector<torch::Tensor> policy_parameters() const {
@@ -153,26 +154,9 @@ struct SacAgent::Impl {
     return named;
   }
 
-  torch::Tensor q_backup(const torch::Tensor& reward, const torch::Tensor& done,
-                         const torch::Tensor& next_obs) const {
-    torch::NoGradGuard no_grad;
-    return reward +
-           config.discount * (1 - done) * v_target.forward(next_obs, false, compute).squeeze(1);
-  }
-
-  // ã ~ π(·|s) with its log-probability (tanh-corrected).
-  std::pair<torch::Tensor, torch::Tensor> sample_actions(const torch::Tensor& obs) {
-    const torch::Tensor features = trunk.forward(obs, false, compute);
-    const torch::Tensor mu = mu_head.forward(features, false, compute);
-    const torch::Tensor log_std =
-        kLogStdMin + 0.5 * (kLogStdMax - kLogStdMin) *
-                         (torch::tanh(log_std_head.forward(features, false, compute)) + 1);
-    const torch::Tensor std = torch::exp(log_std);
-    const torch::Tensor noise = torch::randn(mu.sizes(), generator, torch::kFloat32);
-    const torch::Tensor pre_squash = mu + noise * std;
-    const torch::Tensor action = torch::tanh(pre_squash);
-    const torch::Tensor log_prob = squashed_log_prob(mu, log_std, pre_squash);
-    return {action, log_prob};
+  // ξ ~ N(0, I) [rows × actions] from the update generator, drawn as one tensor.
+  torch::Tensor draw_noise(int rows) {
+    return torch::randn({rows, action_size}, generator, torch::kFloat32);
   }
 };
 
@@ -214,9 +198,7 @@ void SacAgent::act(std::span<const float> observation, bool deterministic,
   for (int i = 0; i < s.action_size; ++i) {
     double pre_squash = mu[i];
     if (!deterministic) {
-      const double log_std =
-          kLogStdMin + 0.5 * (kLogStdMax - kLogStdMin) * (std::tanh(double{raw_log_std[i]}) + 1);
-      pre_squash += std::exp(log_std) * s.rng.normal();
+      pre_squash += std::exp(double{squashed_log_std(raw_log_std[i])}) * s.rng.normal();
     }
     action[i] = static_cast<float>(std::tanh(pre_squash));
   }
@@ -224,34 +206,8 @@ void SacAgent::act(std::span<const float> observation, bool deterministic,
 
 SacLosses SacAgent::update(const TransitionBatch& batch) {
   Impl& s = *impl_;
-  const int n = batch.size, obs_size = s.observation_size, act_size = s.action_size;
-  const torch::Tensor obs = rows(batch.observations, n, obs_size);
-  const torch::Tensor act = rows(batch.actions, n, act_size);
-  const torch::Tensor reward = rows(batch.rewards, n, 1).squeeze(1);
-  const torch::Tensor next_obs = rows(batch.next_observations, n, obs_size);
-  const torch::Tensor done = rows(batch.dones, n, 1).squeeze(1);
-
-  const auto [pi_action, log_prob] = s.sample_actions(obs);
-  const torch::ScalarType compute = s.compute;
-  const torch::Tensor obs_act = torch::cat({obs, act}, 1);
-  const torch::Tensor q1 = s.q1.forward(obs_act, false, compute).squeeze(1);
-  const torch::Tensor q2 = s.q2.forward(obs_act, false, compute).squeeze(1);
-  const torch::Tensor value = s.v.forward(obs, false, compute).squeeze(1);
-  const torch::Tensor obs_pi = torch::cat({obs, pi_action}, 1);
-  const torch::Tensor q1_pi = s.q1.forward(obs_pi, /*frozen=*/true, compute).squeeze(1);
-  const torch::Tensor q2_pi = s.q2.forward(obs_pi, /*frozen=*/true, compute).squeeze(1);
-  const double alpha = s.config.entropy_coefficient;
-  const torch::Tensor q_backup = s.q_backup(reward, done, next_obs);
-  const torch::Tensor v_backup = (torch::min(q1_pi, q2_pi) - alpha * log_prob).detach();
-  const torch::Tensor policy_loss = (alpha * log_prob - q1_pi).mean();
-  const torch::Tensor q1_loss = 0.5 * (q_backup - q1).pow(2).mean();
-  const torch::Tensor q2_loss = 0.5 * (q_backup - q2).pow(2).mean();
-  const torch::Tensor v_loss = 0.5 * (v_backup - value).pow(2).mean();
-
-  // L_π reaches only π (Q1 is frozen in it) and L_V only Q1, Q2, V: one backward serves both.
-  s.policy_optimizer->zero_grad();
-  s.value_optimizer->zero_grad();
-  (policy_loss + q1_loss + q2_loss + v_loss).backward();
+  const torch::Tensor noise = s.draw_noise(batch.size);
+  const SacLosses losses = s.gradients->compute(batch, noise.data_ptr<float>());
   s.policy_optimizer->step();
   s.value_optimizer->step();
   {
@@ -262,9 +218,9 @@ SacLosses SacAgent::update(const TransitionBatch& batch) {
       s.v_target.biases[i].mul_(rho).add_(s.v.biases[i], 1 - rho);
     }
   }
+  s.gradients->refresh_weights();
   ++s.updates;
-  return {policy_loss.item<double>(), q1_loss.item<double>(),   q2_loss.item<double>(),
-          v_loss.item<double>(),      q1.mean().item<double>(), log_prob.mean().item<double>()};
+  return losses;
 }
 
 namespace {
@@ -277,35 +233,33 @@ std::vector<float> to_vector(const torch::Tensor& tensor) {
 std::vector<float> SacAgent::squashed_gaussian_log_prob(std::span<const float> mu,
                                                         std::span<const float> log_std,
                                                         std::span<const float> pre_squash) {
-  auto column = [](std::span<const float> values) {
-    return torch::from_blob(const_cast<float*>(values.data()),
-                            {static_cast<long>(values.size()), 1}, torch::kFloat32);
-  };
-  torch::NoGradGuard no_grad;
-  return to_vector(squashed_log_prob(column(mu), column(log_std), column(pre_squash)));
+  std::vector<float> log_probs(mu.size());
+  for (std::size_t i = 0; i < mu.size(); ++i) {
+    log_probs[i] = squashed_log_density(mu[i], log_std[i], pre_squash[i]);
+  }
+  return log_probs;
 }
 
 SacAgent::PolicySample SacAgent::sample_policy(std::span<const float> observation, int count) {
-  torch::NoGradGuard no_grad;
-  const torch::Tensor one = torch::from_blob(const_cast<float*>(observation.data()),
-                                             {1, impl_->observation_size}, torch::kFloat32);
-  const auto [actions, log_probs] =
-      impl_->sample_actions(one.expand({count, impl_->observation_size}));
-  return {to_vector(actions), to_vector(log_probs)};
+  const int obs = impl_->observation_size, act = impl_->action_size;
+  std::vector<float> copies(static_cast<std::size_t>(count) * obs);
+  for (int r = 0; r < count; ++r) std::copy(observation.begin(), observation.end(), copies.begin() + r * obs);
+  const torch::Tensor noise = impl_->draw_noise(count);
+  PolicySample sample{std::vector<float>(static_cast<std::size_t>(count) * act),
+                      std::vector<float>(count)};
+  impl_->gradients->sample_policy(copies.data(), count, noise.data_ptr<float>(),
+                                  sample.actions.data(), sample.log_probs.data());
+  return sample;
 }
 
 std::vector<float> SacAgent::target_values(std::span<const float> observations, int count) {
-  torch::NoGradGuard no_grad;
-  const torch::Tensor obs = torch::from_blob(const_cast<float*>(observations.data()),
-                                             {count, impl_->observation_size}, torch::kFloat32);
-  return to_vector(impl_->v_target.forward(obs).squeeze(1));
+  std::vector<float> values(count);
+  impl_->gradients->target_values(observations.data(), count, values.data());
+  return values;
 }
 
 std::vector<float> SacAgent::q_backups(const TransitionBatch& batch) {
-  const int n = batch.size;
-  return to_vector(impl_->q_backup(rows(batch.rewards, n, 1).squeeze(1),
-                                   rows(batch.dones, n, 1).squeeze(1),
-                                   rows(batch.next_observations, n, impl_->observation_size)));
+  return impl_->gradients->q_backups(batch);
 }
 
 std::vector<std::pair<std::string, std::vector<float>>> SacAgent::TEST_tensors() const {
@@ -368,6 +322,7 @@ void SacAgent::load(const std::filesystem::path& path) {
     archive.read("value_optimizer", value_state);
     impl_->policy_optimizer->load(policy_state);
     impl_->value_optimizer->load(value_state);
+    impl_->gradients->refresh_weights();
   } catch (const c10::Error& error) {
     throw InvalidArgument(fmt::format("{} is not a SAC agent file of this shape: {}", path.string(),
                                       error.what_without_backtrace()));

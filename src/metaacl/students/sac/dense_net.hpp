@@ -1,0 +1,83 @@
+// DenseNet: the forward and backward passes of one dense ReLU network of the SAC agent over a
+// chunk of rows, through oneDNN (Matmul), on weights owned elsewhere (the agent's libtorch
+// tensors, which its Adam optimisers step and its checkpoints save).
+//   layer l: y_l = x_l·W_lᵀ + b_l, W_l [out × in] row-major; ReLU after every layer but the
+//   last, and after the last one too when `activate_last` (π's trunk).
+// The backward pass is the chain rule written out: for l = L−1 … 0,
+//   δ_l = ∂L/∂y_l ⊙ [y_l > 0] (no mask without a ReLU),  ∂L/∂W_l = δ_lᵀ·x_l,  ∂L/∂b_l = Σ_rows δ_l,
+//   ∂L/∂x_l = δ_l·W_l  (= ∂L/∂y_{l−1}).
+// Precision: with kBF16 the products read bfloat16 copies of the input and of the fp32 weights
+// (refresh_weights) and the hidden layers write bfloat16 activations; a last layer without a
+// ReLU writes fp32, and every gradient is fp32 (summed in fp32 over rows and chunks).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <tuple>
+#include <vector>
+
+#include "metaacl/students/sac/matmul.hpp"
+
+namespace metaacl {
+
+struct DenseLayer {
+  const float* weight = nullptr;  // W [out × in], fp32
+  const float* bias = nullptr;    // b [out]
+  float* weight_grad = nullptr;   // ∂L/∂W and ∂L/∂b; null for a net without gradients (V_targ)
+  float* bias_grad = nullptr;
+  int in = 0, out = 0;
+};
+
+// `rows` rows of a matrix stored row-major in one of the two element types.
+struct TypedRows {
+  const void* data = nullptr;
+  ElementType type = ElementType::kF32;
+};
+
+// What a backward pass does with the layers' weight gradients.
+enum class WeightGrads { kNone, kSet, kAdd };
+
+class DenseNet {
+ public:
+  DenseNet(std::vector<DenseLayer> layers, bool activate_last, ElementType compute);
+
+  // One forward pass's activations, kept for its backward pass.
+  struct Pass {
+    int rows = 0;
+    const void* input = nullptr;              // x_0 in the compute type
+    std::vector<Bf16> input_copy;             // x_0 converted, when it came in fp32
+    std::vector<std::vector<float>> outputs;  // y_l, in the layer's output type (bf16 packed)
+  };
+
+  // bfloat16: the layers' bfloat16 weights from the fp32 ones. Call after the weights change.
+  void refresh_weights();
+  // y_{L−1} of `rows` rows of `input` (fp32, or the compute type), kept in `pass`.
+  TypedRows forward(TypedRows input, int rows, Pass& pass);
+  // From ∂L/∂y_{L−1} (fp32 [rows × out]) of `pass`: the weight gradients as `weights` says, and
+  // ∂L/∂x_0 (fp32 [rows × in]) into `input_grad` when it is not null, added to what is there
+  // when `add_to_input_grad`.
+  void backward(const Pass& pass, const float* output_grad, WeightGrads weights, float* input_grad,
+                bool add_to_input_grad);
+
+  int input_size() const { return layers_.front().in; }
+  int output_size() const { return layers_.back().out; }
+
+ private:
+  bool has_relu(std::size_t layer) const { return layer + 1 < layers_.size() || activate_last_; }
+  ElementType output_type(std::size_t layer) const {
+    return has_relu(layer) ? compute_ : ElementType::kF32;
+  }
+  const void* weight(std::size_t layer) const;
+  enum class Product { kForward, kWeightGrad, kInputGrad };
+  const Matmul& matmul(Product product, std::size_t layer, int rows, bool accumulate);
+
+  std::vector<DenseLayer> layers_;
+  bool activate_last_;
+  ElementType compute_;
+  std::vector<std::vector<Bf16>> bf16_weights_;  // per layer, with kBF16
+  std::map<std::tuple<Product, std::size_t, int, bool>, std::unique_ptr<Matmul>> matmuls_;
+  std::vector<float> grad_;   // ∂L/∂y_l of the layer being back-propagated, fp32
+  std::vector<float> delta_;  // δ_l in the compute type (bf16 packed)
+};
+
+}  // namespace metaacl
