@@ -98,9 +98,11 @@ int main(int argc, char** argv) {
   const auto fp32 =
       bench::sac_gemm_bound(24, 4, config.sac.hidden_sizes, config.sac.batch_size, torch::kFloat32);
   fmt::print(
-      "update_gflop={:.2f}\nfp32_bound_ms={:.2f}  (its matrix products alone, {:.0f} GFLOP/s)\n"
+      "update_gflop={:.2f}\nfp32_bound_ms={:.2f}  (its matrix products alone, {:.0f} GFLOP/s; "
+      "torch::mm {:.2f} ms, oneDNN {:.2f} ms, each product at the faster)\n"
       "fp32_update_over_bound={:.2f}x\n",
-      fp32.gflop, fp32.bound_ms, fp32.gflop / fp32.bound_ms * 1e3, update_ms / fp32.bound_ms);
+      fp32.gflop, fp32.bound_ms, fp32.gflop / fp32.bound_ms * 1e3, fp32.torch_ms, fp32.onednn_ms,
+      update_ms / fp32.bound_ms);
   if (cpu_has_bf16()) {
     SacConfig bf16 = config.sac;
     bf16.precision = "bf16";
@@ -108,9 +110,10 @@ int main(int argc, char** argv) {
     const auto bound = bench::sac_gemm_bound(24, 4, config.sac.hidden_sizes, config.sac.batch_size,
                                              torch::kBFloat16);
     fmt::print(
-        "bf16_update_ms={:.2f}\nbf16_bound_ms={:.2f}  ({:.0f} GFLOP/s)\n"
-        "bf16_speedup_vs_fp32={:.2f}x\n",
-        bf16_ms, bound.bound_ms, bound.gflop / bound.bound_ms * 1e3, update_ms / bf16_ms);
+        "bf16_update_ms={:.2f}\nbf16_bound_ms={:.2f}  ({:.0f} GFLOP/s; torch::mm {:.2f} ms, "
+        "oneDNN {:.2f} ms)\nbf16_update_over_bound={:.2f}x\nbf16_speedup_vs_fp32={:.2f}x\n",
+        bf16_ms, bound.bound_ms, bound.gflop / bound.bound_ms * 1e3, bound.torch_ms,
+        bound.onednn_ms, bf16_ms / bound.bound_ms, update_ms / bf16_ms);
   } else {
     fmt::print("(no bf16 timing: this CPU has no AVX512-BF16)\n");
   }

@@ -62,9 +62,11 @@ metaacl_module(experiments DIRS experiments
 
 # libmetaacl_drl.so: SAC (students/sac), the DRL student and its test sets.
 add_library(metaacl_drl SHARED students/sac/sac_agent.cpp students/sac/sac_gradients.cpp
-            students/sac/dense_net.cpp students/sac/matmul.cpp
+            students/sac/dense_net.cpp students/sac/matmul.cpp students/sac/fused_adam.cpp
             students/sac/squashed_gaussian.cpp students/drl_student.cpp students/drl_plugin.cpp)
 target_include_directories(metaacl_drl PUBLIC ${PROJECT_SOURCE_DIR}/src)
+# Adam's loop vectorises only when √ may skip errno (it is never negative there).
+set_source_files_properties(students/sac/fused_adam.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 # libtorch's headers are not warning-clean: include them as system headers.
 target_include_directories(metaacl_drl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 # oneDNN (the one libtorch itself links) runs the SAC update's matrix products (sac/matmul.cpp).
@@ -88,7 +90,8 @@ if(TARGET metaacl_experiments_tests)
   add_dependencies(metaacl_experiments_tests metaacl_drl)  # its DRL tests open the library
 endif()
 if(METAACL_BUILD_TESTS)
-  add_executable(metaacl_drl_tests students/drl_student_test.cpp students/sac/sac_test.cpp)
+  add_executable(metaacl_drl_tests students/drl_student_test.cpp students/sac/sac_test.cpp
+                 students/sac/fused_adam_test.cpp)
   target_include_directories(metaacl_drl_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
   target_link_libraries(metaacl_drl_tests PRIVATE metaacl_drl ${TORCH_LIBRARIES} GTest::gtest_main)
   gtest_discover_tests(metaacl_drl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS drl)

@@ -12,6 +12,7 @@
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/core/rng.hpp"
+#include "metaacl/students/sac/fused_adam.hpp"
 #include "metaacl/students/sac/mlp.hpp"
 #include "metaacl/students/sac/sac_gradients.hpp"
 #include "metaacl/students/sac/squashed_gaussian.hpp"
@@ -208,8 +209,8 @@ SacLosses SacAgent::update(const TransitionBatch& batch) {
   Impl& s = *impl_;
   const torch::Tensor noise = s.draw_noise(batch.size);
   const SacLosses losses = s.gradients->compute(batch, noise.data_ptr<float>());
-  s.policy_optimizer->step();
-  s.value_optimizer->step();
+  fused_adam_step(*s.policy_optimizer);
+  fused_adam_step(*s.value_optimizer);
   {
     torch::NoGradGuard no_grad;
     const double rho = s.config.polyak;
