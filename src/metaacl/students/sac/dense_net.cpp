@@ -4,13 +4,20 @@
 #include <cassert>
 #include <cstdint>
 
+#include <Eigen/Core>
+
 namespace metaacl {
 namespace {
 
-// Room for `count` elements of `type` in a float vector (bfloat16 packs two per float).
-float* room(std::vector<float>& buffer, std::size_t count, ElementType type) {
-  buffer.resize(type == ElementType::kBF16 ? (count + 1) / 2 : count);
+// Room for `count` elements of `type` in a float vector (bfloat16 packs two per float). The
+// vector only grows: a resize down and up again would zero the regrown part on every call.
+template <typename T>
+T* grown(std::vector<T>& buffer, std::size_t count) {
+  if (buffer.size() < count) buffer.resize(count);
   return buffer.data();
+}
+float* room(std::vector<float>& buffer, std::size_t count, ElementType type) {
+  return grown(buffer, type == ElementType::kBF16 ? (count + 1) / 2 : count);
 }
 
 // ReLU outputs are ≥ 0 (−0 included): y > 0 is where the ReLU passed its input.
@@ -35,6 +42,11 @@ void delta_and_bias_grad(const float* grad, const Y* y, int rows, int cols, Delt
     }
   }
 }
+
+using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using ConstRows = Eigen::Map<const RowMatrix>;
+using Rows = Eigen::Map<RowMatrix>;
+using ConstVector = Eigen::Map<const Eigen::VectorXf>;
 
 }  // namespace
 
@@ -67,8 +79,6 @@ const Matmul& DenseNet::matmul(Product product, std::size_t layer, int rows, boo
   if (slot) return *slot;
   const DenseLayer& l = layers_[layer];
   MatmulShape shape;
-  shape.inputs = compute_;
-  shape.accumulate = accumulate;
   switch (product) {
     case Product::kForward:  // y = x·Wᵀ + b: (rows × in)·(in × out)
       shape = {rows, l.in, l.out, false, true, compute_, output_type(layer), true,
@@ -94,20 +104,66 @@ TypedRows DenseNet::forward(TypedRows input, int rows, Pass& pass) {
   } else {
     assert(input.type == ElementType::kF32 && compute_ == ElementType::kBF16);
     const std::size_t count = static_cast<std::size_t>(rows) * input_size();
-    pass.input_copy.resize(count);
     const float* x = static_cast<const float*>(input.data);
-    std::transform(x, x + count, pass.input_copy.begin(), to_bf16);
-    pass.input = pass.input_copy.data();
+    pass.input = std::transform(x, x + count, grown(pass.input_copy, count), to_bf16) - count;
   }
   pass.outputs.resize(layers_.size());
   const void* x = pass.input;
   for (std::size_t l = 0; l < layers_.size(); ++l) {
     float* y = room(pass.outputs[l], static_cast<std::size_t>(rows) * layers_[l].out,
                     output_type(l));
-    matmul(Product::kForward, l, rows, false).run(x, weight(l), layers_[l].bias, y);
+    if (narrow(l)) {
+      narrow_forward(l, {x, l == 0 ? compute_ : output_type(l - 1)}, pass, y);
+    } else {
+      matmul(Product::kForward, l, rows, false).run(x, weight(l), layers_[l].bias, y);
+    }
     x = y;
   }
   return {x, output_type(layers_.size() - 1)};
+}
+
+// y = x·w + b in fp32 (w: the one row of W).
+void DenseNet::narrow_forward(std::size_t layer, TypedRows x, Pass& pass, float* y) const {
+  const DenseLayer& l = layers_[layer];
+  const int rows = pass.rows;
+  if (x.type == ElementType::kBF16) {
+    const Bf16* bits = static_cast<const Bf16*>(x.data);
+    const std::size_t count = static_cast<std::size_t>(rows) * l.in;
+    pass.narrow_input =
+        std::transform(bits, bits + count, grown(pass.narrow_input_copy, count), from_bf16) - count;
+  } else {
+    pass.narrow_input = static_cast<const float*>(x.data);
+  }
+  Eigen::Map<Eigen::VectorXf> out(y, rows);
+  out.noalias() = ConstRows(pass.narrow_input, rows, l.in) * ConstVector(l.weight, l.in);
+  out.array() += l.bias[0];
+}
+
+// δ = ∂L/∂y (no ReLU): ∂L/∂b = Σ_rows δ, ∂L/∂w = xᵀ·δ, ∂L/∂x = δ·wᵀ, in fp32.
+void DenseNet::narrow_backward(std::size_t layer, const Pass& pass, const float* delta,
+                               WeightGrads weights, float* input_grad,
+                               bool add_to_input_grad) const {
+  const DenseLayer& l = layers_[layer];
+  const ConstVector d(delta, pass.rows);
+  if (weights != WeightGrads::kNone) {
+    Eigen::Map<Eigen::VectorXf> weight_grad(l.weight_grad, l.in);
+    const ConstRows x(pass.narrow_input, pass.rows, l.in);
+    if (weights == WeightGrads::kSet) {
+      weight_grad.noalias() = x.transpose() * d;
+      l.bias_grad[0] = d.sum();
+    } else {
+      weight_grad.noalias() += x.transpose() * d;
+      l.bias_grad[0] += d.sum();
+    }
+  }
+  if (!input_grad) return;
+  Rows grad(input_grad, pass.rows, l.in);
+  const auto w = ConstVector(l.weight, l.in).transpose();
+  if (add_to_input_grad) {
+    grad.noalias() += d * w;
+  } else {
+    grad.noalias() = d * w;
+  }
 }
 
 void DenseNet::backward(const Pass& pass, const float* output_grad, WeightGrads weights,
@@ -117,6 +173,12 @@ void DenseNet::backward(const Pass& pass, const float* output_grad, WeightGrads 
   for (std::size_t l = layers_.size(); l-- > 0;) {
     const DenseLayer& layer = layers_[l];
     assert(weights == WeightGrads::kNone || (layer.weight_grad && layer.bias_grad));
+    if (narrow(l)) {
+      narrow_backward(l, pass, grad, weights, l == 0 ? input_grad : room(grad_, static_cast<std::size_t>(rows) * layer.in, ElementType::kF32), l == 0 && add_to_input_grad);
+      if (l == 0) return;
+      grad = grad_.data();
+      continue;
+    }
     const void* y = has_relu(l) ? pass.outputs[l].data() : nullptr;
     void* delta = room(delta_, static_cast<std::size_t>(rows) * layer.out, compute_);
     if (compute_ == ElementType::kBF16) {

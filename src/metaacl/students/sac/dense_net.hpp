@@ -9,6 +9,10 @@
 // Precision: with kBF16 the products read bfloat16 copies of the input and of the fp32 weights
 // (refresh_weights) and the hidden layers write bfloat16 activations; a last layer without a
 // ReLU writes fp32, and every gradient is fp32 (summed in fp32 over rows and chunks).
+// A narrow last layer (one output, no ReLU: Q's and V's) is a matrix-vector product bound by
+// reading its input, for which a oneDNN call costs 3-5 times the product (14 against 3 µs
+// forward at 250 × 300): it runs in fp32 through Eigen, on an fp32 copy of a bfloat16 input.
+// (At π's four-output heads Eigen was slower than oneDNN.)
 #pragma once
 
 #include <map>
@@ -47,6 +51,8 @@ class DenseNet {
     const void* input = nullptr;              // x_0 in the compute type
     std::vector<Bf16> input_copy;             // x_0 converted, when it came in fp32
     std::vector<std::vector<float>> outputs;  // y_l, in the layer's output type (bf16 packed)
+    const float* narrow_input = nullptr;      // x_{L−1} in fp32, when the last layer is narrow
+    std::vector<float> narrow_input_copy;     // x_{L−1} converted, when it came in bfloat16
   };
 
   // bfloat16: the layers' bfloat16 weights from the fp32 ones. Call after the weights change.
@@ -63,7 +69,14 @@ class DenseNet {
   int output_size() const { return layers_.back().out; }
 
  private:
+  static constexpr int kNarrowOutputs = 1;
   bool has_relu(std::size_t layer) const { return layer + 1 < layers_.size() || activate_last_; }
+  bool narrow(std::size_t layer) const {
+    return layers_[layer].out <= kNarrowOutputs && !has_relu(layer);
+  }
+  void narrow_forward(std::size_t layer, TypedRows x, Pass& pass, float* y) const;
+  void narrow_backward(std::size_t layer, const Pass& pass, const float* delta, WeightGrads weights,
+                       float* input_grad, bool add_to_input_grad) const;
   ElementType output_type(std::size_t layer) const {
     return has_relu(layer) ? compute_ : ElementType::kF32;
   }

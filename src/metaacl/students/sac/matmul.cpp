@@ -29,8 +29,9 @@ const dnnl::engine& cpu_engine() {
 
 struct Matmul::Impl {
   dnnl::matmul product;
-  // Memory objects made once; each run points them at its buffers.
+  // Memory objects and the argument map made once; each run points them at its buffers.
   memory a, b, bias, y;
+  std::unordered_map<int, memory> args;
   dnnl::stream stream{cpu_engine()};
 };
 
@@ -52,7 +53,11 @@ Matmul::Matmul(const MatmulShape& s) : shape_(s), impl_(std::make_unique<Impl>()
   impl_->a = memory(a, engine, DNNL_MEMORY_NONE);
   impl_->b = memory(b, engine, DNNL_MEMORY_NONE);
   impl_->y = memory(y, engine, DNNL_MEMORY_NONE);
-  if (s.bias) impl_->bias = memory(bias, engine, DNNL_MEMORY_NONE);
+  impl_->args = {{DNNL_ARG_SRC, impl_->a}, {DNNL_ARG_WEIGHTS, impl_->b}, {DNNL_ARG_DST, impl_->y}};
+  if (s.bias) {
+    impl_->bias = memory(bias, engine, DNNL_MEMORY_NONE);
+    impl_->args.emplace(DNNL_ARG_BIAS, impl_->bias);
+  }
 }
 
 Matmul::~Matmul() = default;
@@ -62,13 +67,8 @@ void Matmul::run(const void* a, const void* b, const float* bias, void* y) const
   p.a.set_data_handle(const_cast<void*>(a));
   p.b.set_data_handle(const_cast<void*>(b));
   p.y.set_data_handle(y);
-  std::unordered_map<int, memory> args = {
-      {DNNL_ARG_SRC, p.a}, {DNNL_ARG_WEIGHTS, p.b}, {DNNL_ARG_DST, p.y}};
-  if (shape_.bias) {
-    p.bias.set_data_handle(const_cast<float*>(bias));
-    args.emplace(DNNL_ARG_BIAS, p.bias);
-  }
-  p.product.execute(p.stream, args);
+  if (shape_.bias) p.bias.set_data_handle(const_cast<float*>(bias));
+  p.product.execute(p.stream, p.args);
   p.stream.wait();
 }
 

@@ -58,10 +58,11 @@ void SacGradients::sample_chunk(const float* observations, int rows, const float
   const TypedRows features = nets_.trunk.forward(fp32_rows(observations), rows, passes_.trunk);
   const float* mu = fp32(nets_.mu.forward(features, rows, passes_.mu));
   const float* raw = fp32(nets_.log_std.forward(features, rows, passes_.log_std));
-  pi_action_.resize(static_cast<std::size_t>(rows) * action_size_);
+  const std::size_t count = static_cast<std::size_t>(rows) * action_size_;
+  for (auto* values : {&pi_action_, &tanh_raw_, &sigma_}) values->resize(count);
   log_prob_.resize(rows);
   sample_squashed_gaussian(mu, raw, noise, rows, action_size_, pi_action_.data(),
-                           log_prob_.data());
+                           log_prob_.data(), tanh_raw_.data(), sigma_.data());
 }
 
 SacLosses SacGradients::compute(const TransitionBatch& batch, const float* noise) {
@@ -142,10 +143,9 @@ void SacGradients::policy_gradients(int rows, const float* noise, WeightGrads we
   }
   grad_mu_.resize(grad_action_.size());
   grad_raw_.resize(grad_action_.size());
-  squashed_gaussian_backward(passes_.mu.outputs.back().data(),
-                             passes_.log_std.outputs.back().data(), noise, rows, act,
-                             grad_action_.data(), grad_log_prob_.data(), grad_mu_.data(),
-                             grad_raw_.data());
+  squashed_gaussian_backward(passes_.mu.outputs.back().data(), noise, pi_action_.data(),
+                             tanh_raw_.data(), sigma_.data(), rows, act, grad_action_.data(),
+                             grad_log_prob_.data(), grad_mu_.data(), grad_raw_.data());
   grad_features_.resize(static_cast<std::size_t>(rows) * nets_.mu.input_size());
   nets_.mu.backward(passes_.mu, grad_mu_.data(), weights, grad_features_.data(), false);
   nets_.log_std.backward(passes_.log_std, grad_raw_.data(), weights, grad_features_.data(), true);

@@ -12,28 +12,33 @@ constexpr float kHalfRange = 0.5f * (kLogStdMax - kLogStdMin);  // 11
 constexpr float kSigmaEpsilon = 1e-8f, kClipEpsilon = 1e-6f;
 const float kLog2Pi = static_cast<float>(std::log(2 * std::numbers::pi));
 
+// One dimension's term from z = (u − μ)/(σ + 1e−8), log σ and ã = tanh(u).
+float log_density(float z, float log_std, float a) {
+  return -0.5f * (z * z + 2.0f * log_std + kLog2Pi) -
+         std::log(std::clamp(1.0f - a * a, 0.0f, 1.0f) + kClipEpsilon);
+}
+
 }  // namespace
 
 float squashed_log_std(float raw) { return kLogStdMin + kHalfRange * (std::tanh(raw) + 1.0f); }
 
 float squashed_log_density(float mu, float log_std, float u) {
-  const float z = (u - mu) / (std::exp(log_std) + kSigmaEpsilon);
-  const float a = std::tanh(u);
-  const float one_minus = 1.0f - a * a;
-  return -0.5f * (z * z + 2.0f * log_std + kLog2Pi) -
-         std::log(std::clamp(one_minus, 0.0f, 1.0f) + kClipEpsilon);
+  return log_density((u - mu) / (std::exp(log_std) + kSigmaEpsilon), log_std, std::tanh(u));
 }
 
 void sample_squashed_gaussian(const float* mu, const float* raw, const float* noise, int rows,
-                              int dims, float* action, float* log_prob) {
+                              int dims, float* action, float* log_prob, float* tanh_raw,
+                              float* sigma) {
   for (int r = 0; r < rows; ++r) {
     float sum = 0.0f;
     for (int d = 0; d < dims; ++d) {
       const int i = r * dims + d;
-      const float log_std = squashed_log_std(raw[i]);
-      const float u = mu[i] + noise[i] * std::exp(log_std);
+      tanh_raw[i] = std::tanh(raw[i]);
+      const float log_std = kLogStdMin + kHalfRange * (tanh_raw[i] + 1.0f);
+      sigma[i] = std::exp(log_std);
+      const float u = mu[i] + noise[i] * sigma[i];
       action[i] = std::tanh(u);
-      sum += squashed_log_density(mu[i], log_std, u);
+      sum += log_density((u - mu[i]) / (sigma[i] + kSigmaEpsilon), log_std, action[i]);
     }
     log_prob[r] = sum;
   }
@@ -44,19 +49,19 @@ void sample_squashed_gaussian(const float* mu, const float* raw, const float* no
 // u − μ, μ has no gradient (∂(u − μ)/∂μ = 0) and σ only ∂z/∂σ = ξ·1e−8/s²; written as autograd
 // runs it, each is the difference of two terms of order g/σ (σ ≈ e^−9 at the start), which
 // leaves float noise of that order instead of 0 (tests/sac_reference.py says so of PyTorch).
-void squashed_gaussian_backward(const float* mu, const float* raw, const float* noise, int rows,
-                                int dims, const float* action_grad, const float* log_prob_grad,
+void squashed_gaussian_backward(const float* mu, const float* noise, const float* action,
+                                const float* tanh_raw, const float* sigma_of, int rows, int dims,
+                                const float* action_grad, const float* log_prob_grad,
                                 float* mu_grad, float* raw_grad) {
   for (int r = 0; r < rows; ++r) {
     const float g = log_prob_grad[r];
     for (int d = 0; d < dims; ++d) {
       const int i = r * dims + d;
-      const float t = std::tanh(raw[i]);
-      const float sigma = std::exp(kLogStdMin + kHalfRange * (t + 1.0f));
+      const float t = tanh_raw[i], sigma = sigma_of[i];
       const float u = mu[i] + noise[i] * sigma;
       const float s = sigma + kSigmaEpsilon;
       const float z = (u - mu[i]) / s;
-      const float a = std::tanh(u), c = 1.0f - a * a;
+      const float a = action[i], c = 1.0f - a * a;
       const float grad_c = -g / (std::clamp(c, 0.0f, 1.0f) + kClipEpsilon);  // of −log(c + ε)
       const float grad_u = action_grad[i] * c + grad_c * (-2.0f * a * c);    // ∂ã/∂u = c
       const float grad_z = -g * z;                                           // of −½z²

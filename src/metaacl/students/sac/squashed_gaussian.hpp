@@ -13,14 +13,17 @@ float squashed_log_std(float raw);
 // One dimension's term of log π(tanh(u)) for u ~ N(μ, σ²).
 float squashed_log_density(float mu, float log_std, float u);
 
-// ã [rows × dims] and log π(ã|s) [rows] from μ, raw and ξ.
+// ã [rows × dims] and log π(ã|s) [rows] from μ, raw and ξ; tanh(raw) and σ [rows × dims] for
+// the backward pass.
 void sample_squashed_gaussian(const float* mu, const float* raw, const float* noise, int rows,
-                              int dims, float* action, float* log_prob);
+                              int dims, float* action, float* log_prob, float* tanh_raw,
+                              float* sigma);
 
 // ∂L/∂μ and ∂L/∂raw [rows × dims] from ∂L/∂ã [rows × dims] and ∂L/∂log π [rows], for the
-// sample that μ, raw and ξ give (recomputed).
-void squashed_gaussian_backward(const float* mu, const float* raw, const float* noise, int rows,
-                                int dims, const float* action_grad, const float* log_prob_grad,
+// sample of sample_squashed_gaussian (its μ, ξ, ã, tanh(raw) and σ).
+void squashed_gaussian_backward(const float* mu, const float* noise, const float* action,
+                                const float* tanh_raw, const float* sigma, int rows, int dims,
+                                const float* action_grad, const float* log_prob_grad,
                                 float* mu_grad, float* raw_grad);
 
 }  // namespace metaacl
