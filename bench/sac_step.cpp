@@ -40,7 +40,7 @@ double update_time_ms(const SacConfig& sac, Rng& rng) {
     replay.sample(sac.batch_size, rng, batch);
     agent.update(batch);
   }
-  const int update_count = 30;
+  const int update_count = 100;
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < update_count; ++i) {
     replay.sample(sac.batch_size, rng, batch);

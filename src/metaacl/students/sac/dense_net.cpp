@@ -12,11 +12,11 @@ namespace {
 // Room for `count` elements of `type` in a float vector (bfloat16 packs two per float). The
 // vector only grows: a resize down and up again would zero the regrown part on every call.
 template <typename T>
-T* grown(std::vector<T>& buffer, std::size_t count) {
+T* grown(AlignedVector<T>& buffer, std::size_t count) {
   if (buffer.size() < count) buffer.resize(count);
   return buffer.data();
 }
-float* room(std::vector<float>& buffer, std::size_t count, ElementType type) {
+float* room(AlignedVector<float>& buffer, std::size_t count, ElementType type) {
   return grown(buffer, type == ElementType::kBF16 ? (count + 1) / 2 : count);
 }
 

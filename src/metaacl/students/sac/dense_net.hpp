@@ -20,6 +20,7 @@
 #include <tuple>
 #include <vector>
 
+#include "metaacl/students/sac/aligned_vector.hpp"
 #include "metaacl/students/sac/matmul.hpp"
 
 namespace metaacl {
@@ -49,10 +50,10 @@ class DenseNet {
   struct Pass {
     int rows = 0;
     const void* input = nullptr;              // x_0 in the compute type
-    std::vector<Bf16> input_copy;             // x_0 converted, when it came in fp32
-    std::vector<std::vector<float>> outputs;  // y_l, in the layer's output type (bf16 packed)
+    AlignedVector<Bf16> input_copy;          // x_0 converted, when it came in fp32
+    std::vector<AlignedVector<float>> outputs;  // y_l, in the layer's output type (bf16 packed)
     const float* narrow_input = nullptr;      // x_{L−1} in fp32, when the last layer is narrow
-    std::vector<float> narrow_input_copy;     // x_{L−1} converted, when it came in bfloat16
+    AlignedVector<float> narrow_input_copy;   // x_{L−1} converted, when it came in bfloat16
   };
 
   // bfloat16: the layers' bfloat16 weights from the fp32 ones. Call after the weights change.
@@ -87,10 +88,10 @@ class DenseNet {
   std::vector<DenseLayer> layers_;
   bool activate_last_;
   ElementType compute_;
-  std::vector<std::vector<Bf16>> bf16_weights_;  // per layer, with kBF16
+  std::vector<AlignedVector<Bf16>> bf16_weights_;  // per layer, with kBF16
   std::map<std::tuple<Product, std::size_t, int, bool>, std::unique_ptr<Matmul>> matmuls_;
-  std::vector<float> grad_;   // ∂L/∂y_l of the layer being back-propagated, fp32
-  std::vector<float> delta_;  // δ_l in the compute type (bf16 packed)
+  AlignedVector<float> grad_;   // ∂L/∂y_l of the layer being back-propagated, fp32
+  AlignedVector<float> delta_;  // δ_l in the compute type (bf16 packed)
 };
 
 }  // namespace metaacl

@@ -17,7 +17,7 @@ TypedRows fp32_rows(const float* data) { return {data, ElementType::kF32}; }
 
 // Rows [left | right] of widths a and b.
 void side_by_side(const float* left, int a, const float* right, int b, int rows,
-                  std::vector<float>& out) {
+                  AlignedVector<float>& out) {
   out.resize(static_cast<std::size_t>(rows) * (a + b));
   for (int r = 0; r < rows; ++r) {
     std::copy(left + r * a, left + (r + 1) * a, out.begin() + r * (a + b));
