@@ -91,7 +91,7 @@ if(TARGET metaacl_experiments_tests)
 endif()
 if(METAACL_BUILD_TESTS)
   add_executable(metaacl_drl_tests students/drl_student_test.cpp students/sac/sac_test.cpp
-                 students/sac/fused_adam_test.cpp)
+                 students/sac/fused_adam_test.cpp students/sac/dense_net_test.cpp)
   target_include_directories(metaacl_drl_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
   target_link_libraries(metaacl_drl_tests PRIVATE metaacl_drl ${TORCH_LIBRARIES} GTest::gtest_main)
   gtest_discover_tests(metaacl_drl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS drl)
