@@ -62,9 +62,9 @@ inline GemmBound sac_gemm_bound(int obs, int act, const std::vector<int>& hidden
   const std::vector<Layer> pi = trunk, q = layers(obs + act, 1), v = layers(obs, 1);
 
   struct Product {
-    long m, k, n;                 // (m × k) · (k × n)
-    bool transpose_a = false;     // as the update stores A: δ [rows × out] for δᵀ·x
-    bool transpose_b = false;     // and B: W [out × in] for x·Wᵀ
+    long m, k, n;              // (m × k) · (k × n)
+    bool transpose_a = false;  // as the update stores A: δ [rows × out] for δᵀ·x
+    bool transpose_b = false;  // and B: W [out × in] for x·Wᵀ
   };
   std::vector<Product> products;
   auto forward = [&](const std::vector<Layer>& net) {
@@ -85,8 +85,7 @@ inline GemmBound sac_gemm_bound(int obs, int act, const std::vector<int>& hidden
 
   GemmBound bound;
   torch::NoGradGuard no_grad;
-  const ElementType element =
-      type == torch::kBFloat16 ? ElementType::kBF16 : ElementType::kF32;
+  const ElementType element = type == torch::kBFloat16 ? ElementType::kBF16 : ElementType::kF32;
   for (const Product& p : products) {
     bound.gflop += 2.0 * p.m * p.k * p.n * 1e-9;
     const torch::Tensor a = torch::randn({p.m, p.k}).to(type);
@@ -94,12 +93,13 @@ inline GemmBound sac_gemm_bound(int obs, int act, const std::vector<int>& hidden
     const double torch_ms = time_ms([&] { torch::mm(a, b); });
     const Matmul matmul({static_cast<int>(p.m), static_cast<int>(p.k), static_cast<int>(p.n),
                          p.transpose_a, p.transpose_b, element, ElementType::kF32});
-    const torch::Tensor a_stored = torch::randn({p.transpose_a ? p.k : p.m, p.transpose_a ? p.m : p.k}).to(type);
-    const torch::Tensor b_stored = torch::randn({p.transpose_b ? p.n : p.k, p.transpose_b ? p.k : p.n}).to(type);
+    const torch::Tensor a_stored =
+        torch::randn({p.transpose_a ? p.k : p.m, p.transpose_a ? p.m : p.k}).to(type);
+    const torch::Tensor b_stored =
+        torch::randn({p.transpose_b ? p.n : p.k, p.transpose_b ? p.k : p.n}).to(type);
     torch::Tensor y = torch::empty({p.m, p.n});
-    const double onednn_ms = time_ms([&] {
-      matmul.run(a_stored.data_ptr(), b_stored.data_ptr(), nullptr, y.data_ptr());
-    });
+    const double onednn_ms = time_ms(
+        [&] { matmul.run(a_stored.data_ptr(), b_stored.data_ptr(), nullptr, y.data_ptr()); });
     bound.torch_ms += torch_ms;
     bound.onednn_ms += onednn_ms;
     bound.bound_ms += std::min(torch_ms, onednn_ms);

@@ -2,10 +2,9 @@
 // configuration, the batch, every network's weights, the state of its noise generator and the
 // losses of each update. tests/sac_reference.py recomputes the same updates in PyTorch from
 // the first weights and noise state, and compares.
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "metaacl/students/sac/sac_agent.hpp"
 #include "metaacl/students/sac/sac_gradients.hpp"
@@ -37,19 +36,24 @@ int main() {
   }
 
   nlohmann::json out;
-  out["config"] = {{"hidden_sizes", config.hidden_sizes}, {"learning_rate", config.learning_rate},
-                   {"discount", config.discount},         {"polyak", config.polyak},
-                   {"alpha", config.entropy_coefficient}, {"observations", observations},
+  out["config"] = {{"hidden_sizes", config.hidden_sizes},
+                   {"learning_rate", config.learning_rate},
+                   {"discount", config.discount},
+                   {"polyak", config.polyak},
+                   {"alpha", config.entropy_coefficient},
+                   {"observations", observations},
                    {"actions", actions}};
-  out["batch"] = {{"observations", batch.observations}, {"actions", batch.actions},
-                  {"rewards", batch.rewards},           {"next_observations", batch.next_observations},
+  out["batch"] = {{"observations", batch.observations},
+                  {"actions", batch.actions},
+                  {"rewards", batch.rewards},
+                  {"next_observations", batch.next_observations},
                   {"dones", batch.dones}};
   out["initial"] = agent.TEST_tensors();
   out["noise_state"] = agent.TEST_noise_state();
   for (int update = 0; update < 3; ++update) {
     const SacLosses losses = agent.update(batch);
-    out["losses"].push_back({{"policy", losses.policy}, {"q1", losses.q1}, {"q2", losses.q2},
-                             {"value", losses.value}});
+    out["losses"].push_back(
+        {{"policy", losses.policy}, {"q1", losses.q1}, {"q2", losses.q2}, {"value", losses.value}});
   }
   out["final"] = agent.TEST_tensors();
   std::cout << out.dump() << "\n";

@@ -1,10 +1,9 @@
 #include "metaacl/students/sac/dense_net.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cassert>
 #include <cstdint>
-
-#include <Eigen/Core>
 
 namespace metaacl {
 namespace {
@@ -64,8 +63,7 @@ void DenseNet::refresh_weights() {
   for (std::size_t l = 0; l < layers_.size(); ++l) {
     const std::size_t count = static_cast<std::size_t>(layers_[l].in) * layers_[l].out;
     bf16_weights_[l].resize(count);
-    std::transform(layers_[l].weight, layers_[l].weight + count, bf16_weights_[l].begin(),
-                   to_bf16);
+    std::transform(layers_[l].weight, layers_[l].weight + count, bf16_weights_[l].begin(), to_bf16);
   }
 }
 
@@ -81,16 +79,16 @@ const Matmul& DenseNet::matmul(Product product, std::size_t layer, int rows, boo
   MatmulShape shape;
   switch (product) {
     case Product::kForward:  // y = x·Wᵀ + b: (rows × in)·(in × out)
-      shape = {rows, l.in, l.out, false, true, compute_, output_type(layer), true,
-               has_relu(layer), false};
+      shape = {rows, l.in, l.out, false, true, compute_, output_type(layer), true, has_relu(layer),
+               false};
       break;
     case Product::kWeightGrad:  // ∂L/∂W = δᵀ·x: (out × rows)·(rows × in), δ stored [rows × out]
-      shape = {l.out, rows, l.in, true, false, compute_, ElementType::kF32, false, false,
-               accumulate};
+      shape = {l.out, rows,  l.in,      true, false, compute_, ElementType::kF32,
+               false, false, accumulate};
       break;
     case Product::kInputGrad:  // ∂L/∂x = δ·W: (rows × out)·(out × in)
-      shape = {rows, l.out, l.in, false, false, compute_, ElementType::kF32, false, false,
-               accumulate};
+      shape = {rows,  l.out, l.in,      false, false, compute_, ElementType::kF32,
+               false, false, accumulate};
       break;
   }
   slot = std::make_unique<Matmul>(shape);
@@ -110,8 +108,8 @@ TypedRows DenseNet::forward(TypedRows input, int rows, Pass& pass) {
   pass.outputs.resize(layers_.size());
   const void* x = pass.input;
   for (std::size_t l = 0; l < layers_.size(); ++l) {
-    float* y = room(pass.outputs[l], static_cast<std::size_t>(rows) * layers_[l].out,
-                    output_type(l));
+    float* y =
+        room(pass.outputs[l], static_cast<std::size_t>(rows) * layers_[l].out, output_type(l));
     if (narrow(l)) {
       narrow_forward(l, {x, l == 0 ? compute_ : output_type(l - 1)}, pass, y);
     } else {
@@ -173,10 +171,12 @@ void DenseNet::backward(const Pass& pass, const float* output_grad, WeightGrads 
   for (std::size_t l = layers_.size(); l-- > 0;) {
     const DenseLayer& layer = layers_[l];
     assert(weights == WeightGrads::kNone || (layer.weight_grad && layer.bias_grad));
-    if (narrow(l)) {
-      narrow_backward(l, pass, grad, weights, l == 0 ? input_grad : room(grad_, static_cast<std::size_t>(rows) * layer.in, ElementType::kF32), l == 0 && add_to_input_grad);
-      if (l == 0) return;
-      grad = grad_.data();
+    if (narrow(l)) {  // the last layer: `grad` is the caller's, not grad_
+      float* previous =
+          l == 0 ? input_grad
+                 : room(grad_, static_cast<std::size_t>(rows) * layer.in, ElementType::kF32);
+      narrow_backward(l, pass, grad, weights, previous, l == 0 && add_to_input_grad);
+      grad = previous;
       continue;
     }
     const void* y = has_relu(l) ? pass.outputs[l].data() : nullptr;

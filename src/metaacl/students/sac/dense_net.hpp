@@ -28,7 +28,7 @@ namespace metaacl {
 struct DenseLayer {
   const float* weight = nullptr;  // W [out × in], fp32
   const float* bias = nullptr;    // b [out]
-  float* weight_grad = nullptr;   // ∂L/∂W and ∂L/∂b; null for a net without gradients (V_targ)
+  float* weight_grad = nullptr;  // ∂L/∂W and ∂L/∂b; null for a net without gradients (V_targ)
   float* bias_grad = nullptr;
   int in = 0, out = 0;
 };
@@ -49,11 +49,11 @@ class DenseNet {
   // One forward pass's activations, kept for its backward pass.
   struct Pass {
     int rows = 0;
-    const void* input = nullptr;              // x_0 in the compute type
-    AlignedVector<Bf16> input_copy;          // x_0 converted, when it came in fp32
+    const void* input = nullptr;                // x_0 in the compute type
+    AlignedVector<Bf16> input_copy;             // x_0 converted, when it came in fp32
     std::vector<AlignedVector<float>> outputs;  // y_l, in the layer's output type (bf16 packed)
-    const float* narrow_input = nullptr;      // x_{L−1} in fp32, when the last layer is narrow
-    AlignedVector<float> narrow_input_copy;   // x_{L−1} converted, when it came in bfloat16
+    const float* narrow_input = nullptr;        // x_{L−1} in fp32, when the last layer is narrow
+    AlignedVector<float> narrow_input_copy;     // x_{L−1} converted, when it came in bfloat16
   };
 
   // bfloat16: the layers' bfloat16 weights from the fp32 ones. Call after the weights change.

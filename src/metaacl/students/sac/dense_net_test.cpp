@@ -39,8 +39,8 @@ void expect_autograd_gradients(const Case& c, ElementType compute, double tolera
     weight_grads.push_back(torch::full({sizes[l + 1], sizes[l]}, 7.0f));  // overwritten by kSet
     bias_grads.push_back(torch::full({sizes[l + 1]}, 7.0f));
     layers.push_back({weights[l].data_ptr<float>(), biases[l].data_ptr<float>(),
-                      weight_grads[l].data_ptr<float>(), bias_grads[l].data_ptr<float>(),
-                      sizes[l], sizes[l + 1]});
+                      weight_grads[l].data_ptr<float>(), bias_grads[l].data_ptr<float>(), sizes[l],
+                      sizes[l + 1]});
   }
   DenseNet net(layers, c.activate_last, compute);
 
@@ -59,7 +59,8 @@ void expect_autograd_gradients(const Case& c, ElementType compute, double tolera
   DenseNet::Pass pass;
   for (int first = 0; first < n; first += chunk) {
     const int rows = std::min(chunk, n - first);
-    const TypedRows out = net.forward({x.data_ptr<float>() + first * c.in, ElementType::kF32}, rows, pass);
+    const TypedRows out =
+        net.forward({x.data_ptr<float>() + first * c.in, ElementType::kF32}, rows, pass);
     for (int i = 0; i < rows * c.out; ++i) {
       ours_y[first * c.out + i] = out.type == ElementType::kF32
                                       ? static_cast<const float*>(out.data)[i]

@@ -1,8 +1,7 @@
 #include "metaacl/students/sac/matmul.hpp"
 
-#include <oneapi/dnnl/dnnl.hpp>
-
 #include <cassert>
+#include <oneapi/dnnl/dnnl.hpp>
 #include <unordered_map>
 
 namespace metaacl {

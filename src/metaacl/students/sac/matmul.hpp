@@ -28,9 +28,9 @@ inline float from_bf16(Bf16 value) {
 }
 
 struct MatmulShape {
-  int m = 0, k = 0, n = 0;   // A·B is (m × k) · (k × n)
-  bool transpose_a = false;  // A is stored [k × m] and read transposed
-  bool transpose_b = false;  // B is stored [n × k] and read transposed (a layer's W)
+  int m = 0, k = 0, n = 0;                 // A·B is (m × k) · (k × n)
+  bool transpose_a = false;                // A is stored [k × m] and read transposed
+  bool transpose_b = false;                // B is stored [n × k] and read transposed (a layer's W)
   ElementType inputs = ElementType::kF32;  // of A and B
   ElementType output = ElementType::kF32;  // of Y
   bool bias = false;                       // + b, fp32 [n], on every row

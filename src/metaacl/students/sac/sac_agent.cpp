@@ -244,7 +244,8 @@ std::vector<float> SacAgent::squashed_gaussian_log_prob(std::span<const float> m
 SacAgent::PolicySample SacAgent::sample_policy(std::span<const float> observation, int count) {
   const int obs = impl_->observation_size, act = impl_->action_size;
   std::vector<float> copies(static_cast<std::size_t>(count) * obs);
-  for (int r = 0; r < count; ++r) std::copy(observation.begin(), observation.end(), copies.begin() + r * obs);
+  for (int r = 0; r < count; ++r)
+    std::copy(observation.begin(), observation.end(), copies.begin() + r * obs);
   const torch::Tensor noise = impl_->draw_noise(count);
   PolicySample sample{std::vector<float>(static_cast<std::size_t>(count) * act),
                       std::vector<float>(count)};

@@ -47,8 +47,8 @@ SacGradients::SacGradients(SacNetworks networks, int observation_size, int actio
       config_(config) {}
 
 void SacGradients::refresh_weights() {
-  for (DenseNet* net : {&nets_.trunk, &nets_.mu, &nets_.log_std, &nets_.q1, &nets_.q2, &nets_.v,
-                        &nets_.v_target}) {
+  for (DenseNet* net :
+       {&nets_.trunk, &nets_.mu, &nets_.log_std, &nets_.q1, &nets_.q2, &nets_.v, &nets_.v_target}) {
     net->refresh_weights();
   }
 }
@@ -61,8 +61,8 @@ void SacGradients::sample_chunk(const float* observations, int rows, const float
   const std::size_t count = static_cast<std::size_t>(rows) * action_size_;
   for (auto* values : {&pi_action_, &tanh_raw_, &sigma_}) values->resize(count);
   log_prob_.resize(rows);
-  sample_squashed_gaussian(mu, raw, noise, rows, action_size_, pi_action_.data(),
-                           log_prob_.data(), tanh_raw_.data(), sigma_.data());
+  sample_squashed_gaussian(mu, raw, noise, rows, action_size_, pi_action_.data(), log_prob_.data(),
+                           tanh_raw_.data(), sigma_.data());
 }
 
 SacLosses SacGradients::compute(const TransitionBatch& batch, const float* noise) {
@@ -79,8 +79,8 @@ SacLosses SacGradients::compute(const TransitionBatch& batch, const float* noise
                       n};
     gradients_of_chunk(chunk, first == 0 ? WeightGrads::kSet : WeightGrads::kAdd, sums);
   });
-  for (double* sum : {&sums.policy, &sums.q1, &sums.q2, &sums.value, &sums.mean_q1,
-                      &sums.mean_log_prob}) {
+  for (double* sum :
+       {&sums.policy, &sums.q1, &sums.q2, &sums.value, &sums.mean_q1, &sums.mean_log_prob}) {
     *sum /= n;
   }
   return sums;
@@ -97,8 +97,7 @@ void SacGradients::gradients_of_chunk(const Chunk& c, WeightGrads weights, SacLo
   const float* v = fp32(nets_.v.forward(fp32_rows(c.obs), rows, passes_.v));
   const float* q1_pi = fp32(nets_.q1.forward(fp32_rows(obs_pi_.data()), rows, passes_.q1_pi));
   const float* q2_pi = fp32(nets_.q2.forward(fp32_rows(obs_pi_.data()), rows, passes_.q2_pi));
-  const float* v_next =
-      fp32(nets_.v_target.forward(fp32_rows(c.next_obs), rows, passes_.v_target));
+  const float* v_next = fp32(nets_.v_target.forward(fp32_rows(c.next_obs), rows, passes_.v_target));
 
   // Per row: the backups, the loss terms, and their gradients with respect to the networks'
   // outputs (each term of a mean over n rows carries 1/n).
@@ -120,7 +119,7 @@ void SacGradients::gradients_of_chunk(const Chunk& c, WeightGrads weights, SacLo
     grad_q1_[r] = (q1[r] - q_backup) * inv_n;  // ∂L_V/∂Q1(s, a)
     grad_q2_[r] = (q2[r] - q_backup) * inv_n;
     grad_v_[r] = (v[r] - v_backup) * inv_n;
-    grad_q1_pi_[r] = -inv_n;          // ∂L_π/∂Q1(s, ã)
+    grad_q1_pi_[r] = -inv_n;            // ∂L_π/∂Q1(s, ã)
     grad_log_prob_[r] = alpha * inv_n;  // ∂L_π/∂log π(ã|s)
   }
   // L_V → Q1, Q2, V.

@@ -61,7 +61,7 @@ class SacGradients {
     DenseNet::Pass trunk, mu, log_std, q1, q2, v, q1_pi, q2_pi, v_target;
   } passes_;
   AlignedVector<float> obs_act_, obs_pi_, pi_action_, log_prob_;  // (s, a), (s, ã), ã, log π
-  AlignedVector<float> tanh_raw_, sigma_;                        // of the sample, for its backward
+  AlignedVector<float> tanh_raw_, sigma_;                         // of the sample, for its backward
   AlignedVector<float> grad_q1_, grad_q2_, grad_v_, grad_q1_pi_, grad_log_prob_;  // per row
   AlignedVector<float> grad_obs_pi_, grad_action_, grad_mu_, grad_raw_, grad_features_;
 };

@@ -1,6 +1,7 @@
 // π's tanh-squashed Gaussian, row by row, forward and backward (docs/reference.md §6):
 //   log σ = −20 + 11·(tanh(raw) + 1) ∈ [−20, 2],  u = μ + σ·ξ (ξ ~ N(0, 1)),  ã = tanh(u),
-//   log π(ã|s) = Σ_d [−½·(((u − μ)/(σ + 1e−8))² + 2·log σ + log 2π) − log(clip(1 − ã², 0, 1) + 1e−6)],
+//   log π(ã|s) = Σ_d [−½·(((u − μ)/(σ + 1e−8))² + 2·log σ + log 2π) − log(clip(1 − ã², 0, 1) +
+//   1e−6)],
 // the clip passing its gradient through, as Spinning Up writes it. μ and raw are the policy
 // heads' outputs; rows are row-major [rows × dims].
 #pragma once
