@@ -86,47 +86,59 @@ SacLosses SacGradients::compute(const TransitionBatch& batch, const float* noise
   return sums;
 }
 
+// One chunk, network by network, so that few passes' activations are in cache at a time: the
+// backups first (V_targ on s', then π and Q1, Q2 on (s, ã)), L_π back through Q1(s, ã) to π,
+// then each critic forward and straight back.
 void SacGradients::gradients_of_chunk(const Chunk& c, WeightGrads weights, SacLosses& sums) {
   const int rows = c.rows, obs = observation_size_, act = action_size_;
-  sample_chunk(c.obs, rows, c.noise);
-  // Q1, Q2 on (s, a) and on (s, ã); V on s; V_targ on s'.
-  side_by_side(c.obs, obs, c.act, act, rows, obs_act_);
-  side_by_side(c.obs, obs, pi_action_.data(), act, rows, obs_pi_);
-  const float* q1 = fp32(nets_.q1.forward(fp32_rows(obs_act_.data()), rows, passes_.q1));
-  const float* q2 = fp32(nets_.q2.forward(fp32_rows(obs_act_.data()), rows, passes_.q2));
-  const float* v = fp32(nets_.v.forward(fp32_rows(c.obs), rows, passes_.v));
-  const float* q1_pi = fp32(nets_.q1.forward(fp32_rows(obs_pi_.data()), rows, passes_.q1_pi));
-  const float* q2_pi = fp32(nets_.q2.forward(fp32_rows(obs_pi_.data()), rows, passes_.q2_pi));
-  const float* v_next = fp32(nets_.v_target.forward(fp32_rows(c.next_obs), rows, passes_.v_target));
-
-  // Per row: the backups, the loss terms, and their gradients with respect to the networks'
-  // outputs (each term of a mean over n rows carries 1/n).
-  const float inv_n = 1.0f / static_cast<float>(c.batch_size);
+  const float inv_n = 1.0f / static_cast<float>(c.batch_size);  // each row's share of a mean
   const float alpha = static_cast<float>(config_.entropy_coefficient);
   const float gamma = static_cast<float>(config_.discount);
-  for (auto* grad : {&grad_q1_, &grad_q2_, &grad_v_, &grad_q1_pi_, &grad_log_prob_}) {
-    grad->resize(rows);
+  for (auto* values : {&q_backup_, &v_backup_, &grad_q1_pi_, &grad_log_prob_}) {
+    values->resize(rows);
   }
+  // q_backup = r + γ(1 − d)·V_targ(s').
+  const float* v_next = fp32(nets_.v_target.forward(fp32_rows(c.next_obs), rows, passes_.scratch));
   for (int r = 0; r < rows; ++r) {
-    const float q_backup = c.reward[r] + gamma * (1.0f - c.done[r]) * v_next[r];
-    const float v_backup = std::min(q1_pi[r], q2_pi[r]) - alpha * log_prob_[r];
+    q_backup_[r] = c.reward[r] + gamma * (1.0f - c.done[r]) * v_next[r];
+  }
+  // ã ~ π(·|s); v_backup = min(Q1, Q2)(s, ã) − α·log π(ã|s); L_π's terms α·log π − Q1(s, ã).
+  sample_chunk(c.obs, rows, c.noise);
+  side_by_side(c.obs, obs, pi_action_.data(), act, rows, obs_pi_);
+  const float* q2_pi = fp32(nets_.q2.forward(fp32_rows(obs_pi_.data()), rows, passes_.scratch));
+  std::copy(q2_pi, q2_pi + rows, v_backup_.begin());
+  const float* q1_pi = fp32(nets_.q1.forward(fp32_rows(obs_pi_.data()), rows, passes_.q1_pi));
+  for (int r = 0; r < rows; ++r) {
+    v_backup_[r] = std::min(q1_pi[r], v_backup_[r]) - alpha * log_prob_[r];
     sums.policy += alpha * log_prob_[r] - q1_pi[r];
-    sums.q1 += 0.5 * (q_backup - q1[r]) * (q_backup - q1[r]);
-    sums.q2 += 0.5 * (q_backup - q2[r]) * (q_backup - q2[r]);
-    sums.value += 0.5 * (v_backup - v[r]) * (v_backup - v[r]);
-    sums.mean_q1 += q1[r];
     sums.mean_log_prob += log_prob_[r];
-    grad_q1_[r] = (q1[r] - q_backup) * inv_n;  // ∂L_V/∂Q1(s, a)
-    grad_q2_[r] = (q2[r] - q_backup) * inv_n;
-    grad_v_[r] = (v[r] - v_backup) * inv_n;
     grad_q1_pi_[r] = -inv_n;            // ∂L_π/∂Q1(s, ã)
     grad_log_prob_[r] = alpha * inv_n;  // ∂L_π/∂log π(ã|s)
   }
-  // L_V → Q1, Q2, V.
-  nets_.q1.backward(passes_.q1, grad_q1_.data(), weights, nullptr, false);
-  nets_.q2.backward(passes_.q2, grad_q2_.data(), weights, nullptr, false);
-  nets_.v.backward(passes_.v, grad_v_.data(), weights, nullptr, false);
   policy_gradients(rows, c.noise, weights);
+  // L_V → Q1, Q2 on (s, a) and V on s.
+  side_by_side(c.obs, obs, c.act, act, rows, obs_act_);
+  sums.mean_q1 +=
+      critic_gradients(nets_.q1, obs_act_.data(), q_backup_, rows, inv_n, weights, sums.q1);
+  critic_gradients(nets_.q2, obs_act_.data(), q_backup_, rows, inv_n, weights, sums.q2);
+  critic_gradients(nets_.v, c.obs, v_backup_, rows, inv_n, weights, sums.value);
+}
+
+// ½·mean((target − net(x))²) over a chunk: its terms added to `loss`, its gradient into the
+// net's. Returns the sum of the chunk's outputs.
+double SacGradients::critic_gradients(DenseNet& net, const float* input,
+                                      const AlignedVector<float>& target, int rows, float inv_n,
+                                      WeightGrads weights, double& loss) {
+  const float* y = fp32(net.forward(fp32_rows(input), rows, passes_.critic));
+  grad_critic_.resize(rows);
+  double outputs = 0;
+  for (int r = 0; r < rows; ++r) {
+    loss += 0.5 * (target[r] - y[r]) * (target[r] - y[r]);
+    outputs += y[r];
+    grad_critic_[r] = (y[r] - target[r]) * inv_n;  // ∂L_V/∂y
+  }
+  net.backward(passes_.critic, grad_critic_.data(), weights, nullptr, false);
+  return outputs;
 }
 
 // L_π → π: through Q1(s, ã) to ã with Q1's weights frozen, then through the sampling to μ and
@@ -164,7 +176,7 @@ void SacGradients::sample_policy(const float* observations, int rows, const floa
 void SacGradients::target_values(const float* observations, int rows, float* values) {
   for_each_chunk(rows, kChunkRows, [&](int first, int count) {
     const float* v = fp32(nets_.v_target.forward(
-        fp32_rows(observations + first * observation_size_), count, passes_.v_target));
+        fp32_rows(observations + first * observation_size_), count, passes_.scratch));
     std::copy(v, v + count, values + first);
   });
 }

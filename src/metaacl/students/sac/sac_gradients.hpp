@@ -52,17 +52,22 @@ class SacGradients {
   void sample_chunk(const float* observations, int rows, const float* noise);
   void gradients_of_chunk(const Chunk& chunk, WeightGrads weights, SacLosses& sums);
   void policy_gradients(int rows, const float* noise, WeightGrads weights);
+  double critic_gradients(DenseNet& net, const float* input, const AlignedVector<float>& target,
+                          int rows, float inv_n, WeightGrads weights, double& loss);
 
   SacNetworks nets_;
   int observation_size_, action_size_;
   SacConfig config_;
   // Per chunk, reused: each network use's pass, and rows of inputs and gradients.
+  // π's (kept for its backward), Q1's on (s, ã) (likewise), one critic's at a time, and
+  // forward-only ones (V_targ, Q2 on (s, ã)).
   struct Passes {
-    DenseNet::Pass trunk, mu, log_std, q1, q2, v, q1_pi, q2_pi, v_target;
+    DenseNet::Pass trunk, mu, log_std, q1_pi, critic, scratch;
   } passes_;
   AlignedVector<float> obs_act_, obs_pi_, pi_action_, log_prob_;  // (s, a), (s, ã), ã, log π
   AlignedVector<float> tanh_raw_, sigma_;                         // of the sample, for its backward
-  AlignedVector<float> grad_q1_, grad_q2_, grad_v_, grad_q1_pi_, grad_log_prob_;  // per row
+  AlignedVector<float> q_backup_, v_backup_;                      // per row
+  AlignedVector<float> grad_critic_, grad_q1_pi_, grad_log_prob_;  // per row
   AlignedVector<float> grad_obs_pi_, grad_action_, grad_mu_, grad_raw_, grad_features_;
 };
 
