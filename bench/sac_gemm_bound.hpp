@@ -1,9 +1,10 @@
 // The GEMM bound of one SAC update: every matrix product the update does, from the layer
 // shapes, each timed alone at the whole batch's shape and the update's precision, with both
 // libraries at hand: libtorch's torch::mm (OpenBLAS in fp32, oneDNN in bf16) and oneDNN's matmul
-// as the update calls it (Matmul, in the update's layouts). Each product counts at the faster of
-// the two, and the products are summed: no update can be faster than its matrix products, so
-// `bound_ms` is what an update would take if everything else were free.
+// as the update calls it (Matmul, in the update's layouts, a weight gradient in either of its
+// two). Each product counts at the fastest of these, and the products are summed: no update can be
+// faster than its matrix products, so `bound_ms` is what an update would take if everything else
+// were free.
 //   Per layer (in → out) at batch B:  forward X·Wᵀ (B × in · in × out),
 //   weight gradient dYᵀ·X (out × B · B × in), input gradient dY·W (B × out · out × in).
 //   One update (docs/measurements, bench/sac_step.cpp): forward π, Q1, Q2 and V on (s, a),
@@ -85,21 +86,28 @@ inline GemmBound sac_gemm_bound(int obs, int act, const std::vector<int>& hidden
 
   GemmBound bound;
   torch::NoGradGuard no_grad;
+  auto onednn_time_ms = [](const Product& p, ElementType element, torch::ScalarType type) {
+    const Matmul matmul({static_cast<int>(p.m), static_cast<int>(p.k), static_cast<int>(p.n),
+                         p.transpose_a, p.transpose_b, element, ElementType::kF32});
+    const torch::Tensor a =
+        torch::randn({p.transpose_a ? p.k : p.m, p.transpose_a ? p.m : p.k}).to(type);
+    const torch::Tensor b =
+        torch::randn({p.transpose_b ? p.n : p.k, p.transpose_b ? p.k : p.n}).to(type);
+    torch::Tensor y = torch::empty({p.m, p.n});
+    return time_ms([&] { matmul.run(a.data_ptr(), b.data_ptr(), nullptr, y.data_ptr()); });
+  };
   const ElementType element = type == torch::kBFloat16 ? ElementType::kBF16 : ElementType::kF32;
   for (const Product& p : products) {
     bound.gflop += 2.0 * p.m * p.k * p.n * 1e-9;
     const torch::Tensor a = torch::randn({p.m, p.k}).to(type);
     const torch::Tensor b = torch::randn({p.n, p.k}).to(type).t();  // a transposed view, as linear
     const double torch_ms = time_ms([&] { torch::mm(a, b); });
-    const Matmul matmul({static_cast<int>(p.m), static_cast<int>(p.k), static_cast<int>(p.n),
-                         p.transpose_a, p.transpose_b, element, ElementType::kF32});
-    const torch::Tensor a_stored =
-        torch::randn({p.transpose_a ? p.k : p.m, p.transpose_a ? p.m : p.k}).to(type);
-    const torch::Tensor b_stored =
-        torch::randn({p.transpose_b ? p.n : p.k, p.transpose_b ? p.k : p.n}).to(type);
-    torch::Tensor y = torch::empty({p.m, p.n});
-    const double onednn_ms = time_ms(
-        [&] { matmul.run(a_stored.data_ptr(), b_stored.data_ptr(), nullptr, y.data_ptr()); });
+    double onednn_ms = onednn_time_ms(p, element, type);
+    // A weight gradient δᵀ·x may also be computed as its transpose xᵀ·δ (as DenseNet does for
+    // the first layers): the faster layout counts.
+    if (p.transpose_a && !p.transpose_b) {
+      onednn_ms = std::min(onednn_ms, onednn_time_ms({p.n, p.k, p.m, true, false}, element, type));
+    }
     bound.torch_ms += torch_ms;
     bound.onednn_ms += onednn_ms;
     bound.bound_ms += std::min(torch_ms, onednn_ms);

@@ -47,6 +47,17 @@ using ConstRows = Eigen::Map<const RowMatrix>;
 using Rows = Eigen::Map<RowMatrix>;
 using ConstVector = Eigen::Map<const Eigen::VectorXf>;
 
+// out [cols × rows] set to, or added to, the transpose of in [rows × cols].
+void add_transposed(const float* in, int rows, int cols, float* out, WeightGrads weights) {
+  Rows target(out, cols, rows);
+  const auto source = ConstRows(in, rows, cols).transpose();
+  if (weights == WeightGrads::kSet) {
+    target = source;
+  } else {
+    target += source;
+  }
+}
+
 }  // namespace
 
 DenseNet::DenseNet(std::vector<DenseLayer> layers, bool activate_last, ElementType compute)
@@ -85,6 +96,9 @@ const Matmul& DenseNet::matmul(Product product, std::size_t layer, int rows, boo
     case Product::kWeightGrad:  // ∂L/∂W = δᵀ·x: (out × rows)·(rows × in), δ stored [rows × out]
       shape = {l.out, rows,  l.in,      true, false, compute_, ElementType::kF32,
                false, false, accumulate};
+      break;
+    case Product::kWeightGradTransposed:  // (∂L/∂W)ᵀ = xᵀ·δ: (in × rows)·(rows × out)
+      shape = {l.in, rows, l.out, true, false, compute_, ElementType::kF32, false, false, false};
       break;
     case Product::kInputGrad:  // ∂L/∂x = δ·W: (rows × out)·(out × in)
       shape = {rows,  l.out, l.in,      false, false, compute_, ElementType::kF32,
@@ -190,8 +204,15 @@ void DenseNet::backward(const Pass& pass, const float* output_grad, WeightGrads 
     }
     if (weights != WeightGrads::kNone) {
       const void* x = l == 0 ? pass.input : pass.outputs[l - 1].data();
-      matmul(Product::kWeightGrad, l, rows, weights == WeightGrads::kAdd)
-          .run(delta, x, nullptr, layer.weight_grad);
+      if (transposed_weight_grad(l)) {
+        float* transposed = room(weight_grad_transposed_,
+                                 static_cast<std::size_t>(layer.in) * layer.out, ElementType::kF32);
+        matmul(Product::kWeightGradTransposed, l, rows, false).run(x, delta, nullptr, transposed);
+        add_transposed(transposed, layer.in, layer.out, layer.weight_grad, weights);
+      } else {
+        matmul(Product::kWeightGrad, l, rows, weights == WeightGrads::kAdd)
+            .run(delta, x, nullptr, layer.weight_grad);
+      }
     }
     if (l > 0) {  // ∂L/∂y_{l−1}, over ∂L/∂y_l (already read into δ_l)
       float* previous = room(grad_, static_cast<std::size_t>(rows) * layer.in, ElementType::kF32);

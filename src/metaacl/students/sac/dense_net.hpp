@@ -82,7 +82,13 @@ class DenseNet {
     return has_relu(layer) ? compute_ : ElementType::kF32;
   }
   const void* weight(std::size_t layer) const;
-  enum class Product { kForward, kWeightGrad, kInputGrad };
+  // A layer with fewer inputs than outputs (the first: 24 or 28 → 400) gets ∂L/∂W as
+  // (∂L/∂W)ᵀ = xᵀ·δ, transposed after: oneDNN runs that layout twice as fast (210 against 110
+  // GFLOP/s at 250 rows; 320 against 240 in bf16).
+  bool transposed_weight_grad(std::size_t layer) const {
+    return layers_[layer].in < layers_[layer].out;
+  }
+  enum class Product { kForward, kWeightGrad, kWeightGradTransposed, kInputGrad };
   const Matmul& matmul(Product product, std::size_t layer, int rows, bool accumulate);
 
   std::vector<DenseLayer> layers_;
@@ -92,6 +98,7 @@ class DenseNet {
   std::map<std::tuple<Product, std::size_t, int, bool>, std::unique_ptr<Matmul>> matmuls_;
   AlignedVector<float> grad_;   // ∂L/∂y_l of the layer being back-propagated, fp32
   AlignedVector<float> delta_;  // δ_l in the compute type (bf16 packed)
+  AlignedVector<float> weight_grad_transposed_;  // (∂L/∂W)ᵀ of one chunk
 };
 
 }  // namespace metaacl
