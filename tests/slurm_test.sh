@@ -157,8 +157,11 @@ done
 [[ -n $requeued ]] || fail "no running task with a checkpoint to requeue"
 echo "slurm_test: requeued $requeued"
 wait_job "$collect" 300
-grep -h "resuming from the checkpoint" "$tmp"/box2d_slurm/slurm/logs/test-1-* \
-  || fail "the requeued task did not resume from its checkpoint"
+if ! grep -h "resuming from the checkpoint" "$tmp"/box2d_slurm/slurm/logs/test-1-*; then
+  tail -n 4 "$tmp"/box2d_slurm/slurm/logs/test-1-* >&2  # what each task said, for a diagnosis
+  sacct -j "$test_job" -o JobID,State,Start,End -n 2>/dev/null >&2 || true
+  fail "the requeued task did not resume from its checkpoint"
+fi
 "$metaacl" report "$tmp/box2d_local" --json --no-plots > "$tmp/local2.json"
 "$metaacl" report "$tmp/box2d_slurm" --json --no-plots > "$tmp/slurm2.json"
 diff "$tmp/local2.json" "$tmp/slurm2.json" || fail "the Slurm report differs from the local one"
