@@ -116,14 +116,16 @@ grep -qE '\| test \| AGAIN-R \| ([0-9]+) of \1 \|' "$tmp/status.txt" || fail "st
 [[ -z ${METAACL_SLURM_TEST_REPORT:-} ]] || cp "$tmp/slurm.json" "$METAACL_SLURM_TEST_REPORT"
 echo "slurm_test: scenario 1 passed (identical report)"
 
-# Scenario 2: Box2D, one task requeued in the middle of its run.
+# Scenario 2: Box2D, one task requeued in the middle of its run. The budget makes a run last a few
+# seconds (60k steps of (32, 32) networks: 3–13 s on one core since the SAC update was written by
+# hand; at 4000 steps a run was over in 0.5 s, often before the requeue landed).
 cat > "$tmp/box2d.yaml" <<YAML
 name: box2d_requeue
 seed: 4
 env: {name: bipedal-walker, bodies: [short-walker]}
-budget: 4000
-eval_every: 2000
-pretest_at: 2000
+budget: 60000
+eval_every: 30000
+pretest_at: 30000
 classroom: {students: 0}
 test: {students: 2}
 alp_gmm: {fit_rate: 4, bootstrap: 4}
@@ -134,7 +136,7 @@ conditions:
   - {name: Random, teacher: random}
 YAML
 "$metaacl" run "$tmp/box2d.yaml" --out "$tmp/box2d_local" --quiet --no-plots >/dev/null
-"$metaacl" run "$tmp/box2d.yaml" --out "$tmp/box2d_slurm" --set checkpoint_every=300 \
+"$metaacl" run "$tmp/box2d.yaml" --out "$tmp/box2d_slurm" --set checkpoint_every=2000 \
   --executor slurm > "$tmp/submit2.txt"
 test_job=$(awk '/submitted test job/ {print $4}' "$tmp/submit2.txt")
 collect=$(awk '/submitted collect job/ {print $4}' "$tmp/submit2.txt")
