@@ -5,6 +5,8 @@
 
 #include <algorithm>
 
+#include "metaacl/students/sac/sac_agent.hpp"
+
 namespace metaacl {
 namespace {
 
@@ -93,7 +95,7 @@ TEST(DenseNet, GradientsAreAutogradsOverChunksInFp32) {
 // (as in PyTorch's own bfloat16 autograd), but each gradient keeps fp32's direction (1 − cos
 // ≤ 2e-3 measured, 5e-3 allowed).
 TEST(DenseNet, GradientsFollowAutogradsInBf16) {
-  if (!__builtin_cpu_supports("avx512bf16")) GTEST_SKIP() << "this CPU has no AVX512-BF16";
+  if (!cpu_has_bf16()) GTEST_SKIP() << "this CPU has no AVX512-BF16";
   for (const Case& c : kCases) expect_autograd_gradients(c, ElementType::kBF16, 5e-3);
 }
 

@@ -47,7 +47,6 @@ class Matmul {
 
   // REQUIRES: buffers of the shape and types given; `bias` only when shape.bias.
   void run(const void* a, const void* b, const float* bias, void* y) const;
-  const MatmulShape& shape() const { return shape_; }
 
  private:
   MatmulShape shape_;

@@ -25,6 +25,12 @@ void side_by_side(const float* left, int a, const float* right, int b, int rows,
   }
 }
 
+// q_backup = r + γ(1 − d)·V_targ(s') of `rows` rows, into `backups`.
+void bellman_backups(const float* reward, const float* done, const float* v_next, int rows,
+                     float gamma, float* backups) {
+  for (int r = 0; r < rows; ++r) backups[r] = reward[r] + gamma * (1.0f - done[r]) * v_next[r];
+}
+
 // Calls step(first, rows) for chunks of at most `chunk` rows covering [0, n).
 template <typename Step>
 void for_each_chunk(int n, int chunk, Step step) {
@@ -99,9 +105,7 @@ void SacGradients::gradients_of_chunk(const Chunk& c, WeightGrads weights, SacLo
   }
   // q_backup = r + γ(1 − d)·V_targ(s').
   const float* v_next = fp32(nets_.v_target.forward(fp32_rows(c.next_obs), rows, passes_.scratch));
-  for (int r = 0; r < rows; ++r) {
-    q_backup_[r] = c.reward[r] + gamma * (1.0f - c.done[r]) * v_next[r];
-  }
+  bellman_backups(c.reward, c.done, v_next, rows, gamma, q_backup_.data());
   // ã ~ π(·|s); v_backup = min(Q1, Q2)(s, ã) − α·log π(ã|s); L_π's terms α·log π − Q1(s, ã).
   sample_chunk(c.obs, rows, c.noise);
   side_by_side(c.obs, obs, pi_action_.data(), act, rows, obs_pi_);
@@ -182,12 +186,10 @@ void SacGradients::target_values(const float* observations, int rows, float* val
 }
 
 std::vector<float> SacGradients::q_backups(const TransitionBatch& batch) {
-  std::vector<float> backups(batch.size);
-  target_values(batch.next_observations.data(), batch.size, backups.data());
-  const float gamma = static_cast<float>(config_.discount);
-  for (int r = 0; r < batch.size; ++r) {
-    backups[r] = batch.rewards[r] + gamma * (1.0f - batch.dones[r]) * backups[r];
-  }
+  std::vector<float> v_next(batch.size), backups(batch.size);
+  target_values(batch.next_observations.data(), batch.size, v_next.data());
+  bellman_backups(batch.rewards.data(), batch.dones.data(), v_next.data(), batch.size,
+                  static_cast<float>(config_.discount), backups.data());
   return backups;
 }
 

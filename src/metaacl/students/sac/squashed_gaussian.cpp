@@ -12,6 +12,9 @@ constexpr float kHalfRange = 0.5f * (kLogStdMax - kLogStdMin);  // 11
 constexpr float kSigmaEpsilon = 1e-8f, kClipEpsilon = 1e-6f;
 const float kLog2Pi = static_cast<float>(std::log(2 * std::numbers::pi));
 
+// log σ from tanh(raw).
+float log_std_of_tanh(float tanh_raw) { return kLogStdMin + kHalfRange * (tanh_raw + 1.0f); }
+
 // One dimension's term from z = (u − μ)/(σ + 1e−8), log σ and ã = tanh(u).
 float log_density(float z, float log_std, float a) {
   return -0.5f * (z * z + 2.0f * log_std + kLog2Pi) -
@@ -20,7 +23,7 @@ float log_density(float z, float log_std, float a) {
 
 }  // namespace
 
-float squashed_log_std(float raw) { return kLogStdMin + kHalfRange * (std::tanh(raw) + 1.0f); }
+float squashed_log_std(float raw) { return log_std_of_tanh(std::tanh(raw)); }
 
 float squashed_log_density(float mu, float log_std, float u) {
   return log_density((u - mu) / (std::exp(log_std) + kSigmaEpsilon), log_std, std::tanh(u));
@@ -34,7 +37,7 @@ void sample_squashed_gaussian(const float* mu, const float* raw, const float* no
     for (int d = 0; d < dims; ++d) {
       const int i = r * dims + d;
       tanh_raw[i] = std::tanh(raw[i]);
-      const float log_std = kLogStdMin + kHalfRange * (tanh_raw[i] + 1.0f);
+      const float log_std = log_std_of_tanh(tanh_raw[i]);
       sigma[i] = std::exp(log_std);
       const float u = mu[i] + noise[i] * sigma[i];
       action[i] = std::tanh(u);
