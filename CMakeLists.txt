@@ -77,10 +77,15 @@ if(METAACL_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
-# Debian's interpreter, which has python3-numpy, python3-pytest and python3-torch (another
-# python3 may come first on PATH): the Python package and the tests that run Python use it.
-if(EXISTS /usr/bin/python3 AND NOT Python_EXECUTABLE)
-  set(Python_EXECUTABLE /usr/bin/python3)
+# The interpreter of the Python package and of the tests that run Python: the project's .venv
+# (scripts/python-env: Debian's python3 with the pinned PyPI packages), else Debian's python3
+# (another python3 may come first on PATH). -DPython_EXECUTABLE=… chooses another.
+if(NOT Python_EXECUTABLE)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
+    set(Python_EXECUTABLE ${PROJECT_SOURCE_DIR}/.venv/bin/python)
+  elseif(EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
 endif()
 
 add_subdirectory(src/metaacl)

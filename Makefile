@@ -9,6 +9,7 @@ all: build
 
 deps:
 	scripts/install-deps
+	scripts/python-env
 
 build: deps
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)

@@ -4,13 +4,15 @@
 # The interpreter is Python_EXECUTABLE (the top-level CMakeLists picks Debian's).
 find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
 set(PYBIND11_FINDPYTHON ON)
-find_package(pybind11 CONFIG REQUIRED)
+# pybind11 from PyPI (python/requirements.txt; a pip build brings its own): ask the interpreter.
+execute_process(COMMAND ${Python_EXECUTABLE} -m pybind11 --cmakedir OUTPUT_VARIABLE pybind11_hint
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+find_package(pybind11 2.12 CONFIG REQUIRED HINTS ${pybind11_hint})
 
 set(package_dir ${PROJECT_BINARY_DIR}/python/metaacl)
 pybind11_add_module(metaacl_python MODULE src/module.cpp src/bind_teachers.cpp
                     src/bind_history.cpp src/bind_envs.cpp)
 target_link_libraries(metaacl_python PRIVATE metaacl_experiments)
-target_compile_definitions(metaacl_python PRIVATE METAACL_VERSION="${PROJECT_VERSION}")
 set_target_properties(metaacl_python PROPERTIES OUTPUT_NAME _metaacl LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 add_dependencies(metaacl_python metaacl_drl)
 
@@ -22,10 +24,18 @@ foreach(file IN LISTS package_files)
                      COMMAND ${CMAKE_COMMAND} -E copy_if_different ${file} ${package_dir}/${name})
 endforeach()
 
-set(METAACL_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
-    "Where cmake --install puts the metaacl package, relative to the prefix")
-install(TARGETS metaacl_python LIBRARY DESTINATION ${METAACL_PYTHON_INSTALL_DIR}/metaacl)
-install(FILES ${package_files} DESTINATION ${METAACL_PYTHON_INSTALL_DIR}/metaacl)
+# The package's install folder: the wheel's root under `pip install .` (pyproject.toml sets
+# METAACL_WHEEL and installs the component `python` only), else the prefix's dist-packages.
+option(METAACL_WHEEL "Install the Python package at the root of a wheel (pip install .)" OFF)
+if(METAACL_WHEEL)
+  set(python_install_dir metaacl)
+else()
+  set(METAACL_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+      "Where cmake --install puts the metaacl package, relative to the prefix")
+  set(python_install_dir ${METAACL_PYTHON_INSTALL_DIR}/metaacl)
+endif()
+install(TARGETS metaacl_python LIBRARY DESTINATION ${python_install_dir} COMPONENT python)
+install(FILES ${package_files} DESTINATION ${python_install_dir} COMPONENT python)
 
 if(METAACL_BUILD_TESTS)
   add_test(NAME python COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider

@@ -137,6 +137,37 @@ fi
 cmp "$work/whole/progress.csv" "$work/cut/progress.csv" || fail "resumed run differs"
 [ ! -e "$work/cut/checkpoint" ] || fail "checkpoints left after the run finished"
 
+# A `run` interrupted mid-run says, when run again, which runs continue from their checkpoint
+# (as run-task does), and finishes with the uninterrupted experiment's runs.
+cat > "$work/cut.yaml" <<'YAML'
+name: cut
+budget: 60000
+eval_every: 5000
+pretest_at: 5000
+checkpoint_every: 2000
+classroom: {students: 1}
+test: {students: 1}
+conditions:
+  - {name: ALP-GMM, teacher: alp-gmm}
+YAML
+"$metaacl" run "$work/cut.yaml" --out "$work/run_cut" --jobs 1 --no-plots 2> "$work/err" > /dev/null & pid=$!
+for _ in $(seq 200); do
+  find "$work/run_cut/checkpoints" -name 'step-*' 2>/dev/null | grep -q . && break; sleep 0.05
+done
+kill -TERM "$pid"; status=0; wait "$pid" || status=$?
+if [ "$status" -eq 0 ]; then
+  echo "note: the experiment finished before SIGTERM reached it"
+else
+  [ "$status" -eq 75 ] || fail "run: SIGTERM exit code $status, expected 75: $(cat "$work/err")"
+  "$metaacl" run "$work/cut.yaml" --out "$work/run_cut" --jobs 1 --no-plots 2> "$work/err" > /dev/null
+  grep -Eq "^classroom/ALP-GMM/0: resuming from the checkpoint at step [0-9]+$" "$work/err" ||
+    fail "a resumed run did not say so: $(cat "$work/err")"
+fi
+"$metaacl" run "$work/cut.yaml" --out "$work/run_whole" --jobs 1 --no-plots --quiet > /dev/null
+"$metaacl" report "$work/run_cut" --json --no-plots > "$work/cut.json"
+"$metaacl" report "$work/run_whole" --json --no-plots > "$work/whole.json"
+cmp "$work/cut.json" "$work/whole.json" || fail "the resumed experiment's report differs"
+
 # --executor slurm --dry-run: the scripts and sbatch lines, nothing submitted; bad options refused.
 "$metaacl" run "$repo/configs/quickstart.yaml" --out "$work/sl" --executor slurm --dry-run \
   --slurm-time 02:00:00 --slurm-partition short --slurm-arg=--qos=long > "$work/lines" 2> /dev/null

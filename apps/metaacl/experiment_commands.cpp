@@ -94,6 +94,17 @@ void run_command(const RunOptions& options) {
     }
     progress->update(p.done);
   };
+  // As `run-task` says it: each run that continues from its checkpoint.
+  run_options.on_resume = [&](const store::RunKey& key, long long step) {
+    if (options.quiet) return;
+    const std::string line = fmt::format("{}/{}/{}: resuming from the checkpoint at step {}",
+                                         key.phase, key.condition, key.student, step);
+    if (progress) {
+      progress->note(line);
+    } else {
+      fmt::print(stderr, "{}\n", line);
+    }
+  };
   const ExperimentOutcome outcome = run_experiment(config, options.out, run_options);
   if (progress) progress->finish(fmt::format("{}: done", phase));
   if (!options.quiet) {

@@ -12,13 +12,15 @@
 #include "interrupt.hpp"
 #include "metaacl/experiments/run_checkpoint.hpp"
 #include "experiment_commands.hpp"
+#include "metaacl/core/build_info.hpp"
 #include "metaacl/core/error.hpp"
 #include "train_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"metaacl: Automatic Curriculum Learning and Meta-ACL (Portelas et al., 2021)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "metaacl 0.1.0");
+  app.set_version_flag("--version", fmt::format("metaacl {} (commit {})", metaacl::version(),
+                                                 metaacl::build_commit()));
   metaacl::cli::register_train_command(app);
   metaacl::cli::register_experiment_commands(app);
   metaacl::cli::register_env_commands(app);

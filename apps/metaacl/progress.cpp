@@ -53,6 +53,13 @@ void Progress::draw(long long done) {
   std::fflush(stderr);
 }
 
+void Progress::note(const std::string& message) {
+  if (!enabled_) return;
+  if (terminal_) fmt::print(stderr, "\r\033[K");
+  fmt::print(stderr, "{}\n", message);
+  std::fflush(stderr);
+}
+
 void Progress::finish(const std::string& message) {
   if (!enabled_) return;
   if (terminal_) fmt::print(stderr, "\r\033[K");

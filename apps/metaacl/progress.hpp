@@ -14,6 +14,8 @@ class Progress {
   Progress(std::string label, long long total, bool enabled = true, long long already_done = 0);
   void update(long long done);  // cheap to call often; redraws at most 10 times a second
   void finish(const std::string& message);
+  // A line printed above the bar (which is then drawn again), or between the decile lines.
+  void note(const std::string& message);
 
  private:
   void draw(long long done);

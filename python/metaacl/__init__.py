@@ -20,5 +20,6 @@ from ._metaacl import History, HistoryBuilder, InvalidArgument, train_seeds
 from . import teachers, envs
 
 __version__ = _metaacl.__version__
+__commit__ = _metaacl.__commit__  # the git commit the extension was built from
 __all__ = ["History", "HistoryBuilder", "InvalidArgument", "train_seeds", "teachers", "envs",
-           "__version__"]
+           "__version__", "__commit__"]

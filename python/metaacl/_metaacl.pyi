@@ -5,6 +5,7 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__commit__: str
 
 class InvalidArgument(ValueError): ...
 

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "convert.hpp"
+#include "metaacl/core/build_info.hpp"
 #include "metaacl/core/error.hpp"
 #include "metaacl/core/rng.hpp"
 #include "metaacl/experiments/single_run.hpp"
@@ -44,7 +45,8 @@ py::dict describe_task_space(const TaskSpace& space) {
 
 PYBIND11_MODULE(_metaacl, m) {
   m.doc() = "metaacl's C++ core: teachers, the history H and environments (see the metaacl package).";
-  m.attr("__version__") = METAACL_VERSION;
+  m.attr("__version__") = std::string(metaacl::version());
+  m.attr("__commit__") = std::string(metaacl::build_commit());
   pybind11::register_exception<metaacl::InvalidArgument>(m, "InvalidArgument", PyExc_ValueError);
   m.def(
       "train_seeds",

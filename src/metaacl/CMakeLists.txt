@@ -36,7 +36,16 @@ function(metaacl_module_tests name)
   gtest_discover_tests(metaacl_${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
-metaacl_module(core DIRS core LINK Eigen3::Eigen fmt::fmt)
+# The version and commit of the build (core/build_info.hpp), rewritten at every build by
+# cmake/build_info.cmake only when they change.
+set(build_info_cpp ${PROJECT_BINARY_DIR}/generated/build_info.cpp)
+set(build_info_command ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${build_info_cpp}
+    -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake)
+execute_process(COMMAND ${build_info_command})
+add_custom_target(metaacl_build_info COMMAND ${build_info_command} BYPRODUCTS ${build_info_cpp}
+                  COMMENT "build_info.cpp: version and commit")
+metaacl_module(core DIRS core SOURCES ${build_info_cpp} LINK Eigen3::Eigen fmt::fmt)
+add_dependencies(metaacl_core metaacl_build_info)
 metaacl_module(stats DIRS stats LINK metaacl_core Boost::headers)
 metaacl_module(gmm DIRS gmm LINK metaacl_core Threads::Threads)
 metaacl_module(teachers DIRS teachers LINK metaacl_gmm)

@@ -10,6 +10,7 @@
 #include "metaacl/experiments/executor.hpp"
 #include "metaacl/experiments/experiment_plan.hpp"
 #include "metaacl/experiments/online_history.hpp"
+#include "metaacl/experiments/run_checkpoint.hpp"
 #include "metaacl/experiments/run_files.hpp"
 #include "metaacl/students/drl_plugin.hpp"
 
@@ -217,6 +218,12 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
     executor.run(
         todo.size(),
         [&](std::size_t i) {
+          if (options.on_resume) {
+            if (const auto step = latest_checkpoint_steps(checkpoint_dir(dir, todo[i]->key))) {
+              std::lock_guard lock(progress_mutex);
+              options.on_resume(todo[i]->key, *step);
+            }
+          }
           run_and_commit(
               config, dir, *todo[i], history_of(*todo[i]), options.interrupt,
               [&](const store::RunRecord& record) {

@@ -25,6 +25,9 @@ struct ExperimentProgress {
 struct ExperimentOptions {
   int jobs = 0;  // parallel runs; 0: the config's jobs, or all cores
   std::function<void(const ExperimentProgress&)> on_progress;
+  // Called (from the run's worker thread) before a run starts that continues from a checkpoint,
+  // with the run and the env steps (toy: episodes) of that checkpoint.
+  std::function<void(const store::RunKey&, long long step)> on_resume;
   long long stop_after_runs = -1;  // stop scheduling after this many new runs (interruption tests)
   // Set from outside (SIGINT, SIGTERM): every run in progress checkpoints at the end of its
   // episode, and run_experiment throws RunInterrupted.
