@@ -61,7 +61,13 @@ metaacl_module(students SOURCES students/student.cpp students/toy_student.cpp
                students/drl_loader.cpp students/drl_test_sets.cpp students/sac/replay_buffer.cpp
                LINK metaacl_envs_toy ${CMAKE_DL_LIBS})
 set(metaacl_students_tests ${CMAKE_CURRENT_SOURCE_DIR}/students/drl_test_sets_test.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/students/drl_loader_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/students/sac/replay_buffer_test.cpp)
+# The c10 library of the libtorch libmetaacl_drl.so links: the loader refuses a process that
+# has loaded another (drl_loader.cpp).
+find_library(METAACL_TORCH_C10 c10 HINTS ${TORCH_INSTALL_PREFIX}/lib REQUIRED)
+file(REAL_PATH ${METAACL_TORCH_C10} torch_c10_real)
+target_compile_definitions(metaacl_students PRIVATE METAACL_DRL_TORCH_C10="${torch_c10_real}")
 target_compile_definitions(metaacl_students PRIVATE
                            METAACL_DRL_BUILD_PATH="${PROJECT_BINARY_DIR}/libmetaacl_drl.so"
                            METAACL_DRL_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/libmetaacl_drl.so")
@@ -94,6 +100,14 @@ metaacl_module_tests(plot)
 metaacl_module_tests(envs_toy)
 metaacl_module_tests(envs_box2d)
 metaacl_module_tests(students LINK metaacl_envs_box2d)
+if(TARGET metaacl_students_tests)
+  # PyPI's PyTorch in the project's .venv, for the loader's one-libtorch test.
+  file(GLOB foreign_c10 ${PROJECT_SOURCE_DIR}/.venv/lib/python3*/site-packages/torch/lib/libc10.so)
+  if(foreign_c10)
+    list(GET foreign_c10 0 foreign_c10)
+    target_compile_definitions(metaacl_students_tests PRIVATE METAACL_FOREIGN_C10="${foreign_c10}")
+  endif()
+endif()
 metaacl_module_tests(experiments)
 if(TARGET metaacl_experiments_tests)
   add_dependencies(metaacl_experiments_tests metaacl_drl)  # its DRL tests open the library

@@ -1,6 +1,7 @@
 // Finds and opens libmetaacl_drl.so (drl_plugin.hpp).
 #include <dlfcn.h>
 #include <fmt/format.h>
+#include <link.h>
 
 #include <cstdlib>
 #include <mutex>
@@ -44,7 +45,43 @@ std::vector<std::filesystem::path> candidate_paths() {
   return paths;
 }
 
+// The c10 libraries (libtorch's core) this process has loaded, by real path.
+std::vector<std::filesystem::path> loaded_c10_libraries() {
+  std::vector<std::filesystem::path> found;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void* out) {
+        const std::filesystem::path path(info->dlpi_name ? info->dlpi_name : "");
+        if (path.filename().string().rfind("libc10.so", 0) == 0) {
+          std::error_code error;
+          const auto real = std::filesystem::canonical(path, error);
+          static_cast<std::vector<std::filesystem::path>*>(out)->push_back(error ? path : real);
+        }
+        return 0;
+      },
+      &found);
+  return found;
+}
+
+// One libtorch per process: libmetaacl_drl.so links Debian's, and a second libtorch (PyPI's
+// PyTorch, imported by the same Python process) shares its symbol names, so that the first one
+// loaded answers calls meant for the other, with undefined results. Refused before loading.
+void refuse_a_foreign_libtorch() {
+#ifdef METAACL_DRL_TORCH_C10
+  const std::filesystem::path ours(METAACL_DRL_TORCH_C10);
+  for (const auto& loaded : loaded_c10_libraries()) {
+    if (loaded == ours) continue;
+    throw InvalidArgument(fmt::format(
+        "Box2D students need {}, which links the libtorch of {}, but this process has already "
+        "loaded another libtorch ({}; PyTorch imported in the same process?): two libtorch "
+        "libraries cannot share a process. Run the SAC students in a process without PyTorch "
+        "(the metaacl command line, or a subprocess), or train with PyTorch itself",
+        kDrlLibraryName, ours.parent_path().string(), loaded.string()));
+  }
+#endif
+}
+
 MakeStudent open_plugin() {
+  refuse_a_foreign_libtorch();
   std::string tried;
   for (const auto& path : candidate_paths()) {
     if (!std::filesystem::exists(path)) {
