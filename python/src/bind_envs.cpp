@@ -1,13 +1,20 @@
-// metaacl._metaacl.ToyStudent and Box2dEnv: the toy environment as a student, and the Box2D
-// worlds with gymnasium's reset/step conventions (metaacl.envs wraps them).
+// metaacl._metaacl.ToyStudent and Box2dEnv: the toy environment as a student (it pickles with
+// what it learned), and the Box2D worlds with gymnasium's reset/step conventions (metaacl.envs
+// wraps them, and draws their tasks and terrain seeds).
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
 #include <fmt/format.h>
+#include <stdlib.h>  // mkdtemp
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "convert.hpp"
 #include "metaacl/core/error.hpp"
-#include "metaacl/core/rng.hpp"
 #include "metaacl/envs/box2d/box2d_env.hpp"
 #include "metaacl/envs/box2d/render.hpp"
 #include "metaacl/envs/box2d/scene.hpp"
@@ -16,37 +23,37 @@
 namespace metaacl::python {
 namespace {
 
-// A Box2D env with gymnasium's episode protocol: reset() gives the first observation; each
-// reset without a seed draws the episode's terrain seed from a stream the last seed started.
+// A Box2D env with gymnasium's episode protocol: reset(seed, task) gives the first observation
+// of an episode on `task` whose terrain comes from `seed` (metaacl.envs draws both from the
+// env's np_random).
 class PyBox2dEnv {
  public:
   PyBox2dEnv(const std::string& world, const std::string& body, double leg_scale)
-      : env_(box2d::parse_box2d_spec(world, body, leg_scale)), rng_(0) {
-    const TaskSpace& space = env_.task_space();
-    task_ = (space.lows() + space.highs()) / 2;  // until a task is given
-  }
+      : env_(box2d::parse_box2d_spec(world, body, leg_scale)) {}
 
-  py::tuple reset(std::optional<std::uint64_t> seed, std::optional<std::vector<double>> task) {
-    if (seed) rng_ = Rng(*seed);
-    if (task) {
-      const Task t = Eigen::Map<const Eigen::VectorXd>(task->data(),
-                                                       static_cast<Eigen::Index>(task->size()));
-      env_.task_space().check_contains(t);
-      task_ = t;
-    }
+  py::tuple reset(std::uint64_t seed, const std::vector<double>& task) {
+    const Task t =
+        Eigen::Map<const Eigen::VectorXd>(task.data(), static_cast<Eigen::Index>(task.size()));
+    env_.task_space().check_contains(t);  // before anything changes
     std::vector<float> observation;
     {
       py::gil_scoped_release release;
-      observation = env_.reset(task_, rng_.next_u64());
+      observation = env_.reset(t, seed);
     }
-    started_ = true;
+    task_ = t;
+    state_ = State::kRunning;
     py::dict info;
     info["task"] = to_numpy(task_);
     return py::make_tuple(to_numpy(observation), info);
   }
 
   py::tuple step(const std::vector<float>& action) {
-    if (!started_) throw InvalidArgument("step() before reset()");
+    if (state_ == State::kNew) throw InvalidArgument("step() before reset(): call reset() first");
+    if (state_ == State::kOver) {
+      throw InvalidArgument(
+          "step() after the episode ended (terminated or truncated): call reset() to start the "
+          "next one");
+    }
     if (static_cast<int>(action.size()) != env_.action_size()) {
       throw InvalidArgument(fmt::format("action of size {}: {} takes {}", action.size(),
                                         env_.name(), env_.action_size()));
@@ -57,13 +64,23 @@ class PyBox2dEnv {
       result = env_.step(action);
     }
     const bool terminated = result.done && !result.truncated;
-    if (result.done) started_ = false;
     py::dict info;
+    info["task"] = to_numpy(task_);
+    if (result.done) {
+      state_ = State::kOver;
+      // As `metaacl env rollout` tells them: a fall gives exactly -100.
+      info["outcome"] =
+          result.truncated ? "time-limit" : (result.reward == -100.0 ? "failure" : "success");
+    }
     return py::make_tuple(to_numpy(result.observation), result.reward, terminated,
                           result.truncated, info);
   }
 
+  // The scene after the last reset() or step(); there is none before the first reset().
   py::array_t<std::uint8_t> render() const {
+    if (state_ == State::kNew) {
+      throw InvalidArgument("render() before reset(): there is no scene yet; call reset() first");
+    }
     const box2d::RgbImage image = box2d::render_scene_rgb(env_.scene(false));
     py::array_t<std::uint8_t> out({image.height, image.width, 3});
     std::copy(image.pixels.begin(), image.pixels.end(), out.mutable_data());
@@ -73,10 +90,10 @@ class PyBox2dEnv {
   const box2d::Box2dEnv& env() const { return env_; }
 
  private:
+  enum class State { kNew, kRunning, kOver };  // kNew: no world built yet
   box2d::Box2dEnv env_;
-  Rng rng_;
   Task task_;
-  bool started_ = false;
+  State state_ = State::kNew;
 };
 
 py::dict observation_bounds(const Environment& env) {
@@ -94,6 +111,60 @@ py::dict observation_bounds(const Environment& env) {
   return out;
 }
 
+// A fresh temporary directory, removed with its files at scope exit.
+class ScratchDir {
+ public:
+  ScratchDir() {
+    std::string name = (std::filesystem::temp_directory_path() / "metaacl-toy-XXXXXX").string();
+    if (mkdtemp(name.data()) == nullptr) {
+      throw std::runtime_error(
+          fmt::format("cannot create a temporary directory {}: {}", name, std::strerror(errno)));
+    }
+    path_ = name;
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// A toy student pickles as (variant, student type, its checkpoint's bytes): what it learned
+// (episode count and cell counts) comes back, through ToyStudent::save and load.
+py::tuple toy_student_state(const ToyStudent& student) {
+  ScratchDir dir;
+  student.save(dir.path());
+  std::ifstream in(dir.path() / "toy_student.bin", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return py::make_tuple(to_string(student.env().variant()), student.env().student_type(),
+                        py::bytes(bytes));
+}
+
+ToyStudent toy_student_from_state(const py::tuple& state) {
+  if (state.size() != 3) {
+    throw InvalidArgument(fmt::format("ToyStudent state of {} items: expects 3", state.size()));
+  }
+  ToyStudent student(parse_toy_variant(state[0].cast<std::string>()), state[1].cast<int>());
+  const std::string bytes = state[2].cast<std::string>();
+  ScratchDir dir;
+  {
+    std::ofstream out(dir.path() / "toy_student.bin", std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+  try {
+    student.load(dir.path());  // checks the bytes
+  } catch (const InvalidArgument&) {
+    throw InvalidArgument(fmt::format(
+        "ToyStudent state: its {} bytes are not a toy student checkpoint", bytes.size()));
+  }
+  return student;
+}
+
 }  // namespace
 
 void bind_envs(py::module_& m) {
@@ -109,19 +180,24 @@ void bind_envs(py::module_& m) {
       .def("kc", [](ToyStudent& s) { return to_numpy(s.kc()); },
            "The KC vector: the 400 cell counts.")
       .def_property_readonly("episodes", &ToyStudent::steps)
-      .def_property_readonly("task_space",
-                             [](const ToyStudent& s) { return describe_task_space(s.task_space()); });
+      .def_property_readonly(
+          "task_space", [](const ToyStudent& s) { return describe_task_space(s.task_space()); })
+      .def(py::pickle(&toy_student_state, &toy_student_from_state));
   py::class_<PyBox2dEnv>(m, "Box2dEnv", "A Box2D world of the paper (use metaacl.envs).")
       .def(py::init<const std::string&, const std::string&, double>(), py::arg("world"),
            py::arg("body"), py::arg("leg_scale") = 1.0)
-      .def("reset", &PyBox2dEnv::reset, py::arg("seed") = py::none(), py::arg("task") = py::none())
+      .def("reset", &PyBox2dEnv::reset, py::arg("seed"), py::arg("task"),
+           "Starts an episode on `task` with the terrain of `seed`: (observation, info).")
       .def("step", &PyBox2dEnv::step, py::arg("action"))
-      .def("render", &PyBox2dEnv::render, "The current view as an RGB uint8 array (H, W, 3).")
-      .def_property_readonly("action_size", [](const PyBox2dEnv& e) { return e.env().action_size(); })
+      .def("render", &PyBox2dEnv::render,
+           "The current view as an RGB uint8 array (H, W, 3); ValueError before reset().")
+      .def_property_readonly("action_size",
+                             [](const PyBox2dEnv& e) { return e.env().action_size(); })
       .def_property_readonly("observation_bounds",
                              [](const PyBox2dEnv& e) { return observation_bounds(e.env()); })
-      .def_property_readonly("task_space",
-                             [](const PyBox2dEnv& e) { return describe_task_space(e.env().task_space()); })
+      .def_property_readonly(
+          "task_space",
+          [](const PyBox2dEnv& e) { return describe_task_space(e.env().task_space()); })
       .def_property_readonly("max_episode_steps",
                              [](const PyBox2dEnv& e) { return e.env().max_episode_steps(); })
       .def_property_readonly("reward_range", [](const PyBox2dEnv& e) {

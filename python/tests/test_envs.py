@@ -42,7 +42,7 @@ def test_parkour_follows_gymnasiums_reset_and_step():
 
 
 def test_bipedal_walker_renders_rgb_and_refuses_bad_actions():
-    env = envs.BipedalWalker(body="short-walker")
+    env = envs.BipedalWalker(body="short-walker", render_mode="rgb_array")
     env.reset(seed=1, options={"task": [1.0, 2.0]})
     image = env.render()
     assert image.dtype == np.uint8 and image.ndim == 3 and image.shape[2] == 3
@@ -63,7 +63,7 @@ def test_an_episode_is_truncated_at_the_time_limit_and_observations_keep_their_b
         assert isinstance(reward, float)
         steps += 1
     assert truncated and not terminated and steps == env.max_episode_steps == 2000
-    with pytest.raises(ValueError, match="before reset"):
+    with pytest.raises(ValueError, match="after the episode ended .* call reset"):
         env.step(np.zeros(4))  # the episode is over: reset first
 
 
