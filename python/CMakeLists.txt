@@ -16,13 +16,18 @@ target_link_libraries(metaacl_python PRIVATE metaacl_experiments)
 set_target_properties(metaacl_python PROPERTIES OUTPUT_NAME _metaacl LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 add_dependencies(metaacl_python metaacl_drl)
 
-# The pure Python files, copied next to the extension at every build.
+# The pure Python files, copied next to the extension whenever one of them changes (a target of
+# their own: a copy after the link alone missed edits that relink nothing).
 file(GLOB package_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/metaacl/*)
+set(copied_package_files "")
 foreach(file IN LISTS package_files)
   get_filename_component(name ${file} NAME)
-  add_custom_command(TARGET metaacl_python POST_BUILD
-                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${file} ${package_dir}/${name})
+  add_custom_command(OUTPUT ${package_dir}/${name} DEPENDS ${file}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${file} ${package_dir}/${name})
+  list(APPEND copied_package_files ${package_dir}/${name})
 endforeach()
+add_custom_target(metaacl_python_files ALL DEPENDS ${copied_package_files})
+add_dependencies(metaacl_python metaacl_python_files)
 
 # The package's install folder: the wheel's root under `pip install .` (pyproject.toml sets
 # METAACL_WHEEL and installs the component `python` only), else the prefix's dist-packages.
