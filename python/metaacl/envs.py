@@ -276,6 +276,19 @@ class _Box2d(_TaskEnv):
         """{"low", "high", "names"} of the task vector."""
         return self._env.task_space
 
+    @property
+    def test_tasks(self):
+        """The experiments' test set of this world and body (a score is the % of it above 230):
+        Parkour walkers the 10 × 10 low-gate grid, climbers the 15 × 15 grid, BipedalWalkers 100
+        fixed tasks; a list of task lists."""
+        return _metaacl.drl_task_sets(self._world, self.body)["test"]
+
+    @property
+    def pretest_tasks(self):
+        """The experiments' KC pre-test set (Parkour: the 15 × 15 grid; BipedalWalker: its test
+        set): the tasks of `metaacl.gym.pretest_kc`."""
+        return _metaacl.drl_task_sets(self._world, self.body)["pretest"]
+
     def reset(self, *, seed=None, options=None):
         """Starts an episode (tasks and seeding: the module's docstring): (obs, {"task"})."""
         super().reset(seed=seed)

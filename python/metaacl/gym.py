@@ -241,6 +241,58 @@ class CurriculumVectorWrapper(_gym.vector.VectorWrapper):
         return obs, rewards, terminations, truncations, infos
 
 
+def test_returns(policy, env, tasks, *, seed=0, set_task=None):
+    """The return of one episode per task of `tasks`, each started with `reset(seed=seed + i)`
+    (give an env of its own: the reset reseeds it), acting with `policy(observation) -> action`,
+    e.g. `lambda obs: model.predict(obs, deterministic=True)[0]` for an SB3 model. A numpy
+    float64 array, one entry per task."""
+    returns = _np.empty(len(tasks))
+    for i, task in enumerate(tasks):
+        obs, _ = _reset_on_task(env, _np.asarray(task, dtype=_np.float64), set_task, seed + i, None)
+        total, done = 0.0, False
+        while not done:
+            obs, reward, terminated, truncated, _ = env.step(policy(obs))
+            total += float(reward)
+            done = terminated or truncated
+        returns[i] = total
+    return returns
+
+
+def pretest_kc(policy, env, tasks=None, *, reward_range=(-150.0, 350.0), seed=0, set_task=None):
+    """A KC vector for AGAIN's and IN's pre-test (`teacher.observe_kc(kc)` once
+    `teacher.awaits_pretest`): the policy's returns on `tasks` (default: the env's
+    `pretest_tasks`, the experiments' KC set), each mapped linearly from `reward_range` onto
+    [0, 1] and clipped, as metaacl's SAC students give it. The history H must have been recorded
+    on the same tasks in the same order."""
+    if tasks is None:
+        tasks = _unwrapped_attr(env, "pretest_tasks", "pretest_kc")
+    low, high = map(float, reward_range)
+    if not high > low:
+        raise ValueError("pretest_kc: reward_range=%r must be (low, high) with low < high"
+                         % (reward_range,))
+    returns = test_returns(policy, env, tasks, seed=seed, set_task=set_task)
+    return _np.clip((returns - low) / (high - low), 0.0, 1.0)
+
+
+def test_score(policy, env, tasks=None, *, threshold=230.0, seed=0, set_task=None):
+    """The paper's score: the % of `tasks` (default: the env's `test_tasks`) on which one
+    deterministic-policy episode returns more than `threshold`."""
+    if tasks is None:
+        tasks = _unwrapped_attr(env, "test_tasks", "test_score")
+    returns = test_returns(policy, env, tasks, seed=seed, set_task=set_task)
+    return 100.0 * float(_np.mean(returns > threshold))
+
+
+test_returns.__test__ = test_score.__test__ = False  # not pytest tests
+
+
+def _unwrapped_attr(env, name, where):
+    value = getattr(env.unwrapped, name, None)
+    if value is None:
+        raise ValueError("%s: %r has no %s: give tasks=" % (where, env, name))
+    return value
+
+
 def _sb3_vec_env_wrapper():
     from stable_baselines3.common.vec_env import VecEnvWrapper
 
@@ -298,4 +350,4 @@ def __getattr__(name):
 
 
 __all__ = ["CurriculumWrapper", "TaskSlot", "CurriculumVectorWrapper", "CurriculumVecEnv",
-           "RETURN_KEY", "TASK_KEY"]
+           "test_returns", "pretest_kc", "test_score", "RETURN_KEY", "TASK_KEY"]

@@ -1,5 +1,6 @@
 // The extension module metaacl._metaacl; the package metaacl (python/metaacl/) wraps it.
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
 
 #include <fmt/format.h>
 
@@ -8,6 +9,8 @@
 #include "metaacl/core/error.hpp"
 #include "metaacl/core/rng.hpp"
 #include "metaacl/experiments/single_run.hpp"
+#include "metaacl/students/drl_test_sets.hpp"
+#include "metaacl/envs/box2d/box2d_env.hpp"
 
 namespace metaacl::python {
 
@@ -59,6 +62,33 @@ PYBIND11_MODULE(_metaacl, m) {
       pybind11::arg("seed"), pybind11::arg("variant") = "v1",
       "What `metaacl train --seed SEED` derives from its seed: the teacher's seed and the toy "
       "student's type (when --student-type is not given).");
+  m.def(
+      "drl_task_sets",
+      [](const std::string& world, const std::string& body) {
+        // The sets the experiments' SAC students are scored and pre-tested on (drl_plugin.cpp).
+        const metaacl::box2d::Box2dEnvSpec spec = metaacl::box2d::parse_box2d_spec(world, body, 1.0);
+        std::vector<metaacl::Task> test, pretest;
+        if (spec.world == metaacl::box2d::WorldKind::kParkour) {
+          pretest = metaacl::parkour_grid_225();
+          test = spec.body == metaacl::box2d::BodyChoice::kWalker ? metaacl::parkour_walker_test_set()
+                                                                  : metaacl::parkour_grid_225();
+        } else {
+          test = metaacl::bipedal_walker_test_set(metaacl::box2d::Box2dEnv(spec).task_space());
+          pretest = test;
+        }
+        auto rows = [](const std::vector<metaacl::Task>& tasks) {
+          std::vector<std::vector<double>> out;
+          for (const auto& t : tasks) out.emplace_back(t.data(), t.data() + t.size());
+          return out;
+        };
+        pybind11::dict out;
+        out["test"] = rows(test);
+        out["pretest"] = rows(pretest);
+        return out;
+      },
+      pybind11::arg("world"), pybind11::arg("body") = "walker",
+      "The experiments' test set (a score is the % of it above 230) and KC pre-test set of a "
+      "Box2D world and body: {'test': [[...], ...], 'pretest': [[...], ...]}.");
   metaacl::python::bind_teachers(m);
   metaacl::python::bind_history(m);
   metaacl::python::bind_envs(m);

@@ -232,3 +232,59 @@ def test_sb3_dummy_and_subproc_call_the_teacher_alike():
         venv.close()
         logs.append(teacher.calls)
     assert logs[0] == logs[1]
+
+
+def test_pretest_kc_maps_each_tasks_return_onto_the_unit_interval():
+    from metaacl.gym import pretest_kc, test_returns, test_score
+    tasks = [[0.0, 0.5], [0.5, 0.9], [0.95, 0.1]]
+    expected = np.array([episode_return(t) for t in tasks])
+    env = Countdown()
+    returns = test_returns(lambda obs: np.zeros(1), env, tasks, seed=7)
+    assert np.allclose(returns, expected)
+    assert [list(t) for t in env.tasks_run] == tasks  # each task ran once, in order
+    kc = pretest_kc(lambda obs: np.zeros(1), Countdown(), tasks, reward_range=(0.0, 2.0))
+    assert np.allclose(kc, np.clip(expected / 2.0, 0, 1)) and kc.max() == 1.0  # clipped
+    assert test_score(lambda obs: np.zeros(1), Countdown(), tasks, threshold=1.0) == \
+        pytest.approx(100 * np.mean(expected > 1.0))
+    with pytest.raises(ValueError, match="reward_range"):
+        pretest_kc(lambda obs: np.zeros(1), Countdown(), tasks, reward_range=(1, 1))
+    with pytest.raises(ValueError, match="pretest_tasks"):
+        pretest_kc(lambda obs: np.zeros(1), Countdown())
+
+
+def test_the_box2d_envs_carry_the_experiments_task_sets():
+    from metaacl import envs
+    climber = envs.Parkour("climber")
+    gate_y, spacing = np.linspace(2.5, 7.5, 15), np.linspace(0, 6, 15)
+    grid = [[g, s] for s in spacing for g in gate_y]  # gate_y varies fastest
+    assert np.allclose(climber.pretest_tasks, grid) and np.allclose(climber.test_tasks, grid)
+    walker = envs.Parkour("walker")
+    assert len(walker.test_tasks) == 100 and max(t[0] for t in walker.test_tasks) == pytest.approx(3.6)
+    bipedal = envs.BipedalWalker()
+    assert len(bipedal.test_tasks) == 100 and bipedal.pretest_tasks == bipedal.test_tasks
+    low, high = bipedal.task_space["low"], bipedal.task_space["high"]
+    assert all(np.all(np.asarray(t) >= low) and np.all(np.asarray(t) <= high)
+               for t in bipedal.test_tasks)
+
+
+def test_the_teachers_fits_follow_the_finished_episodes_not_how_samples_interleave():
+    # With 8 sub-envs the teacher samples several tasks between two updates; with one, one. Given
+    # the same sequence of finished episodes its GMM fits are the same: they draw on a random
+    # stream of their own, not on the sampling one.
+    rng = np.random.default_rng(0)
+    finished = [(rng.uniform(0, 1, 2), rng.uniform()) for _ in range(600)]
+
+    def fits(batch):
+        teacher = teachers.AlpGmm([0, 0], [1, 1], seed=3, fit_rate=100, bootstrap=100)
+        for start in range(0, len(finished), batch):
+            for _ in range(batch):
+                teacher.sample()
+            for task, reward in finished[start:start + batch]:
+                teacher.update(task, reward)
+        return teacher.fits
+
+    one, eight = fits(1), fits(8)
+    assert len(one) == len(eight) == 6  # a fit every 100 episodes
+    for a, b in zip(one, eight):
+        for key in ("weights", "means", "covariances", "mean_alps"):
+            assert np.array_equal(np.asarray(a[key]), np.asarray(b[key]))
