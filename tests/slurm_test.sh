@@ -32,6 +32,8 @@ cleanup() {
   rm -rf "$tmp"
 }
 trap cleanup EXIT
+# A signal (ctest's timeout, Ctrl-C) exits through the EXIT trap too, so the daemons still go.
+trap 'exit 1' TERM INT HUP
 
 # Two free ports in a block nobody else here uses.
 port_free() { ! (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null; }
@@ -48,10 +50,11 @@ munged --force --socket="$tmp/munge/socket" --key-file="$tmp/munge/key" \
   || fail "munged did not start: $(cat "$tmp/munge/log" 2>/dev/null)"
 
 host=$(hostname)
+# The daemons talk over loopback: the hostname need not resolve (a fresh chroot's does not).
 export SLURM_CONF=$tmp/slurm.conf
 cat > "$SLURM_CONF" <<CONF
 ClusterName=metaacltest
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmctldPort=$base
 SlurmdPort=$((base + 1))
 SlurmUser=root
@@ -74,7 +77,7 @@ ReturnToService=2
 MpiDefault=none
 JobAcctGatherType=jobacct_gather/none
 MinJobAge=2
-NodeName=$host CPUs=$(nproc) RealMemory=1000 State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) RealMemory=1000 State=UNKNOWN
 PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
 slurmctld -f "$SLURM_CONF" || fail "slurmctld did not start: $(tail -5 "$tmp/ctld.log" 2>/dev/null)"
