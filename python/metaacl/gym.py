@@ -50,7 +50,42 @@ def _reset_on_task(env, task, set_task, seed, options):
     return env.reset(seed=seed, options=options)
 
 
-class CurriculumWrapper(_gym.Wrapper):
+class _TaskEpisodes(_gym.Wrapper):
+    """Runs each episode on one task and sums its return from the env's rewards; the step that
+    ends the episode adds `info["metaacl_return"]` and `info["metaacl_task"]` and calls
+    `_episode_ended(task, return)`."""
+
+    def __init__(self, env, set_task):
+        super().__init__(env)
+        self._set_task = set_task
+        self.task = None  # the task of the episode in progress
+        self._return = 0.0
+        self._running = False
+
+    def _reset_on(self, task, seed, options):
+        self.task = _np.asarray(task, dtype=_np.float64)
+        self._return, self._running = 0.0, True
+        obs, info = _reset_on_task(self.env, self.task, self._set_task, seed, options)
+        info = dict(info)
+        info["task"] = self.task
+        return obs, info
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        if self._running:
+            self._return += float(reward)
+            if terminated or truncated:
+                self._running = False
+                self._episode_ended(self.task, self._return)
+                info = dict(info)
+                info[RETURN_KEY], info[TASK_KEY] = self._return, self.task
+        return obs, reward, terminated, truncated, info
+
+    def _episode_ended(self, task, episode_return):
+        pass
+
+
+class CurriculumWrapper(_TaskEpisodes):
     """One env taught by `teacher` in the same process: each `reset()` starts an episode on
     `teacher.sample()`, and the step that ends it (terminated or truncated) calls
     `teacher.update(task, episode_return)` once. A `reset()` before the episode ended drops that
@@ -63,49 +98,28 @@ class CurriculumWrapper(_gym.Wrapper):
     """
 
     def __init__(self, env, teacher, *, set_task=None):
-        super().__init__(env)
+        super().__init__(env, set_task)
         self.teacher = teacher
-        self._set_task = set_task
-        self.task = None          # the task of the episode in progress
-        self._return = 0.0
-        self._running = False
 
     def reset(self, *, seed=None, options=None):
-        self.task = _np.asarray(self.teacher.sample(), dtype=_np.float64)
-        self._return, self._running = 0.0, True
-        obs, info = _reset_on_task(self.env, self.task, self._set_task, seed, options)
-        info = dict(info)
-        info["task"] = self.task
-        return obs, info
+        return self._reset_on(self.teacher.sample(), seed, options)
 
-    def step(self, action):
-        obs, reward, terminated, truncated, info = self.env.step(action)
-        if self._running:
-            self._return += float(reward)
-            if terminated or truncated:
-                self._running = False
-                self.teacher.update(self.task, self._return)
-                info = dict(info)
-                info[RETURN_KEY], info[TASK_KEY] = self._return, self.task
-        return obs, reward, terminated, truncated, info
+    def _episode_ended(self, task, episode_return):
+        self.teacher.update(task, episode_return)
 
 
-class TaskSlot(_gym.Wrapper):
+class TaskSlot(_TaskEpisodes):
     """A sub-env of a vector env whose tasks come from the main process: each reset runs the
-    episode on `next_task` (written by `CurriculumVectorWrapper` or `CurriculumVecEnv` through
-    `set_attr`, and used up by the reset), and the step that ends the episode reports
-    `info["metaacl_return"]` (the sum of this env's rewards) and `info["metaacl_task"]`.
-    `set_task(env, task)` as for `CurriculumWrapper`."""
+    episode on `next_task` (written by `CurriculumVectorWrapper` or `CurriculumVecEnv`, and used
+    up by the reset), and the step that ends the episode reports `info["metaacl_return"]` (the
+    sum of this env's rewards) and `info["metaacl_task"]`. `set_task(env, task)` as for
+    `CurriculumWrapper`."""
 
     metaacl_task_slot = True  # what the main-process wrappers look for
 
     def __init__(self, env, *, set_task=None):
-        super().__init__(env)
-        self._set_task = set_task
+        super().__init__(env, set_task)
         self.next_task = None
-        self.task = None
-        self._return = 0.0
-        self._running = False
 
     def metaacl_assign(self, task):
         """Sets the task of the next episode (what the main-process wrappers call)."""
@@ -116,22 +130,8 @@ class TaskSlot(_gym.Wrapper):
             raise RuntimeError(
                 "TaskSlot: reset() with no task assigned: a TaskSlot gets its tasks from "
                 "metaacl.gym.CurriculumVectorWrapper or CurriculumVecEnv around its vector env")
-        self.task, self.next_task = _np.asarray(self.next_task, dtype=_np.float64), None
-        self._return, self._running = 0.0, True
-        obs, info = _reset_on_task(self.env, self.task, self._set_task, seed, options)
-        info = dict(info)
-        info["task"] = self.task
-        return obs, info
-
-    def step(self, action):
-        obs, reward, terminated, truncated, info = self.env.step(action)
-        if self._running:
-            self._return += float(reward)
-            if terminated or truncated:
-                self._running = False
-                info = dict(info)
-                info[RETURN_KEY], info[TASK_KEY] = self._return, self.task
-        return obs, reward, terminated, truncated, info
+        task, self.next_task = self.next_task, None
+        return self._reset_on(task, seed, options)
 
 
 class _Classroom:
