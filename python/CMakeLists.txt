@@ -2,12 +2,19 @@
 # Python package around it, assembled in build/python/metaacl (PYTHONPATH=build/python) and
 # installed by `cmake --install` into the prefix's site-packages.
 # The interpreter is Python_EXECUTABLE (the top-level CMakeLists picks Debian's).
-find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(Python QUIET COMPONENTS Interpreter Development.Module)
+if(NOT Python_Development.Module_FOUND)
+  metaacl_missing("Python's headers (for ${Python_EXECUTABLE})" python3-dev)
+endif()
 set(PYBIND11_FINDPYTHON ON)
 # pybind11 from PyPI (python/requirements.txt; a pip build brings its own): ask the interpreter.
 execute_process(COMMAND ${Python_EXECUTABLE} -m pybind11 --cmakedir OUTPUT_VARIABLE pybind11_hint
                 OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-find_package(pybind11 2.12 CONFIG REQUIRED HINTS ${pybind11_hint})
+find_package(pybind11 2.12 CONFIG QUIET HINTS ${pybind11_hint})
+if(NOT pybind11_FOUND)
+  message(FATAL_ERROR "metaacl: pybind11 (2.12 or later) was not found for ${Python_EXECUTABLE}: "
+                      "run scripts/python-env, which installs it into .venv")
+endif()
 
 set(package_dir ${PROJECT_BINARY_DIR}/python/metaacl)
 pybind11_add_module(metaacl_python MODULE src/module.cpp src/bind_teachers.cpp
@@ -44,7 +51,11 @@ install(FILES ${package_files} DESTINATION ${python_install_dir} COMPONENT pytho
 
 if(METAACL_BUILD_TESTS)
   add_test(NAME python COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
-           ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+           ${CMAKE_CURRENT_SOURCE_DIR}/tests --ignore=${CMAKE_CURRENT_SOURCE_DIR}/tests/test_stubs.py)
+  # The stubs against the module (mypy's stubtest) and mypy over user code: a test of its own,
+  # for its minute of mypy (skipped where the interpreter has no mypy).
+  add_test(NAME python_stubs COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+           ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_stubs.py)
   set(python_test_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;METAACL_CLI=$<TARGET_FILE:metaacl_cli>")
   if(METAACL_SANITIZE)
     # The interpreter is not instrumented: the sanitizer runtimes must come first, and CPython's
@@ -53,5 +64,6 @@ if(METAACL_BUILD_TESTS)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
     list(APPEND python_test_env "LD_PRELOAD=${asan}:${ubsan}" "ASAN_OPTIONS=detect_leaks=0")
   endif()
-  set_tests_properties(python PROPERTIES LABELS integration ENVIRONMENT "${python_test_env}")
+  set_tests_properties(python python_stubs PROPERTIES LABELS integration
+                       ENVIRONMENT "${python_test_env}")
 endif()

@@ -1,8 +1,8 @@
 from . import envs as envs, teachers as teachers
 from ._metaacl import History as History, HistoryBuilder as HistoryBuilder
-from ._metaacl import InvalidArgument as InvalidArgument
+from ._metaacl import InvalidArgument as InvalidArgument, train_seeds as train_seeds
 
 __version__: str
 __commit__: str
-
-def train_seeds(seed: int, variant: str = "v1") -> dict: ...
+__all__ = ["History", "HistoryBuilder", "InvalidArgument", "train_seeds", "teachers", "envs",
+           "__version__", "__commit__"]

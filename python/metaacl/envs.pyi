@@ -1,5 +1,6 @@
 from typing import Any, ClassVar, Dict, List, Optional, Sequence, Tuple, Union
 
+import gymnasium
 import numpy as np
 import numpy.typing as npt
 
@@ -26,19 +27,13 @@ class Box:
 class Toy(_metaacl.ToyStudent):
     def __init__(self, variant: str = "v1", student_type: int = 0) -> None: ...
 
-class _TaskEnv:
-    # gymnasium.Env's when gymnasium is importable (the spaces are then gymnasium Boxes).
-    metadata: ClassVar[Dict[str, Any]]
-    render_mode: Optional[str]
-    spec: Any
+class _TaskEnv(gymnasium.Env):
+    # A gymnasium.Env when gymnasium is importable (the spaces are then gymnasium Boxes); without
+    # it a stand-in with the same metadata, render_mode, spec, np_random and unwrapped.
     observation_space: Any
     action_space: Any
     reward_range: Tuple[float, float]
     max_episode_steps: int
-    @property
-    def np_random(self) -> np.random.Generator: ...
-    @property
-    def unwrapped(self) -> "_TaskEnv": ...
     def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
               ) -> Tuple[npt.NDArray[np.float32], Dict[str, Any]]: ...
     def step(self, action: npt.ArrayLike

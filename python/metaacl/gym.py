@@ -283,7 +283,8 @@ def test_score(policy, env, tasks=None, *, threshold=230.0, seed=0, set_task=Non
     return 100.0 * float(_np.mean(returns > threshold))
 
 
-test_returns.__test__ = test_score.__test__ = False  # not pytest tests
+for _f in (test_returns, test_score):
+    setattr(_f, "__test__", False)  # not pytest tests, when imported into a test module
 
 
 def _unwrapped_attr(env, name, where):

@@ -1,47 +1,64 @@
-from typing import Optional, Sequence, Tuple
+from typing import Any, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
 
 from . import _metaacl
 from ._metaacl import History
+
+__all__ = ["Teacher", "Random", "AlpGmm", "Adr", "GaussianOracle", "Again", "In",
+           "ORIGIN_UNIFORM", "ORIGIN_ALP_GMM", "ORIGIN_NICHE"]
 
 ORIGIN_UNIFORM: int
 ORIGIN_ALP_GMM: int
 ORIGIN_NICHE: int
 
-_Bounds = Sequence[float]
+# Task-space bounds and tasks: a sequence of numbers or a 1-D numpy array.
+_Vector = Union[Sequence[float], npt.NDArray[np.floating[Any]], npt.NDArray[np.integer[Any]]]
 _Range = Optional[Tuple[float, float]]
 
-class Teacher(_metaacl.Teacher): ...
+class Teacher(_metaacl.Teacher):
+    # The base of the classes below (it refuses to be built itself); options= takes the
+    # keyword options of the teacher's class.
+    def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None, *,
+                 seed: int = 0, reward_range: _Range = None,
+                 options: Optional[Mapping[str, Any]] = None,
+                 initial_task: Optional[_Vector] = None, history: Optional[History] = None,
+                 selection: str = "kc", knn: int = 5, pretest_at: Optional[int] = None,
+                 trajectory: Optional[int] = None, student_type: Optional[int] = None) -> None: ...
 
 class Random(Teacher):
-    def __init__(self, low: _Bounds, high: _Bounds, names: Optional[Sequence[str]] = None, *,
+    def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None, *,
                  seed: int = 0, reward_range: _Range = None) -> None: ...
 
 class AlpGmm(Teacher):
-    def __init__(self, low: _Bounds, high: _Bounds, names: Optional[Sequence[str]] = None, *,
+    def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None, *,
                  seed: int = 0, reward_range: _Range = None, random_ratio: float = 0.1,
-                 fit_rate: int = 250, bootstrap: int = 250) -> None: ...
+                 fit_rate: int = 250, bootstrap: int = 250, k_max: int = 10,
+                 criterion: str = "aic", threads: int = 0) -> None: ...
 
 class Adr(Teacher):
-    def __init__(self, low: _Bounds, high: _Bounds, names: Optional[Sequence[str]] = None, *,
+    def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None, *,
                  seed: int = 0, reward_range: _Range = None,
-                 initial_task: Optional[Sequence[float]] = None,
-                 adr_steps: Sequence[float] = (0.05, 0.1), adr_threshold: float = 1.0,
+                 initial_task: Optional[_Vector] = None,
+                 adr_steps: _Vector = (0.05, 0.1), adr_threshold: float = 1.0,
                  adr_queue: int = 10, adr_boundary_probability: float = 0.5) -> None: ...
 
 class GaussianOracle(Teacher):
-    def __init__(self, low: _Bounds, high: _Bounds, names: Optional[Sequence[str]] = None, *,
+    def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None, *,
                  seed: int = 0, reward_range: _Range = None,
                  oracle_threshold: float = 0.76) -> None: ...
 
 class _FromHistory(Teacher):
-    def __init__(self, low: _Bounds, high: _Bounds, names: Optional[Sequence[str]] = None, *,
+    def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None, *,
                  history: Optional[History], seed: int = 0, reward_range: _Range = None,
                  selection: str = "kc", knn: int = 5, pretest_at: Optional[int] = None,
                  trajectory: Optional[int] = None, student_type: Optional[int] = None,
                  curriculum: str = "reward", random_ratio: float = 0.1,
                  random_ratio_low: float = 0.02, fit_rate: int = 250, bootstrap: int = 250,
                  reward_window: int = 10, time_period: int = 250, relay_after: int = 0,
-                 end_pool: int = 0) -> None: ...
+                 end_pool: int = 0, k_max: int = 10, criterion: str = "aic",
+                 threads: int = 0) -> None: ...
 
 class Again(_FromHistory): ...
 class In(_FromHistory): ...

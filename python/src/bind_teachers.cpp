@@ -1,8 +1,16 @@
 // metaacl._metaacl.Teacher: every teacher, built by the one factory (teachers/factory.hpp) from
 // the experiment files' option names. The Python classes of metaacl.teachers wrap it.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
 
 #include "convert.hpp"
 #include "metaacl/core/error.hpp"
@@ -12,6 +20,181 @@
 
 namespace metaacl::python {
 namespace {
+
+// The Python class of each kind (metaacl.teachers), for messages.
+std::string class_name(const std::string& kind) {
+  static const std::map<std::string, std::string> names = {
+      {"random", "Random"}, {"alp-gmm", "AlpGmm"}, {"adr", "Adr"},
+      {"oracle", "GaussianOracle"}, {"again", "Again"}, {"in", "In"}};
+  const auto found = names.find(kind);
+  return found == names.end() ? kind : found->second;
+}
+
+// The keyword options of each kind's Python class, in the order of its signature.
+const std::vector<std::string>& python_options(TeacherKind kind) {
+  static const std::vector<std::string> none,
+      alp_gmm = {"random_ratio", "fit_rate", "bootstrap", "k_max", "criterion", "threads"},
+      adr = {"adr_steps", "adr_threshold", "adr_queue", "adr_boundary_probability"},
+      oracle = {"oracle_threshold"},
+      again = {"curriculum", "random_ratio", "random_ratio_low", "fit_rate", "bootstrap",
+               "k_max", "criterion", "threads", "reward_window", "time_period", "relay_after",
+               "end_pool"},
+      in = {"curriculum", "random_ratio", "fit_rate", "bootstrap", "k_max", "criterion",
+            "threads", "reward_window", "time_period", "relay_after", "end_pool"};
+  switch (kind) {
+    case TeacherKind::kRandom: return none;
+    case TeacherKind::kAlpGmm: return alp_gmm;
+    case TeacherKind::kAdr: return adr;
+    case TeacherKind::kOracle: return oracle;
+    case TeacherKind::kAgain: return again;
+    case TeacherKind::kIn: return in;
+  }
+  return none;
+}
+
+// An integer option of the JSON object (already taken out of it), checked to be >= `minimum`
+// and <= `maximum`, named as the Python keyword in errors.
+int integer_option(const std::string& source, const std::string& key, const nlohmann::json& value,
+                   long long minimum, long long maximum, const std::string& meaning) {
+  if (!value.is_number_integer())
+    throw py::type_error(fmt::format("{}: {}= must be an integer, not {}", source, key, value.dump()));
+  const long long v = value.get<long long>();
+  if (v < minimum || v > maximum) {
+    const std::string range = maximum == std::numeric_limits<int>::max()
+                                  ? fmt::format(">= {}", minimum)
+                                  : fmt::format("in [{}, {}]", minimum, maximum);
+    throw InvalidArgument(fmt::format("{}: {} = {} must be {}{}", source, key, v, range, meaning));
+  }
+  return static_cast<int>(v);
+}
+
+// The options the bindings read themselves (Python-only ones, the shared ALP-GMM and IN
+// settings an experiment file gives under alp_gmm: and meta:, and adr_steps, checked against
+// the task space), taken out of `keys`; the rest go to parse_teacher_options.
+struct BindingOptions {
+  nlohmann::json fit_rate, bootstrap, k_max, criterion, threads, reward_window, time_period,
+      adr_steps;
+};
+
+BindingOptions take_binding_options(nlohmann::json& keys) {
+  BindingOptions taken;
+  auto take = [&](const char* key, nlohmann::json& into) {
+    const auto found = keys.find(key);
+    if (found == keys.end()) return;
+    into = *found;
+    keys.erase(found);
+  };
+  take("fit_rate", taken.fit_rate);
+  take("bootstrap", taken.bootstrap);
+  take("k_max", taken.k_max);
+  take("criterion", taken.criterion);
+  take("threads", taken.threads);
+  take("reward_window", taken.reward_window);
+  take("time_period", taken.time_period);
+  take("adr_steps", taken.adr_steps);
+  return taken;
+}
+
+void apply_binding_options(const std::string& source, const BindingOptions& taken,
+                           const TaskSpace& space, TeacherOptions& options) {
+  constexpr long long kInt = std::numeric_limits<int>::max();
+  AlpGmmOptions& alp = options.alp_gmm;
+  if (!taken.fit_rate.is_null())
+    alp.fit_rate = integer_option(source, "fit_rate", taken.fit_rate, 2, kInt, " (a GMM needs points)");
+  if (!taken.bootstrap.is_null())
+    alp.bootstrap = integer_option(source, "bootstrap", taken.bootstrap, 1, kInt, "");
+  // metaacl train's --k-max, --criterion and --threads, with their defaults.
+  if (!taken.k_max.is_null())
+    alp.selection.k_max = integer_option(source, "k_max", taken.k_max, 2, 50,
+                                         " (GMMs of 2 to k_max Gaussians are fitted)");
+  if (!taken.criterion.is_null()) {
+    const std::string criterion = taken.criterion.is_string() ? taken.criterion.get<std::string>() : "";
+    if (criterion != "aic" && criterion != "bic")
+      throw InvalidArgument(fmt::format("{}: criterion = {} must be 'aic' or 'bic'", source,
+                                        taken.criterion.dump()));
+    alp.selection.criterion = criterion == "bic" ? gmm::Criterion::kBic : gmm::Criterion::kAic;
+  }
+  const int threads = taken.threads.is_null()
+                          ? 0
+                          : integer_option(source, "threads", taken.threads, 0, kInt,
+                                           " (0: all cores; results do not depend on it)");
+  alp.selection.threads =
+      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!taken.reward_window.is_null())
+    options.again.curriculum.reward_window =
+        integer_option(source, "reward_window", taken.reward_window, 1, kInt, "");
+  if (!taken.time_period.is_null())
+    options.again.curriculum.period =
+        integer_option(source, "time_period", taken.time_period, 1, kInt, "");
+  if (!taken.adr_steps.is_null()) {
+    if (!taken.adr_steps.is_array())
+      throw py::type_error(fmt::format("{}: adr_steps= must be a list of numbers, not {}", source,
+                                       taken.adr_steps.dump()));
+    std::vector<double> steps;
+    for (const auto& step : taken.adr_steps) {
+      if (!step.is_number())
+        throw py::type_error(fmt::format("{}: adr_steps= must be a list of numbers, not {}",
+                                         source, taken.adr_steps.dump()));
+      steps.push_back(step.get<double>());
+    }
+    options.adr.step_sizes = std::move(steps);
+  }
+  if (options.kind == TeacherKind::kAdr) {
+    // The experiment files' check: a step of 0 or less never grows the box, one as wide as the
+    // space jumps to its bound at once (ADR then acts as a random teacher).
+    const auto& steps = options.adr.step_sizes;
+    if (static_cast<int>(steps.size()) != space.size())
+      throw InvalidArgument(fmt::format(
+          "{}: adr_steps = [{}] has {} entries: give one step per task dimension ({})", source,
+          fmt::join(steps, ", "), steps.size(), space.size()));
+    for (int d = 0; d < space.size(); ++d) {
+      const double width = space.highs()[d] - space.lows()[d];
+      if (!(steps[d] > 0.0 && steps[d] < width))
+        throw InvalidArgument(fmt::format(
+            "{}: adr_steps[{}] = {} must be in (0, {}) (the width of dimension '{}')", source, d,
+            steps[d], width, space.dimensions()[d].name));
+    }
+  }
+}
+
+TeacherOptions teacher_options(const std::string& kind, const std::string& options_json,
+                               const std::string& source, const TaskSpace& space) {
+  const TeacherKind parsed_kind = parse_teacher_kind(kind);
+  nlohmann::json keys;
+  try {
+    keys = nlohmann::json::parse(options_json);
+  } catch (const nlohmann::json::exception&) {
+    throw InvalidArgument(fmt::format("{}: options_json is not JSON", source));
+  }
+  if (!keys.is_object())
+    throw InvalidArgument(fmt::format("{}: the options must be a mapping", source));
+  const auto& valid = python_options(parsed_kind);
+  for (const auto& entry : keys.items()) {
+    if (std::find(valid.begin(), valid.end(), entry.key()) != valid.end()) continue;
+    std::vector<std::string> keywords;
+    for (const auto& option : valid) keywords.push_back(option + "=");
+    throw InvalidArgument(fmt::format(
+        "{}: {} is not an option of this teacher (its options: {})", source, entry.key(),
+        keywords.empty() ? std::string("none") : fmt::format("{}", fmt::join(keywords, ", "))));
+  }
+  const BindingOptions taken = take_binding_options(keys);
+  TeacherOptions options = parse_teacher_options(kind, keys.dump(), source);
+  apply_binding_options(source, taken, space, options);
+  return options;
+}
+
+// Names must tell the dimensions apart (they name them in messages and in task_space).
+void check_names(const std::string& source, const std::optional<std::vector<std::string>>& names) {
+  if (!names) return;
+  for (std::size_t i = 0; i < names->size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if ((*names)[i] == (*names)[j])
+        throw InvalidArgument(fmt::format("{}: names = [{}] gives '{}' to dimensions {} and {}: "
+                                          "each dimension needs its own name",
+                                          source, fmt::join(*names, ", "), (*names)[i], j, i));
+    }
+  }
+}
 
 class PyTeacher {
  public:
@@ -23,21 +206,38 @@ class PyTeacher {
             const std::string& selection, int knn, std::optional<long long> pretest_at,
             std::optional<int> trajectory, std::optional<int> student_type)
       : space_(make_task_space(low, high, names)), history_(std::move(history)) {
-    const std::string source = fmt::format("metaacl.teachers ({})", kind);
-    TeacherOptions options = parse_teacher_options(kind, options_json, source);
+    const std::string source = fmt::format("metaacl.teachers.{}", class_name(kind));
+    check_names(source, names);
+    TeacherOptions options = teacher_options(kind, options_json, source, space_);
     if (initial_task)
       options.adr.initial_task = Eigen::Map<const Eigen::VectorXd>(
           initial_task->data(), static_cast<Eigen::Index>(initial_task->size()));
     if (reward_range) {
-      if (!(reward_range->second > reward_range->first))
-        throw InvalidArgument(
-            fmt::format("{}: reward_range must be (low, high) with low < high", source));
+      if (!(std::isfinite(reward_range->first) && std::isfinite(reward_range->second) &&
+            reward_range->second > reward_range->first))
+        throw InvalidArgument(fmt::format(
+            "{}: reward_range = ({}, {}) must be (low, high) with low < high, both finite", source,
+            reward_range->first, reward_range->second));
       range_ = RewardRange{reward_range->first, reward_range->second};
     }
     if (uses_history(options.kind)) {
       if (!history_)
         throw InvalidArgument(fmt::format("{} needs history= (a metaacl.History)", source));
-      priors_ = make_priors(*history_, selection, knn, pretest_at, trajectory, student_type, seed);
+      check_history_space(*history_, space_, source);
+      // The experiment files' checks: with one trajectory there is no other candidate.
+      if (trajectory && options.again.relay_after > 0)
+        throw InvalidArgument(fmt::format(
+            "{}: relay_after = {} does not apply with trajectory= (one trajectory only)", source,
+            options.again.relay_after));
+      if (trajectory && options.again.end_pool > 0)
+        throw InvalidArgument(fmt::format(
+            "{}: end_pool = {} does not apply with trajectory= (one trajectory only)", source,
+            options.again.end_pool));
+      try {
+        priors_ = make_priors(*history_, selection, knn, pretest_at, trajectory, student_type, seed);
+      } catch (const InvalidArgument& error) {
+        throw InvalidArgument(fmt::format("{}: {}", source, error.what()));
+      }
     }
     // IN's ALP-GMM hears every episode, not only the pre-training ones, so that its student can
     // join a history (HistoryBuilder.add); IN samples the same tasks either way.
@@ -98,35 +298,41 @@ class PyTeacher {
   std::string name() const { return teacher_->name(); }
   const TaskSpace& space() const { return space_; }
 
-  py::array_t<std::int8_t> origins() const {
+  // A read-only view of the origins so far. They are only appended to: a buffer of their own
+  // receives those recorded since the last access (it doubles when full), and the view shows
+  // its first `size` entries; no copy of every origin at each access. A buffer outgrown lives
+  // on as long as an earlier view of it, whose entries never change.
+  py::array origins() {
     const auto& origins = teacher_->origins();
-    py::array_t<std::int8_t> out(static_cast<py::ssize_t>(origins.size()));
-    for (std::size_t i = 0; i < origins.size(); ++i)
-      out.mutable_data()[i] = static_cast<std::int8_t>(origins[i]);
-    return out;
+    const auto size = static_cast<py::ssize_t>(origins.size());
+    if (size > origins_cached_) {
+      if (size > origins_buffer_.size()) {
+        py::array_t<std::int8_t> grown(std::max<py::ssize_t>({size, 2 * origins_cached_, 1024}));
+        if (origins_cached_ > 0)
+          std::copy_n(origins_buffer_.data(), origins_cached_, grown.mutable_data());
+        origins_buffer_ = std::move(grown);
+      }
+      std::int8_t* out = origins_buffer_.mutable_data();
+      for (py::ssize_t i = origins_cached_; i < size; ++i)
+        out[i] = static_cast<std::int8_t>(origins[static_cast<std::size_t>(i)]);
+      origins_cached_ = size;
+    }
+    py::array view(py::dtype::of<std::int8_t>(), {size}, {static_cast<py::ssize_t>(1)},
+                   origins_buffer_.data(), origins_buffer_);
+    read_only(view);
+    return view;
   }
 
-  py::list fits() const {
-    py::list out;
-    if (!alp_gmm_) return out;
-    for (const AlpGmmFit& fit : alp_gmm_->fits()) {
-      py::dict d;
-      d["episode"] = fit.episode;
-      py::list weights, means, covariances, alps;
-      for (int c = 0; c < fit.gmm.size(); ++c) {
-        const auto& g = fit.gmm.component(c);
-        weights.append(g.weight);
-        means.append(to_numpy(g.mean));
-        covariances.append(py::array(py::cast(Eigen::MatrixXd(g.covariance))));
-        alps.append(fit.mean_alp(c));
-      }
-      d["weights"] = weights;
-      d["means"] = means;
-      d["covariances"] = covariances;
-      d["mean_alps"] = alps;
-      out.append(d);
+  // The fits as dicts, each converted once (fits are only appended); a new list of the same
+  // dicts at each access.
+  py::list fits() {
+    if (alp_gmm_) {
+      const auto& fits = alp_gmm_->fits();
+      for (std::size_t f = py::len(fits_cache_); f < fits.size(); ++f)
+        fits_cache_.append(fit_dict(fits[f]));
     }
-    return out;
+    return py::reinterpret_steal<py::list>(
+        PyList_GetSlice(fits_cache_.ptr(), 0, PyList_GET_SIZE(fits_cache_.ptr())));
   }
 
   py::object choice() const {
@@ -152,6 +358,33 @@ class PyTeacher {
  private:
   static constexpr std::int8_t kSample = 0, kUpdate = 1, kObserveKc = 2;
 
+  // As pybind11 makes the arrays of const Eigen references read-only.
+  static void read_only(const py::array& array) {
+    py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  }
+
+  static py::dict fit_dict(const AlpGmmFit& fit) {
+    py::dict d;
+    d["episode"] = fit.episode;
+    py::list weights, means, covariances, alps;
+    for (int c = 0; c < fit.gmm.size(); ++c) {
+      const auto& g = fit.gmm.component(c);
+      weights.append(g.weight);
+      py::array mean = to_numpy(g.mean);
+      read_only(mean);
+      means.append(mean);
+      py::array covariance = py::array(py::cast(Eigen::MatrixXd(g.covariance)));
+      read_only(covariance);
+      covariances.append(covariance);
+      alps.append(fit.mean_alp(c));
+    }
+    d["weights"] = weights;
+    d["means"] = means;
+    d["covariances"] = covariances;
+    d["mean_alps"] = alps;
+    return d;
+  }
+
   void record_update(const Eigen::VectorXd& task, double reward) {
     calls_.push_back(kUpdate);
     update_tasks_.insert(update_tasks_.end(), task.data(), task.data() + task.size());
@@ -169,15 +402,31 @@ class PyTeacher {
   std::vector<std::int8_t> calls_;
   std::vector<double> update_tasks_, update_rewards_, source_lps_;
   std::vector<Eigen::VectorXd> kcs_;
+  // What origins() and fits() have converted so far.
+  py::array_t<std::int8_t> origins_buffer_;
+  py::ssize_t origins_cached_ = 0;
+  py::list fits_cache_;
 };
 
+const PyTeacher& as_teacher(const py::handle& teacher, const char* where) {
+  if (!py::isinstance<PyTeacher>(teacher))
+    throw py::type_error(fmt::format(
+        "{}: teacher must be a metaacl.teachers teacher (AlpGmm, Again or In), not {}", where,
+        describe_value(teacher)));
+  return teacher.cast<const PyTeacher&>();
+}
+
 }  // namespace
+
+const TaskSpace& teacher_task_space(const py::handle& teacher, const char* where) {
+  return as_teacher(teacher, where).space();
+}
 
 Trajectory trajectory_of(const py::object& teacher, int id, int student_type,
                          const Eigen::VectorXd& pretest_kc, const Eigen::VectorXd& final_kc,
                          const std::vector<double>& scores, long long pretest_at,
                          long long final_step, double lp_threshold) {
-  const PyTeacher& t = teacher.cast<const PyTeacher&>();
+  const PyTeacher& t = as_teacher(teacher, "HistoryBuilder.add");
   // The fits of an ALP-GMM that heard every episode make C_raw: ALP-GMM's own, AGAIN's or IN's.
   if (!t.alp_gmm() || t.alp_gmm()->updates() != static_cast<long long>(t.rewards().size()))
     throw InvalidArgument(
@@ -206,13 +455,27 @@ void bind_teachers(py::module_& m) {
            py::arg("trajectory"), py::arg("student_type"))
       .def("sample", &PyTeacher::sample, py::call_guard<py::gil_scoped_release>(),
            "The next task, a float64 array of the task space's dimension.")
-      .def("update", &PyTeacher::update, py::arg("task"), py::arg("reward"),
-           py::call_guard<py::gil_scoped_release>(),
-           "Learn from the episode's return on `task` (in [0, 1], or in reward_range).")
-      .def("observe_kc", &PyTeacher::observe_kc, py::arg("kc"),
-           py::call_guard<py::gil_scoped_release>(),
-           "The student's pre-test KC vector (AGAIN and IN with KC selection choose their "
-           "earlier student from it).")
+      .def(
+          "update",
+          [](PyTeacher& t, const py::handle& task, const py::handle& reward) {
+            // Converted here, so that a wrong type is a TypeError naming the argument.
+            const Eigen::VectorXd v = vector_argument(task, "update()", "task");
+            const double r = number_argument(reward, "update()", "reward");
+            py::gil_scoped_release release;
+            t.update(v, r);
+          },
+          py::arg("task"), py::arg("reward"),
+          "Learn from the episode's return on `task` (in [0, 1], or in reward_range).")
+      .def(
+          "observe_kc",
+          [](PyTeacher& t, const py::handle& kc) {
+            const Eigen::VectorXd v = vector_argument(kc, "observe_kc()", "kc");
+            py::gil_scoped_release release;
+            t.observe_kc(v);
+          },
+          py::arg("kc"),
+          "The student's pre-test KC vector (AGAIN and IN with KC selection choose their "
+          "earlier student from it).")
       .def_property_readonly("awaits_pretest", &PyTeacher::awaits_pretest,
                              "True while AGAIN/IN wait for observe_kc().")
       .def_property_readonly("name", &PyTeacher::name)

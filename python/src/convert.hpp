@@ -1,9 +1,12 @@
 // Conversions between NumPy arrays and metaacl's types, shared by the binding files.
 #pragma once
 
+#include <fmt/format.h>
+#include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,5 +36,56 @@ TaskSpace make_task_space(const std::vector<double>& low, const std::vector<doub
 
 // {"low": array, "high": array, "names": [...]}
 py::dict describe_task_space(const TaskSpace& space);
+
+// "x0 in [0, 1], x1 in [0, 10]", for messages.
+inline std::string describe_bounds(const TaskSpace& space) {
+  std::string out;
+  for (const auto& d : space.dimensions())
+    out += fmt::format("{}{} in [{}, {}]", out.empty() ? "" : ", ", d.name, d.low, d.high);
+  return out;
+}
+
+// The same dimension and bounds (up to rounding: 1e-9 of each width); names may differ.
+inline bool same_bounds(const TaskSpace& a, const TaskSpace& b) {
+  if (a.size() != b.size()) return false;
+  for (int d = 0; d < a.size(); ++d) {
+    const double tolerance = 1e-9 * (a.highs()[d] - a.lows()[d]);
+    if (!(std::abs(a.lows()[d] - b.lows()[d]) <= tolerance &&
+          std::abs(a.highs()[d] - b.highs()[d]) <= tolerance))
+      return false;
+  }
+  return true;
+}
+
+// The type and a short repr of a Python value, for messages: "str 'a task'".
+inline std::string describe_value(const py::handle& value) {
+  std::string text = py::repr(value).cast<std::string>();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return fmt::format("{} {}", Py_TYPE(value.ptr())->tp_name, text);
+}
+
+// Arguments converted by hand, so that a wrong type is a TypeError naming the argument (not
+// pybind11's list of overloads). `where` is the call, e.g. "update()".
+inline Eigen::VectorXd vector_argument(const py::handle& value, const char* where,
+                                       const char* name) {
+  try {
+    return value.cast<Eigen::VectorXd>();
+  } catch (const py::cast_error&) {
+    throw py::type_error(fmt::format("{}: {} must be a 1-D array or sequence of numbers, not {}",
+                                     where, name, describe_value(value)));
+  }
+}
+
+inline double number_argument(const py::handle& value, const char* where, const char* name) {
+  if (PyUnicode_Check(value.ptr()) || PyBytes_Check(value.ptr()) || value.is_none())
+    throw py::type_error(
+        fmt::format("{}: {} must be a number, not {}", where, name, describe_value(value)));
+  try {
+    return value.cast<double>();
+  } catch (const py::cast_error&) {
+    throw py::type_error(
+        fmt::format("{}: {} must be a number, not {}", where, name, describe_value(value)));
+  }
+}
 
 }  // namespace metaacl::python

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "metaacl/meta/history_priors.hpp"
+#include "metaacl/core/task_space.hpp"
 #include "metaacl/meta/trajectory.hpp"
 
 namespace metaacl::python {
@@ -18,8 +19,16 @@ struct PyHistory {
   double lp_threshold = 0.2;             // δ_LP
   long long pretest_at = 0;              // K_pre of the classroom's KC vectors
   std::string source;                    // where it came from, for messages
-  std::string path;                      // the database it was loaded from, else empty
+  std::string path;                      // the database it was loaded from (absolute), else ""
+  // The task space its students were trained on: their GMMs are over it. Unknown (nullopt) for
+  // a database that does not say (no saved configuration, or saved by a HistoryBuilder before
+  // it recorded the space): then only the dimension of its GMMs is checked.
+  std::optional<TaskSpace> space;
 };
+
+// Throws InvalidArgument, naming both spaces, when `history` was recorded on a task space other
+// than `space` (AGAIN/IN would clip its niches into `space`). `who` starts the message.
+void check_history_space(const PyHistory& history, const TaskSpace& space, const std::string& who);
 
 // The PriorSource of AGAIN/IN over `history`. `trajectory` >= 0 follows that classroom student
 // (as a paired, "self" selection does); `student_type` is the new student's, for ground truth.
@@ -30,6 +39,9 @@ std::unique_ptr<HistoryPriors> make_priors(const PyHistory& history, const std::
 
 // The trajectory a classroom student trained in Python leaves (HistoryBuilder.add): its
 // teacher, which must be an AlpGmm, gives C_raw and R_raw (bind_teachers.cpp).
+// The task space of a metaacl.teachers teacher; TypeError when `teacher` is not one.
+const TaskSpace& teacher_task_space(const pybind11::handle& teacher, const char* where);
+
 Trajectory trajectory_of(const pybind11::object& teacher, int id, int student_type,
                          const Eigen::VectorXd& pretest_kc, const Eigen::VectorXd& final_kc,
                          const std::vector<double>& scores, long long pretest_at,

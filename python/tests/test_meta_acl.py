@@ -1,9 +1,12 @@
 """The paper's whole protocol with students trained in Python: a classroom taught by ALP-GMM
 makes H, a new student's KC pre-test chooses an earlier student, AGAIN follows its curriculum."""
+import math
 import os
+import pickle
 import sqlite3
 import struct
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -165,3 +168,157 @@ def test_a_history_grows_with_the_students_again_and_in_teach(classroom):
     with pytest.raises(ValueError, match="AlpGmm, Again or In"):
         builder.add(teachers.Random([0, 0], [1, 1]), pretest_kc, final_kc, scores,
                     final_step=BUDGET)
+
+
+def test_again_and_in_refuse_a_history_of_another_task_space(classroom, tmp_path):
+    # Niches recorded over [0, 1]^2 clipped into [0, 10] x [0, 1] would all be in one corner.
+    built = classroom.build()
+    classroom.save(tmp_path / "classroom.db")
+    loaded = metaacl.History.load(tmp_path / "classroom.db")
+    for history in (built, loaded):
+        for kind in (teachers.Again, teachers.In):
+            with pytest.raises(ValueError, match=r"history= .*recorded on the task space "
+                               r"x0 in \[0, 1\], x1 in \[0, 1\], not this teacher's "
+                               r"x0 in \[0, 10\], x1 in \[0, 1\]"):
+                kind([0, 0], [10, 1], history=history)
+            with pytest.raises(ValueError, match=r"x2 in \[0, 1\]"):
+                kind([0, 0, 0], [1, 1, 1], history=history)
+        teachers.Again([0, 0], [1, 1], names=["a", "b"], history=history)  # names may differ
+        assert history.task_space["low"].tolist() == [0.0, 0.0]
+        assert history.task_space["high"].tolist() == [1.0, 1.0]
+        assert history.task_space["names"] == ["x0", "x1"]
+    # A database saved before the space was recorded: only its dimension is known (its GMMs').
+    older = sqlite3.connect(str(tmp_path / "classroom.db"))
+    with older:
+        older.execute("DELETE FROM config WHERE key = 'python_task_space'")
+    older.close()
+    unknown = metaacl.History.load(tmp_path / "classroom.db")
+    assert unknown.task_space is None
+    teachers.Again([0, 0], [10, 1], history=unknown)
+    with pytest.raises(ValueError, match="recorded on a 2-dimensional task space, not this "
+                                         "teacher's 3"):
+        teachers.Again([0, 0, 0], [1, 1, 1], history=unknown)
+    # A classroom holds the students of one task space.
+    builder = metaacl.HistoryBuilder(pretest_at=PRETEST)
+    teacher, pretest_kc, final_kc, scores = train_classroom_student(0, seed=10)
+    builder.add(teacher, pretest_kc, final_kc, scores, final_step=BUDGET)
+    with pytest.raises(ValueError, match=r"task space \(x0 in \[0, 2\], x1 in \[0, 1\]\) is not "
+                       r"the first student's \(x0 in \[0, 1\], x1 in \[0, 1\]\)"):
+        builder.add(teachers.AlpGmm([0, 0], [2, 1]), pretest_kc, final_kc, scores,
+                    final_step=BUDGET)
+    assert len(builder) == 1
+
+
+@pytest.mark.skipif("METAACL_CLI" not in os.environ, reason="ctest gives the CLI's path")
+def test_a_history_from_an_experiment_knows_its_env_task_space(tmp_path):
+    config = tmp_path / "tiny.yaml"
+    config.write_text("name: tiny\nseed: 1\nbudget: 3000\neval_every: 1000\npretest_at: 1000\n"
+                      "classroom: {students: 2}\ntest: {students: 2}\n"
+                      "conditions:\n  - {name: ALP-GMM, teacher: alp-gmm}\n")
+    subprocess.run([os.environ["METAACL_CLI"], "run", str(config), "--out", str(tmp_path / "out")],
+                   check=True, capture_output=True)
+    history = metaacl.History.load(tmp_path / "out")
+    with pytest.raises(ValueError, match=r"task space x in \[0, 1\], y in \[0, 1\]"):
+        teachers.Again([0, 0], [2, 2], history=history)
+    assert history.task_space["names"] == ["x", "y"]  # the toy env's
+
+
+def test_trajectory_must_be_a_student_of_the_history(classroom):
+    history = classroom.build()
+    for bad in (999, -1, 4):
+        with pytest.raises(ValueError, match="trajectory = %d is not a student of .*: its ids "
+                                             "are 0 to 3" % bad):
+            teachers.In([0, 0], [1, 1], history=history, trajectory=bad)
+    assert teachers.In([0, 0], [1, 1], history=history, trajectory=3).choice["selected"] == 3
+    with pytest.raises(ValueError, match="metaacl.teachers.Again: pretest_at = 0 must be >= 1"):
+        teachers.Again([0, 0], [1, 1], history=history, pretest_at=0)
+    # As in the experiment files: one trajectory leaves no other candidate to relay to or pool.
+    for option in ("relay_after", "end_pool"):
+        with pytest.raises(ValueError, match="%s = 10 does not apply with trajectory=" % option):
+            teachers.Again([0, 0], [1, 1], history=history, trajectory=0, **{option: 10})
+
+
+def test_history_builder_add_refuses_what_a_database_cannot_hold(classroom, tmp_path):
+    builder = metaacl.HistoryBuilder(pretest_at=PRETEST)
+    teacher, pretest_kc, final_kc, scores = train_classroom_student(0, seed=10)
+    bad_kc = np.array(pretest_kc, dtype=float)
+    bad_kc[7] = np.nan
+    cases = [
+        (dict(scores=[0.0, math.nan, 1.0]), r"scores\[1\] = nan is not finite"),
+        (dict(scores=[0.0, math.inf]), r"scores\[1\] = inf is not finite"),
+        (dict(pretest_kc=bad_kc), r"pretest_kc\[7\] = nan is not finite"),
+        (dict(final_kc=-np.inf * np.ones_like(final_kc)), r"final_kc\[0\] = -inf is not finite"),
+    ]
+    for change, expected in cases:
+        arguments = dict(teacher=teacher, pretest_kc=pretest_kc, final_kc=final_kc,
+                         scores=scores, final_step=BUDGET)
+        arguments.update(change)
+        with pytest.raises(ValueError, match=expected):
+            builder.add(**arguments)
+    assert len(builder) == 0
+    with pytest.raises(TypeError, match="HistoryBuilder.add: teacher must be a metaacl.teachers "
+                                        "teacher .*str 'AlpGmm'"):
+        builder.add("AlpGmm", pretest_kc, final_kc, scores, final_step=BUDGET)
+    with pytest.raises(TypeError, match="HistoryBuilder.add: scores must be a sequence"):
+        builder.add(teacher, pretest_kc, final_kc, 3.0, final_step=BUDGET)
+    builder.add(teacher, pretest_kc, final_kc, np.array(scores), final_step=BUDGET)
+    # save('') wrote nowhere (SQLite's temporary database) and said nothing.
+    with pytest.raises(ValueError, match="HistoryBuilder.save: path is empty"):
+        builder.save("")
+    with pytest.raises(ValueError, match="the folder .*missing.* does not exist"):
+        builder.save(tmp_path / "missing" / "h.db")
+    assert os.listdir(tmp_path) == []
+
+
+SAVE_WITH_A_FILE_SIZE_LIMIT = """
+import os, resource, signal, sys
+import metaacl
+from metaacl import teachers
+builder = metaacl.HistoryBuilder(pretest_at=100)
+for seed in range(3):
+    teacher = teachers.AlpGmm([0, 0], [1, 1], seed=seed, fit_rate=20, bootstrap=20)
+    student = metaacl.envs.Toy("v1", 0)
+    for _ in range(400):
+        task = teacher.sample()
+        teacher.update(task, student.train_episode(task))
+    builder.add(teacher, student.kc(), student.kc(), [0.0, student.score()], final_step=400)
+builder.save(sys.argv[1] + "/whole.db")
+size = os.path.getsize(sys.argv[1] + "/whole.db")
+# Writes past 3/4 of that size fail (EFBIG): the disk fills up in the middle of save().
+signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+resource.setrlimit(resource.RLIMIT_FSIZE, (size * 3 // 4, resource.RLIM_INFINITY))
+try:
+    builder.save(sys.argv[1] + "/cut.db")
+except Exception as error:
+    print("failed:", error)
+"""
+
+
+def test_a_save_that_fails_half_way_leaves_no_file(tmp_path):
+    script = tmp_path / "save.py"
+    script.write_text(SAVE_WITH_A_FILE_SIZE_LIMIT)
+    out = tmp_path / "out"
+    out.mkdir()
+    result = subprocess.run([sys.executable, str(script), str(out)], capture_output=True,
+                            text=True, env=dict(os.environ))
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.startswith("failed:"), result.stdout
+    assert sorted(os.listdir(out)) == ["whole.db"]  # no cut.db, no temporary file
+    assert len(metaacl.History.load(out / "whole.db")) == 3
+
+
+def test_a_pickled_teacher_finds_its_history_from_another_directory(classroom, tmp_path,
+                                                                     monkeypatch):
+    classroom.save(tmp_path / "h.db")
+    monkeypatch.chdir(tmp_path)
+    history = metaacl.History.load("h.db")  # a relative path
+    teacher = teachers.In([0, 0], [1, 1], history=history, trajectory=history.eligible_ids[0],
+                          seed=2)
+    for _ in range(100):
+        teacher.update(teacher.sample(), 0.5)
+    data = pickle.dumps(teacher)
+    (tmp_path / "elsewhere").mkdir()
+    monkeypatch.chdir(tmp_path / "elsewhere")
+    restored = pickle.loads(data)
+    assert np.array_equal(restored.sample(), teacher.sample())
+    assert history.path == str(tmp_path / "h.db")  # absolute

@@ -12,8 +12,9 @@ class ToyStudent : public Student {
       : env_(variant, student_type), space_(ToyEnv::task_space()) {}
 
   double train_episode(const Task& task) override {
+    const double reward = env_.train(task);  // throws on a task outside the space: not counted
     ++episodes_;
-    return env_.train(task);
+    return reward;
   }
   double test_episode(const Task& task) override { return env_.test(task); }
   long long steps() const override { return episodes_; }

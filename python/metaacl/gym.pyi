@@ -1,0 +1,66 @@
+from typing import Any, Callable, ClassVar, Dict, List, Optional, Sequence, Tuple
+
+import gymnasium
+import numpy as np
+import numpy.typing as npt
+from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
+
+__all__ = ["CurriculumWrapper", "TaskSlot", "CurriculumVectorWrapper", "CurriculumVecEnv",
+           "test_returns", "pretest_kc", "test_score", "RETURN_KEY", "TASK_KEY"]
+
+RETURN_KEY: str
+TASK_KEY: str
+
+# A teacher is any object with sample() -> task and update(task, reward) (metaacl's teachers).
+_SetTask = Callable[[gymnasium.Env, npt.NDArray[np.float64]], None]
+_Policy = Callable[[Any], Any]
+
+class _TaskEpisodes(gymnasium.Wrapper):
+    task: Optional[npt.NDArray[np.float64]]
+    def __init__(self, env: gymnasium.Env, set_task: Optional[_SetTask]) -> None: ...
+    def step(self, action: Any) -> Tuple[Any, float, bool, bool, Dict[str, Any]]: ...
+
+class CurriculumWrapper(_TaskEpisodes):
+    teacher: Any
+    def __init__(self, env: gymnasium.Env, teacher: Any, *,
+                 set_task: Optional[_SetTask] = None) -> None: ...
+    def reset(self, *, seed: Optional[int] = None,
+              options: Optional[Dict[str, Any]] = None) -> Tuple[Any, Dict[str, Any]]: ...
+
+class TaskSlot(_TaskEpisodes):
+    metaacl_task_slot: ClassVar[bool]
+    next_task: Optional[npt.ArrayLike]
+    def __init__(self, env: gymnasium.Env, *, set_task: Optional[_SetTask] = None) -> None: ...
+    def metaacl_assign(self, task: npt.ArrayLike) -> None: ...
+    def reset(self, *, seed: Optional[int] = None,
+              options: Optional[Dict[str, Any]] = None) -> Tuple[Any, Dict[str, Any]]: ...
+
+class CurriculumVectorWrapper(gymnasium.vector.VectorWrapper):
+    autoreset_mode: gymnasium.vector.AutoresetMode
+    def __init__(self, env: gymnasium.vector.VectorEnv, teacher: Any) -> None: ...
+    @property
+    def teacher(self) -> Any: ...
+    @property
+    def tasks(self) -> List[Optional[npt.NDArray[np.float64]]]: ...
+    def reset(self, *, seed: Optional[int] = None,
+              options: Optional[Dict[str, Any]] = None) -> Tuple[Any, Dict[str, Any]]: ...
+    def step(self, actions: Any) -> Tuple[Any, Any, Any, Any, Dict[str, Any]]: ...
+
+class CurriculumVecEnv(VecEnvWrapper):
+    def __init__(self, venv: VecEnv, teacher: Any) -> None: ...
+    @property
+    def teacher(self) -> Any: ...
+    @property
+    def tasks(self) -> List[Optional[npt.NDArray[np.float64]]]: ...
+    def reset(self) -> Any: ...
+    def step_wait(self) -> Any: ...
+
+def test_returns(policy: _Policy, env: gymnasium.Env, tasks: Sequence[npt.ArrayLike], *,
+                 seed: int = 0, set_task: Optional[_SetTask] = None) -> npt.NDArray[np.float64]: ...
+def pretest_kc(policy: _Policy, env: gymnasium.Env,
+               tasks: Optional[Sequence[npt.ArrayLike]] = None, *,
+               reward_range: Tuple[float, float] = (-150.0, 350.0), seed: int = 0,
+               set_task: Optional[_SetTask] = None) -> npt.NDArray[np.float64]: ...
+def test_score(policy: _Policy, env: gymnasium.Env,
+               tasks: Optional[Sequence[npt.ArrayLike]] = None, *, threshold: float = 230.0,
+               seed: int = 0, set_task: Optional[_SetTask] = None) -> float: ...
