@@ -167,6 +167,19 @@ class _Classroom:
         self.tasks[i] = None
 
 
+class _TeachesClassroom:
+    """`teacher` and `tasks` of the main-process wrappers, read from their `_classroom`."""
+
+    @property
+    def teacher(self):
+        return self._classroom.teacher
+
+    @property
+    def tasks(self):
+        """The task of each sub-env's episode in progress (None where none runs)."""
+        return list(self._classroom.tasks)
+
+
 def _check_slots(get_attr, where):
     try:
         slots = get_attr("metaacl_task_slot")
@@ -178,7 +191,7 @@ def _check_slots(get_attr, where):
             "that makes it, so that it lives in the worker process)" % where)
 
 
-class CurriculumVectorWrapper(_gym.vector.VectorWrapper):
+class CurriculumVectorWrapper(_TeachesClassroom, _gym.vector.VectorWrapper):
     """A gymnasium 1.x vector env (`SyncVectorEnv`, `AsyncVectorEnv`) whose sub-envs are
     `TaskSlot`s, taught by one `teacher` in this process. Works in the three autoreset modes:
     next-step (the default), same-step, and disabled (reset sub-envs with
@@ -193,14 +206,6 @@ class CurriculumVectorWrapper(_gym.vector.VectorWrapper):
         self.autoreset_mode = _gym.vector.AutoresetMode(mode)
         self._classroom = _Classroom(teacher, self.num_envs, lambda i, task: None)
         self._resets_next_step = []  # next-step mode: the sub-envs that reset at the next step
-
-    @property
-    def teacher(self):
-        return self._classroom.teacher
-
-    @property
-    def tasks(self):
-        return list(self._classroom.tasks)
 
     def _write_slots(self):
         # The slots hold exactly the main process's `upcoming` tasks: one set_attr writes all.
@@ -297,7 +302,7 @@ def _unwrapped_attr(env, name, where):
 def _sb3_vec_env_wrapper():
     from stable_baselines3.common.vec_env import VecEnvWrapper
 
-    class CurriculumVecEnv(VecEnvWrapper):
+    class CurriculumVecEnv(_TeachesClassroom, VecEnvWrapper):
         """Stable-Baselines3's `DummyVecEnv` or `SubprocVecEnv` of `TaskSlot` sub-envs, taught
         by one `teacher` in this process. SB3 resets a sub-env inside the step that ended its
         episode, so each sub-env's next task is sampled when its current episode starts. Put it
@@ -311,14 +316,6 @@ def _sb3_vec_env_wrapper():
             self._classroom = _Classroom(
                 teacher, venv.num_envs,
                 lambda i, task: self.venv.env_method("metaacl_assign", task, indices=[int(i)]))
-
-        @property
-        def teacher(self):
-            return self._classroom.teacher
-
-        @property
-        def tasks(self):
-            return list(self._classroom.tasks)
 
         def reset(self):
             everyone = range(self.num_envs)
