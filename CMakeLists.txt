@@ -21,6 +21,13 @@ option(METAACL_WERROR "Treat warnings as errors" OFF)
 set(METAACL_ARCH "auto" CACHE STRING "-march value: auto, x86-64-v3, native, or empty")
 option(METAACL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(METAACL_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# libmetaacl_drl.so (the SAC students, Debian's libtorch and oneDNN). The wheel of `pip install .`
+# leaves it out: the Python package never opens it, and a pip build's prefix path may hold
+# PyPI's PyTorch, whose CMake package would be found first.
+option(METAACL_BUILD_DRL "Build libmetaacl_drl.so, the SAC students (libtorch)" ON)
+if(NOT METAACL_BUILD_DRL AND (METAACL_BUILD_TESTS OR METAACL_BUILD_BENCH))
+  message(FATAL_ERROR "METAACL_BUILD_DRL=OFF needs METAACL_BUILD_TESTS=OFF and METAACL_BUILD_BENCH=OFF")
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -69,10 +76,12 @@ find_package(Threads REQUIRED)
 metaacl_require(SQLite3 libsqlite3-dev)
 metaacl_require(yaml-cpp libyaml-cpp-dev)
 metaacl_require(box2d libbox2d-dev 2.4)
-metaacl_require(Torch libtorch-dev)
-# oneDNN's package configuration looks for OpenCL's, which Debian's libdnnl-dev only recommends.
-metaacl_require(OpenCL ocl-icd-opencl-dev)
-metaacl_require(dnnl libdnnl-dev)
+if(METAACL_BUILD_DRL)
+  metaacl_require(Torch libtorch-dev)
+  # oneDNN's package configuration looks for OpenCL's, which Debian's libdnnl-dev only recommends.
+  metaacl_require(OpenCL ocl-icd-opencl-dev)
+  metaacl_require(dnnl libdnnl-dev)
+endif()
 metaacl_require(Boost libboost-dev 1.74)
 metaacl_require(PkgConfig pkg-config)
 pkg_check_modules(CAIRO QUIET IMPORTED_TARGET cairo)

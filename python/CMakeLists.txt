@@ -21,7 +21,9 @@ pybind11_add_module(metaacl_python MODULE src/module.cpp src/bind_teachers.cpp
                     src/bind_history.cpp src/bind_envs.cpp)
 target_link_libraries(metaacl_python PRIVATE metaacl_experiments)
 set_target_properties(metaacl_python PROPERTIES OUTPUT_NAME _metaacl LIBRARY_OUTPUT_DIRECTORY ${package_dir})
-add_dependencies(metaacl_python metaacl_drl)
+if(TARGET metaacl_drl)
+  add_dependencies(metaacl_python metaacl_drl)
+endif()
 
 # The pure Python files, copied next to the extension whenever one of them changes (a target of
 # their own: a copy after the link alone missed edits that relink nothing).

@@ -69,11 +69,6 @@ metaacl_module(students SOURCES students/student.cpp students/toy_student.cpp
 set(metaacl_students_tests ${CMAKE_CURRENT_SOURCE_DIR}/students/drl_test_sets_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/students/drl_loader_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/students/sac/replay_buffer_test.cpp)
-# The c10 library of the libtorch libmetaacl_drl.so links: the loader refuses a process that
-# has loaded another (drl_loader.cpp).
-find_library(METAACL_TORCH_C10 c10 HINTS ${TORCH_INSTALL_PREFIX}/lib REQUIRED)
-file(REAL_PATH ${METAACL_TORCH_C10} torch_c10_real)
-target_compile_definitions(metaacl_students PRIVATE METAACL_DRL_TORCH_C10="${torch_c10_real}")
 target_compile_definitions(metaacl_students PRIVATE
                            METAACL_DRL_BUILD_PATH="${PROJECT_BINARY_DIR}/libmetaacl_drl.so"
                            METAACL_DRL_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/libmetaacl_drl.so")
@@ -81,20 +76,27 @@ metaacl_module(experiments DIRS experiments
                LINK metaacl_store metaacl_stats metaacl_plot metaacl_students metaacl_envs_box2d
                     nlohmann_json::nlohmann_json yaml-cpp Threads::Threads)
 
-# libmetaacl_drl.so: SAC (students/sac), the DRL student and its test sets.
-add_library(metaacl_drl SHARED students/sac/sac_agent.cpp students/sac/sac_gradients.cpp
-            students/sac/dense_net.cpp students/sac/matmul.cpp students/sac/fused_adam.cpp
-            students/sac/squashed_gaussian.cpp students/drl_student.cpp students/drl_plugin.cpp)
-target_include_directories(metaacl_drl PUBLIC ${PROJECT_SOURCE_DIR}/src)
-# Adam's loop vectorises only when √ may skip errno (it is never negative there).
-set_source_files_properties(students/sac/fused_adam.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
-# libtorch's headers are not warning-clean: include them as system headers.
-target_include_directories(metaacl_drl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-# oneDNN (the one libtorch itself links) runs the SAC update's matrix products (sac/matmul.cpp).
-target_link_libraries(metaacl_drl PUBLIC metaacl_students metaacl_envs_box2d
-                      PRIVATE ${TORCH_LIBRARIES} DNNL::dnnl)
-set_target_properties(metaacl_drl PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-install(TARGETS metaacl_drl LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+if(METAACL_BUILD_DRL)
+  # The c10 library of the libtorch libmetaacl_drl.so links: the loader refuses a process that
+  # has loaded another (drl_loader.cpp).
+  find_library(METAACL_TORCH_C10 c10 HINTS ${TORCH_INSTALL_PREFIX}/lib REQUIRED)
+  file(REAL_PATH ${METAACL_TORCH_C10} torch_c10_real)
+  target_compile_definitions(metaacl_students PRIVATE METAACL_DRL_TORCH_C10="${torch_c10_real}")
+  # libmetaacl_drl.so: SAC (students/sac), the DRL student and its test sets.
+  add_library(metaacl_drl SHARED students/sac/sac_agent.cpp students/sac/sac_gradients.cpp
+              students/sac/dense_net.cpp students/sac/matmul.cpp students/sac/fused_adam.cpp
+              students/sac/squashed_gaussian.cpp students/drl_student.cpp students/drl_plugin.cpp)
+  target_include_directories(metaacl_drl PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  # Adam's loop vectorises only when √ may skip errno (it is never negative there).
+  set_source_files_properties(students/sac/fused_adam.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+  # libtorch's headers are not warning-clean: include them as system headers.
+  target_include_directories(metaacl_drl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+  # oneDNN (the one libtorch itself links) runs the SAC update's matrix products (sac/matmul.cpp).
+  target_link_libraries(metaacl_drl PUBLIC metaacl_students metaacl_envs_box2d
+                        PRIVATE ${TORCH_LIBRARIES} DNNL::dnnl)
+  set_target_properties(metaacl_drl PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  install(TARGETS metaacl_drl LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
 
 metaacl_module_tests(core)
 metaacl_module_tests(stats)
