@@ -32,6 +32,10 @@ def mypy_config(tmp_path):
 
 
 def environment():
+    # The package from build/python (PYTHONPATH) is shown to mypy through MYPYPATH; an installed
+    # one (pip install .) mypy finds in site-packages itself, and refuses that folder in MYPYPATH.
+    if PACKAGE.parent.name in ("site-packages", "dist-packages"):
+        return dict(os.environ)
     return dict(os.environ, PYTHONPATH=str(PACKAGE.parent), MYPYPATH=str(PACKAGE.parent))
 
 
