@@ -65,25 +65,18 @@ PYBIND11_MODULE(_metaacl, m) {
   m.def(
       "drl_task_sets",
       [](const std::string& world, const std::string& body) {
-        // The sets the experiments' SAC students are scored and pre-tested on (drl_plugin.cpp).
+        // The sets the experiments' SAC students are scored and pre-tested on.
         const metaacl::box2d::Box2dEnvSpec spec = metaacl::box2d::parse_box2d_spec(world, body, 1.0);
-        std::vector<metaacl::Task> test, pretest;
-        if (spec.world == metaacl::box2d::WorldKind::kParkour) {
-          pretest = metaacl::parkour_grid_225();
-          test = spec.body == metaacl::box2d::BodyChoice::kWalker ? metaacl::parkour_walker_test_set()
-                                                                  : metaacl::parkour_grid_225();
-        } else {
-          test = metaacl::bipedal_walker_test_set(metaacl::box2d::Box2dEnv(spec).task_space());
-          pretest = test;
-        }
+        const metaacl::DrlTaskSets sets = metaacl::drl_task_sets(
+            spec.world, spec.body, metaacl::box2d::Box2dEnv(spec).task_space());
         auto rows = [](const std::vector<metaacl::Task>& tasks) {
           std::vector<std::vector<double>> out;
           for (const auto& t : tasks) out.emplace_back(t.data(), t.data() + t.size());
           return out;
         };
         pybind11::dict out;
-        out["test"] = rows(test);
-        out["pretest"] = rows(pretest);
+        out["test"] = rows(sets.test);
+        out["pretest"] = rows(sets.pretest);
         return out;
       },
       pybind11::arg("world"), pybind11::arg("body") = "walker",

@@ -21,14 +21,9 @@ extern "C" metaacl::Student* metaacl_make_drl_student(const metaacl::DrlStudentR
   DrlStudentConfig drl;
   drl.sac = request->sac;
   if (request->fine_tuned) drl.sac.start_steps = 0;  // the reference's -expw: the loaded policy acts at once
-  if (spec.world == box2d::WorldKind::kParkour) {
-    drl.pretest_tasks = parkour_grid_225();
-    drl.test_tasks =
-        spec.body == box2d::BodyChoice::kWalker ? parkour_walker_test_set() : parkour_grid_225();
-  } else {
-    drl.test_tasks = bipedal_walker_test_set(train_env->task_space());
-    drl.pretest_tasks = drl.test_tasks;
-  }
+  DrlTaskSets sets = drl_task_sets(spec.world, spec.body, train_env->task_space());
+  drl.test_tasks = std::move(sets.test);
+  drl.pretest_tasks = std::move(sets.pretest);
   return new DrlStudent(std::move(train_env), std::make_unique<Box2dEnv>(spec), std::move(drl),
                         request->seed);
 }

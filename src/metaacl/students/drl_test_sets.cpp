@@ -1,6 +1,7 @@
 #include "metaacl/students/drl_test_sets.hpp"
 
 #include "metaacl/core/rng.hpp"
+#include "metaacl/envs/box2d/box2d_env.hpp"
 
 namespace metaacl {
 namespace {
@@ -31,6 +32,15 @@ std::vector<Task> bipedal_walker_test_set(const TaskSpace& space) {
   std::vector<Task> tasks;
   for (int i = 0; i < 100; ++i) tasks.push_back(space.sample_uniform(rng));
   return tasks;
+}
+
+DrlTaskSets drl_task_sets(box2d::WorldKind world, box2d::BodyChoice body, const TaskSpace& space) {
+  if (world == box2d::WorldKind::kParkour) {
+    return {body == box2d::BodyChoice::kWalker ? parkour_walker_test_set() : parkour_grid_225(),
+            parkour_grid_225()};
+  }
+  std::vector<Task> test = bipedal_walker_test_set(space);
+  return {test, test};
 }
 
 }  // namespace metaacl

@@ -11,6 +11,10 @@
 #include "metaacl/core/task_space.hpp"
 
 namespace metaacl {
+namespace box2d {
+enum class WorldKind;   // box2d_env.hpp
+enum class BodyChoice;  // box2d_env.hpp
+}  // namespace box2d
 
 // A grid over [low_0, high_0] × [low_1, high_1], the first dimension varying fastest.
 std::vector<Task> task_grid(double low0, double high0, int count0, double low1, double high1,
@@ -18,5 +22,13 @@ std::vector<Task> task_grid(double low0, double high0, int count0, double low1, 
 std::vector<Task> parkour_grid_225();
 std::vector<Task> parkour_walker_test_set();
 std::vector<Task> bipedal_walker_test_set(const TaskSpace& space);
+
+// The sets a SAC student of `world` and `body` is scored on (test: the % above 230) and
+// pre-tested on (pretest: its KC vector); `space` is the world's task space.
+struct DrlTaskSets {
+  std::vector<Task> test;
+  std::vector<Task> pretest;
+};
+DrlTaskSets drl_task_sets(box2d::WorldKind world, box2d::BodyChoice body, const TaskSpace& space);
 
 }  // namespace metaacl
