@@ -58,7 +58,7 @@ Box2dEnvSpec parse_box2d_spec(const std::string& world, const std::string& body,
   spec.body = parse_body(body);
   if (spec.world == WorldKind::kParkour && spec.body == BodyChoice::kShortWalker) {
     throw InvalidArgument("body 'short-walker' belongs to bipedal-walker; in parkour use "
-                          "walker with --leg-scale");
+                          "walker with a leg scale below 1 (leg_scale)");
   }
   if (spec.world == WorldKind::kBipedalWalker && spec.body == BodyChoice::kClimber) {
     throw InvalidArgument("body 'climber' needs the parkour env (bipedal-walker has no ceiling)");
