@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -62,7 +63,10 @@ int main(int argc, char** argv) {
     figure.line(steps, returns, metaacl::plot::palette(color++ % 2), c.label, 2.0, c.dashed);
   }
   figure.line({0.0, 1.1}, {230.0, 230.0}, {0.4, 0.4, 0.4, 1}, "230 (walking)", 1.0, true);
-  figure.save_png(out);
+  const std::vector<std::uint8_t> png = figure.png();
+  std::ofstream file(out, std::ios::binary);
+  file.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  if (!file.flush()) throw std::runtime_error("cannot write " + out);
   fmt::print("walker_curves: {}\n", out);
   return 0;
 }

@@ -15,9 +15,12 @@
 #include "metaacl/experiments/run_files.hpp"
 #include "metaacl/experiments/slurm.hpp"
 #include "metaacl/experiments/status.hpp"
+#include "metaacl/store/file_read.hpp"
 
 namespace metaacl::cli {
 namespace {
+
+constexpr auto kReplaceInvalidUtf8 = nlohmann::json::error_handler_t::replace;
 
 struct TaskOptions {
   std::filesystem::path dir;
@@ -33,8 +36,18 @@ struct StatusOptions {
 
 void run_task_command(const TaskOptions& options) {
   const store::RunKey key = read_task(options.tasks, options.index);
-  ExperimentConfig config = load_experiment_config(options.dir / "config.resolved.yaml");
+  const std::filesystem::path resolved = options.dir / "config.resolved.yaml";
+  store::require_regular_file(resolved, "the configuration metaacl run wrote");
+  ExperimentConfig config = load_experiment_config(resolved);
   if (options.checkpoint_every >= 0) config.checkpoint_every = options.checkpoint_every;
+  const std::filesystem::path record = record_file(options.dir, key);
+  std::error_code ignored;
+  if (std::filesystem::exists(std::filesystem::symlink_status(record, ignored))) {
+    read_record_file(record, experiment_identity(config));  // refuses a damaged or foreign one
+    fmt::print(stderr, "metaacl run-task: {}/{}/{} is finished already (record {}); nothing to do\n",
+               key.phase, key.condition, key.student, record.string());
+    return;
+  }
   const auto resumed = latest_checkpoint_steps(checkpoint_dir(options.dir, key));
   fmt::print(stderr, "metaacl run-task: {}/{}/{} of {}{}\n", key.phase, key.condition, key.student,
              options.dir.string(),
@@ -49,7 +62,8 @@ void collect_command(const std::filesystem::path& dir) {
   const int imported = import_record_files(dir);
   const ExperimentReport report = build_report(dir);
   write_file_atomically(dir / "report.md", to_markdown(report));
-  write_file_atomically(dir / "report.json", to_json(report).dump(2) + "\n");
+  write_file_atomically(dir / "report.json",
+                        to_json(report).dump(2, ' ', false, kReplaceInvalidUtf8) + "\n");
   const auto plots = write_experiment_plots(dir);
   fmt::print(stderr, "collect: {} runs imported; {}, {} and {} plots written\n", imported,
              (dir / "report.md").string(), (dir / "report.json").string(), plots.size());
@@ -60,7 +74,8 @@ void status_command(const StatusOptions& options) {
   warn_about_lost_log(options.dir);
   const ExperimentStatus status = experiment_status(options.dir);
   if (options.json) {
-    std::cout << to_json(status).dump(2) << "\n";
+    // An error text is what the run threw; it may hold bytes that are not UTF-8.
+    std::cout << to_json(status).dump(2, ' ', false, kReplaceInvalidUtf8) << "\n";
   } else {
     std::cout << to_text(status);
   }

@@ -183,7 +183,7 @@ OpenedExperiment open_experiment(const ExperimentConfig& config, const std::file
   check_same_config(saved, config, dir);
   if (!saved) store->save_config_json(to_json(config).dump());
   write_file_atomically(dir / "config.resolved.yaml", to_yaml(config));
-  import_record_files(dir, *store);
+  import_record_files(dir, *store, config);
   return {std::move(lock), std::move(store)};
 }
 
@@ -284,16 +284,21 @@ void run_experiment_task(const ExperimentConfig& config, const std::filesystem::
                                       key.phase, key.condition, key.student));
   }
   History history;
-  if (key.phase == "test") {
+  if (key.phase == "test" && needs_history(config)) {
+    // A missing, damaged or foreign snapshot is the folder's to fix (submit again), not this
+    // run's failure: no error file.
+    const std::vector<Trajectory> trajectories = read_history_files(dir, config);
     try {
-      history = test_history(config, read_history_files(dir));
+      history = test_history(config, trajectories);
     } catch (const std::exception& e) {
       write_error_file(dir, key, e.what());
       throw;
     }
   }
-  run_and_commit(config, dir, *spec, history, interrupt,
-                 [&](const store::RunRecord& record) { write_record_file(dir, record); });
+  const std::uint64_t identity = experiment_identity(config);
+  run_and_commit(config, dir, *spec, history, interrupt, [&](const store::RunRecord& record) {
+    write_record_file(dir, record, identity);
+  });
 }
 
 }  // namespace metaacl

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/experiments/config.hpp"
 #include "metaacl/plot/figure.hpp"
 #include "metaacl/stats/summary.hpp"
@@ -53,7 +54,7 @@ std::filesystem::path learning_curves(const std::vector<store::RunRecord>& runs,
                        "end of pre-training");
   figure.y_range(0, 100);
   const auto path = dir / "learning_curves.png";
-  figure.save_png(path);
+  write_file_atomically(path, figure.png());
   return path;
 }
 
@@ -83,7 +84,7 @@ std::filesystem::path final_scores(const std::vector<store::RunRecord>& runs,
   }
   figure.y_range(0, 105);
   const auto path = dir / "final_scores.png";
-  figure.save_png(path);
+  write_file_atomically(path, figure.png());
   return path;
 }
 
@@ -152,7 +153,7 @@ std::optional<std::filesystem::path> scores_by_student(const std::vector<store::
   }
   figure.y_range(0, 105);
   const auto path = dir / "scores_by_student.png";
-  figure.save_png(path);
+  write_file_atomically(path, figure.png());
   return path;
 }
 
@@ -211,7 +212,7 @@ std::optional<std::filesystem::path> kc_pca(const std::vector<Trajectory>& class
     break;
   }
   const auto path = dir / "kc_pca.png";
-  figure.save_png(path);
+  write_file_atomically(path, figure.png());
   return path;
 }
 
@@ -272,7 +273,7 @@ std::optional<std::filesystem::path> task_sampling(const std::vector<store::Samp
   figure.x_range(space.lows()[0], space.highs()[0]);
   figure.y_range(space.lows()[1], space.highs()[1]);
   const auto path = dir / "task_sampling.png";
-  figure.save_png(path);
+  write_file_atomically(path, figure.png());
   return path;
 }
 

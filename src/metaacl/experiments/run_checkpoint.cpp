@@ -6,80 +6,17 @@
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
-#include "metaacl/store/codec.hpp"
+#include "metaacl/experiments/folder_lock.hpp"
+#include "metaacl/experiments/tape_file.hpp"
 #include "metaacl/store/sqlite.hpp"
 
 namespace metaacl {
 namespace {
 
-constexpr std::uint64_t kMagic = 0x31544b434c43414dULL;  // "MACLCKT1"
-constexpr std::uint32_t kVersion = 1;
 constexpr const char* kPrefix = "step-";
 
-std::vector<std::uint8_t> encode(const std::string& fingerprint, const StudentTape& tape,
-                                 double wall_time_s) {
-  store::Writer w;
-  w.put(kMagic);
-  w.put(kVersion);
-  w.put_string(fingerprint);
-  w.put<std::int64_t>(tape.steps());
-  w.put(wall_time_s);
-  w.put<std::uint64_t>(tape.entries.size());
-  for (const StudentTape::Entry& e : tape.entries) {
-    w.put(static_cast<std::uint8_t>(e.call));
-    switch (e.call) {
-      case StudentTape::Call::kTrain:
-        w.put_vector(e.task);
-        w.put(e.value);
-        w.put<std::int64_t>(e.steps);
-        break;
-      case StudentTape::Call::kScore: w.put(e.value); break;
-      case StudentTape::Call::kKc: w.put_vector(e.kc); break;
-    }
-  }
-  return w.take();
-}
-
-LoadedCheckpoint decode(const std::vector<std::uint8_t>& data, const std::string& fingerprint,
-                        const std::filesystem::path& path) {
-  store::Reader r(data);
-  if (r.get<std::uint64_t>() != kMagic) throw store::StoreError("not a metaacl checkpoint");
-  const auto version = r.get<std::uint32_t>();
-  if (version != kVersion)
-    throw store::StoreError(fmt::format("checkpoint version {}, expected {}", version, kVersion));
-  const std::string written_for = r.get_string();
-  if (written_for != fingerprint) {
-    throw InvalidArgument(fmt::format(
-        "{} is a checkpoint of another run or configuration ({}, expected {}); remove it to "
-        "start this run over",
-        path.string(), written_for, fingerprint));
-  }
-  LoadedCheckpoint loaded;
-  loaded.steps = r.get<std::int64_t>();
-  loaded.wall_time_s = r.get<double>();
-  const auto count = r.get<std::uint64_t>();
-  for (std::uint64_t i = 0; i < count; ++i) {
-    StudentTape::Entry e;
-    e.call = static_cast<StudentTape::Call>(r.get<std::uint8_t>());
-    switch (e.call) {
-      case StudentTape::Call::kTrain:
-        e.task = r.get_vector();
-        e.value = r.get<double>();
-        e.steps = r.get<std::int64_t>();
-        break;
-      case StudentTape::Call::kScore: e.value = r.get<double>(); break;
-      case StudentTape::Call::kKc: e.kc = r.get_vector(); break;
-      default: throw store::StoreError(fmt::format("unknown tape entry at {}", i));
-    }
-    loaded.tape.entries.push_back(std::move(e));
-  }
-  if (!r.done()) throw store::StoreError("trailing bytes");
-  if (loaded.tape.steps() != loaded.steps)
-    throw store::StoreError("the header's step count differs from the tape's");
-  return loaded;
-}
-
-// The complete checkpoints in `dir`, by step count.
+// The complete checkpoints in `dir`, by step count. A step folder without its tape.bin (removed
+// by hand) is no checkpoint: the run starts over, or from an older one.
 std::vector<std::pair<long long, std::filesystem::path>> complete_checkpoints(
     const std::filesystem::path& dir) {
   std::vector<std::pair<long long, std::filesystem::path>> found;
@@ -87,6 +24,9 @@ std::vector<std::pair<long long, std::filesystem::path>> complete_checkpoints(
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
     if (!entry.is_directory() || name.rfind(kPrefix, 0) != 0 || name.ends_with(".tmp")) continue;
+    std::error_code ignored;
+    if (!std::filesystem::exists(std::filesystem::symlink_status(entry.path() / "tape.bin", ignored)))
+      continue;
     try {
       found.emplace_back(std::stoll(name.substr(std::string(kPrefix).size())), entry.path());
     } catch (const std::exception&) {
@@ -110,16 +50,30 @@ RunCheckpoint::RunCheckpoint(std::filesystem::path dir, std::string fingerprint)
 std::optional<LoadedCheckpoint> RunCheckpoint::latest() const {
   const auto found = complete_checkpoints(dir_);
   if (found.empty()) return std::nullopt;
-  const std::filesystem::path path = found.back().second / "tape.bin";
+  const std::filesystem::path& folder = found.back().second;
+  const std::filesystem::path path = folder / "tape.bin";
+  TapeFile file;
   try {
-    LoadedCheckpoint loaded = decode(read_file_bytes(path), fingerprint_, path);
-    loaded.student_dir = found.back().second / "student";
-    return loaded;
-  } catch (const store::StoreError& e) {
-    throw InvalidArgument(fmt::format("{}: corrupted checkpoint ({}); remove {} to start this run "
-                                      "over",
-                                      path.string(), e.what(), found.back().second.string()));
+    file = read_tape_file(path, folder / "student");
+  } catch (const std::exception& e) {  // StoreError, or InvalidArgument for a FIFO or a folder
+    throw InvalidArgument(fmt::format(
+        "{}: damaged or changed checkpoint ({}); it cannot be trusted. Remove the folder {} "
+        "(the whole folder) and run again: this run starts over from step 0, the others are "
+        "unaffected",
+        path.string(), e.what(), folder.string()));
   }
+  if (file.fingerprint != fingerprint_) {
+    throw InvalidArgument(fmt::format(
+        "{} is a checkpoint of another run or configuration ({}, expected {}); remove the "
+        "folder {} to start this run over",
+        path.string(), file.fingerprint, fingerprint_, folder.string()));
+  }
+  LoadedCheckpoint loaded;
+  loaded.tape = std::move(file.tape);
+  loaded.steps = file.steps;
+  loaded.wall_time_s = file.wall_time_s;
+  loaded.student_dir = folder / "student";
+  return loaded;
 }
 
 void RunCheckpoint::save(const Student& student, const StudentTape& tape,
@@ -127,17 +81,30 @@ void RunCheckpoint::save(const Student& student, const StudentTape& tape,
   const std::string name = fmt::format("{}{:012d}", kPrefix, tape.steps());
   const std::filesystem::path final_dir = dir_ / name;
   const std::filesystem::path temporary = dir_ / (name + ".tmp");
-  std::filesystem::remove_all(temporary);
-  std::filesystem::create_directories(temporary);
-  student.save(temporary / "student");
-  write_file_atomically(temporary / "tape.bin", encode(fingerprint_, tape, wall_time_s));
-  sync_tree(temporary);
-  std::filesystem::remove_all(final_dir);  // a checkpoint at the same step (after a resume)
-  std::filesystem::rename(temporary, final_dir);
-  sync_directory(dir_);
-  // Only now, with the new one complete, the older ones (and stale temporaries) go.
-  for (const auto& entry : std::filesystem::directory_iterator(dir_)) {
-    if (entry.path() != final_dir) std::filesystem::remove_all(entry.path());
+  try {
+    std::filesystem::remove_all(temporary);
+    std::filesystem::create_directories(temporary);
+    student.save(temporary / "student");
+    write_file_atomically(temporary / "tape.bin",
+                          encode_tape_file({fingerprint_, tape, tape.steps(), wall_time_s},
+                                           temporary / "student"));
+    sync_tree(temporary);
+    std::filesystem::remove_all(final_dir);  // a checkpoint at the same step (after a resume)
+    std::filesystem::rename(temporary, final_dir);
+    sync_directory(dir_);
+    // Only now, with the new one complete, the older ones (and stale temporaries) go; the
+    // lock of the session writing them stays.
+    for (const auto& entry : std::filesystem::directory_iterator(dir_)) {
+      if (entry.path() != final_dir && entry.path().filename() != ".metaacl.lock")
+        std::filesystem::remove_all(entry.path());
+    }
+  } catch (const std::filesystem::filesystem_error& e) {
+    throw std::runtime_error(fmt::format("cannot write the checkpoint {}: {} ({})",
+                                         final_dir.string(), e.code().message(),
+                                         e.path1().string()));
+  } catch (const store::StoreError& e) {  // a student file that changed while it was listed
+    throw std::runtime_error(
+        fmt::format("cannot write the checkpoint {}: {}", final_dir.string(), e.what()));
   }
 }
 
@@ -150,6 +117,8 @@ std::optional<long long> latest_checkpoint_steps(const std::filesystem::path& di
 CheckpointSession::CheckpointSession(Student& student, CheckpointPolicy policy,
                                      const std::string& fingerprint)
     : policy_(std::move(policy)),
+      lock_(policy_.every > 0 ? std::optional<FolderLock>(FolderLock::take(policy_.dir))
+                              : std::nullopt),
       checkpoint_(policy_.dir, fingerprint),
       started_(std::chrono::steady_clock::now()) {
   StudentTape tape;

@@ -1,7 +1,9 @@
 // RunCheckpoint: the checkpoints of one run, in a folder of their own.
 //
-//   DIR/step-<steps>/tape.bin    header (magic, version, fingerprint, steps, wall time) + tape
+//   DIR/step-<steps>/tape.bin    fingerprint, steps, wall time, the tape and a checksum of every
+//                                student file, sealed (tape_file.hpp, docs/reliability.md)
 //   DIR/step-<steps>/student/    what Student::save wrote
+//   DIR/.metaacl.lock            held by the process computing the run (CheckpointSession)
 //
 // A checkpoint is written into DIR/step-<steps>.tmp, every file fsynced, then renamed into
 // place; only then is the previous checkpoint removed. So a kill at any moment leaves the
@@ -18,6 +20,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "metaacl/experiments/folder_lock.hpp"
 #include "metaacl/experiments/student_tape.hpp"
 
 namespace metaacl {
@@ -35,8 +38,9 @@ class RunCheckpoint {
   // refused, never resumed.
   RunCheckpoint(std::filesystem::path dir, std::string fingerprint);
 
-  // The latest complete checkpoint, if any. Throws InvalidArgument (naming the file) when it
-  // is corrupted or belongs to another run.
+  // The latest complete checkpoint, if any. Throws InvalidArgument (naming the file and the
+  // folder to remove) when it is damaged, was changed after it was written (its checksum or a
+  // student file's), or belongs to another run.
   std::optional<LoadedCheckpoint> latest() const;
   void save(const Student& student, const StudentTape& tape, double wall_time_s) const;
 
@@ -91,6 +95,10 @@ class CheckpointSession {
 
  private:
   CheckpointPolicy policy_;
+  // With checkpoints on, this process is the run's one writer: a second process computing the
+  // same run into the same folder (two `train` into one --out, a task requeued while its first
+  // try still runs) is refused by name instead of both writing one checkpoint.
+  std::optional<FolderLock> lock_;
   RunCheckpoint checkpoint_;
   std::unique_ptr<TapedStudent> taped_;
   long long next_due_ = 0;

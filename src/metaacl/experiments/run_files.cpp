@@ -2,13 +2,19 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <map>
 
 #include "metaacl/core/error.hpp"
-#include "metaacl/experiments/folder_lock.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
+#include "metaacl/experiments/config.hpp"
+#include "metaacl/experiments/experiment_plan.hpp"
+#include "metaacl/experiments/folder_lock.hpp"
+#include "metaacl/experiments/run_checkpoint.hpp"
 #include "metaacl/store/codec.hpp"
+#include "metaacl/store/file_read.hpp"
 #include "metaacl/store/record_codec.hpp"
+#include "metaacl/store/sealed_file.hpp"
 
 namespace metaacl {
 namespace {
@@ -52,15 +58,42 @@ std::filesystem::path error_file(const std::filesystem::path& dir, const store::
   return run_path(dir / "errors", key).replace_extension(".txt");
 }
 
-void write_record_file(const std::filesystem::path& dir, const store::RunRecord& record) {
-  write_bytes_atomically(record_file(dir, record.key), store::encode_run_record(record));
+std::uint64_t experiment_identity(const ExperimentConfig& config) {
+  return fingerprint_hash(to_json(config).dump());
 }
 
-store::RunRecord read_record_file(const std::filesystem::path& path) {
+void write_record_file(const std::filesystem::path& dir, const store::RunRecord& record,
+                       std::uint64_t identity) {
+  write_bytes_atomically(
+      record_file(dir, record.key),
+      store::seal(store::SealedKind::kRunRecord, identity, store::encode_run_record(record)));
+}
+
+store::RunRecord read_record_file(const std::filesystem::path& path, std::uint64_t identity) {
+  RecordFile file = read_record_file_unchecked(path);
+  if (!file.legacy && file.identity != identity) {
+    throw InvalidArgument(fmt::format(
+        "{} is the record of another experiment (written for {:016x}, this one is {:016x}); "
+        "it was copied in from elsewhere: remove it (run or collect computes or imports the "
+        "run again)",
+        path.string(), file.identity, identity));
+  }
+  return std::move(file.record);
+}
+
+RecordFile read_record_file_unchecked(const std::filesystem::path& path) {
   try {
-    return store::decode_run_record(read_file_bytes(path));
+    store::Unsealed unsealed = store::unseal(store::SealedKind::kRunRecord,
+                                             read_file_bytes(path, "a run record"));
+    RecordFile file{unsealed.legacy, unsealed.identity, store::decode_run_record(unsealed.payload)};
+    const double wall = file.record.wall_time_s;
+    if (!std::isfinite(wall) || wall < 0)
+      throw store::StoreError(fmt::format("its wall time {} s is not a time >= 0", wall));
+    return file;
   } catch (const store::StoreError& e) {
-    throw InvalidArgument(fmt::format("{}: not a whole run record ({})", path.string(), e.what()));
+    throw InvalidArgument(fmt::format("{}: not a whole run record ({}); remove it to compute "
+                                      "the run again",
+                                      path.string(), e.what()));
   }
 }
 
@@ -77,23 +110,45 @@ std::vector<std::filesystem::path> record_files(const std::filesystem::path& dir
   return files;
 }
 
-int import_record_files(const std::filesystem::path& dir, store::ExperimentStore& store) {
+namespace {
+
+// The record at `path`, checked against the experiment: written for it (a sealed record) or,
+// for a record from before seals, of a run of its plan with that run's seed.
+store::RunRecord checked_record(const std::filesystem::path& dir, const std::filesystem::path& path,
+                                const ExperimentPlan& plan, std::uint64_t identity) {
+  store::RunRecord record = read_record_file(path, identity);
+  const store::RunKey& key = record.key;
+  if (record_file(dir, key) != path) {
+    throw InvalidArgument(fmt::format("{} holds the run {}/{}/{}: it belongs elsewhere",
+                                      path.string(), key.phase, key.condition, key.student));
+  }
+  const RunSpec* spec = plan.find(key);
+  if (!spec || spec->seed != record.seed) {
+    throw InvalidArgument(fmt::format(
+        "{} is the record of another experiment ({}): remove it (run or collect computes or "
+        "imports the run again)",
+        path.string(), spec ? fmt::format("seed {}, this run's is {}", record.seed, spec->seed)
+                            : "a run this experiment does not have"));
+  }
+  return record;
+}
+
+}  // namespace
+
+int import_record_files(const std::filesystem::path& dir, store::ExperimentStore& store,
+                        const ExperimentConfig& config) {
   const std::set<store::RunKey> finished = store.finished();
-  int imported = 0;
+  const ExperimentPlan plan = plan_experiment(config, dir);
+  const std::uint64_t identity = experiment_identity(config);
+  std::vector<store::RunRecord> records;  // every file checked before any is imported
   for (const std::string phase : {"classroom", "test"}) {
     for (const auto& path : record_files(dir, phase)) {
-      store::RunRecord record = read_record_file(path);
-      if (record_file(dir, record.key) != path) {
-        throw InvalidArgument(fmt::format("{} holds the run {}/{}/{}: it belongs elsewhere",
-                                          path.string(), record.key.phase, record.key.condition,
-                                          record.key.student));
-      }
-      if (finished.count(record.key)) continue;
-      store.save(record);
-      ++imported;
+      store::RunRecord record = checked_record(dir, path, plan, identity);
+      if (!finished.count(record.key)) records.push_back(std::move(record));
     }
   }
-  return imported;
+  for (const store::RunRecord& record : records) store.save(record);
+  return static_cast<int>(records.size());
 }
 
 void write_error_file(const std::filesystem::path& dir, const store::RunKey& key,
@@ -106,42 +161,76 @@ void write_error_file(const std::filesystem::path& dir, const store::RunKey& key
 std::optional<std::string> read_error_file(const std::filesystem::path& dir,
                                            const store::RunKey& key) {
   const std::filesystem::path path = error_file(dir, key);
-  if (!std::filesystem::exists(path)) return std::nullopt;
-  const std::vector<std::uint8_t> bytes = read_file_bytes(path);
+  std::error_code ignored;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(path, ignored))) return std::nullopt;
+  const std::vector<std::uint8_t> bytes = store::read_regular_file(path, "an error file", 1 << 20);
   std::string text(bytes.begin(), bytes.end());
   while (!text.empty() && text.back() == '\n') text.pop_back();
   return text;
 }
 
+std::filesystem::path history_snapshot(const std::filesystem::path& dir) {
+  return dir / "slurm" / "history.bin";
+}
+
 void write_history_snapshot(const std::filesystem::path& dir,
-                            const std::vector<Trajectory>& trajectories) {
+                            const std::vector<Trajectory>& trajectories, std::uint64_t identity) {
   store::Writer w;
   w.put(kHistoryMagic);
   w.put<std::uint64_t>(trajectories.size());
   for (const Trajectory& t : trajectories) w.put_bytes(store::encode_trajectory(t));
-  write_bytes_atomically(dir / "slurm" / "history.bin", w.take());
+  write_bytes_atomically(history_snapshot(dir),
+                         store::seal(store::SealedKind::kHistorySnapshot, identity, w.take()));
 }
 
-std::vector<Trajectory> read_history_files(const std::filesystem::path& dir) {
-  std::map<int, Trajectory> by_id;
-  const std::filesystem::path snapshot = dir / "slurm" / "history.bin";
-  if (std::filesystem::exists(snapshot)) {
-    try {
-      const std::vector<std::uint8_t> data = read_file_bytes(snapshot);
-      store::Reader r(data);
-      if (r.get<std::uint64_t>() != kHistoryMagic)
-        throw store::StoreError("not a metaacl history snapshot");
-      const auto count = r.get<std::uint64_t>();
-      for (std::uint64_t i = 0; i < count; ++i) {
-        Trajectory t = store::decode_trajectory(r.get_bytes());
-        by_id[t.id] = std::move(t);
-      }
-    } catch (const store::StoreError& e) {
-      throw InvalidArgument(fmt::format("{}: {}", snapshot.string(), e.what()));
+namespace {
+
+void read_snapshot(const std::filesystem::path& path, std::uint64_t identity,
+                   std::map<int, Trajectory>& by_id) {
+  const char* again = "submit again (metaacl run --executor slurm) to write it anew";
+  try {
+    const store::Unsealed unsealed = store::unseal(store::SealedKind::kHistorySnapshot,
+                                                   read_file_bytes(path, "a history snapshot"));
+    if (unsealed.legacy)
+      throw store::StoreError(fmt::format("written by a metaacl without checksums; {}", again));
+    if (unsealed.identity != identity) {
+      throw store::StoreError(fmt::format(
+          "the snapshot of another experiment (written for {:016x}, this one is {:016x}); {}",
+          unsealed.identity, identity, again));
     }
+    store::Reader r(unsealed.payload);
+    if (r.get<std::uint64_t>() != kHistoryMagic)
+      throw store::StoreError("not a metaacl history snapshot");
+    const auto count = r.get<std::uint64_t>();
+    for (std::uint64_t i = 0; i < count; ++i) {
+      Trajectory t = store::decode_trajectory(r.get_bytes());
+      by_id[t.id] = std::move(t);
+    }
+    if (!r.done()) throw store::StoreError("trailing bytes after the trajectories");
+  } catch (const store::StoreError& e) {
+    throw InvalidArgument(fmt::format("{}: {}", path.string(), e.what()));
   }
+}
+
+}  // namespace
+
+std::vector<Trajectory> read_history_files(const std::filesystem::path& dir,
+                                           const ExperimentConfig& config) {
+  const std::filesystem::path snapshot = history_snapshot(dir);
+  std::error_code ignored;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(snapshot, ignored))) {
+    throw InvalidArgument(fmt::format(
+        "{} does not exist: --executor slurm writes it (H as the database holds it) when it "
+        "submits the test phase; submit again (metaacl run --executor slurm with the same "
+        "file) to write it",
+        snapshot.string()));
+  }
+  std::map<int, Trajectory> by_id;
+  const std::uint64_t identity = experiment_identity(config);
+  read_snapshot(snapshot, identity, by_id);
+  const ExperimentPlan plan = plan_experiment(config, dir);
   for (const auto& path : record_files(dir, "classroom")) {
-    store::RunRecord record = read_record_file(path);
+    store::RunRecord record = checked_record(dir, path, plan, identity);
     if (record.trajectory) by_id[record.trajectory->id] = std::move(*record.trajectory);
   }
   std::vector<Trajectory> trajectories;
@@ -154,8 +243,9 @@ int import_record_files(const std::filesystem::path& dir) {
   // While another process writes the folder, it is the one to import.
   const std::optional<FolderLock> lock = FolderLock::try_take(dir);
   if (!lock) return 0;
-  store::ExperimentStore store(dir / "experiment.db");
-  return import_record_files(dir, store);
+  const std::filesystem::path db = dir / "experiment.db";
+  store::ExperimentStore store(db);
+  return import_record_files(dir, store, read_saved_config(store, db));
 }
 
 }  // namespace metaacl

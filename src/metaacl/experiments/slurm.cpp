@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
@@ -13,6 +12,7 @@
 #include "metaacl/experiments/experiment_plan.hpp"
 #include "metaacl/experiments/run_files.hpp"
 #include "metaacl/experiments/shell_command.hpp"
+#include "metaacl/store/file_read.hpp"
 
 namespace metaacl {
 namespace {
@@ -23,7 +23,55 @@ std::string shell_quote(const std::string& text) {
   return quoted + "'";
 }
 
-void check_options(const SlurmOptions& o) {
+// A task list or submissions.json larger than this is not one metaacl wrote (a million runs
+// take about 40 MB).
+constexpr std::uint64_t kMaxListBytes = std::uint64_t{1} << 28;
+
+// Characters an #SBATCH word may hold unquoted (anything else is quoted, sbatch_word).
+constexpr const char* kPlainWord =
+    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._,:=+@%/-";
+
+// sbatch reads the rest of an #SBATCH line as shell-like words: quotes group characters, a
+// backslash escapes the next one, an unquoted '#' starts a comment and the line ends at a
+// newline (Slurm 22.05, src/sbatch/opt.c, _get_argument). A word with a space, a quote or a '#'
+// is therefore written in double quotes, '"' and '\' escaped; a newline cannot be written at
+// all and is refused before (check_text).
+std::string sbatch_word(const std::string& word) {
+  if (word.find_first_not_of(kPlainWord) == std::string::npos) return word;
+  std::string quoted = "\"";
+  for (const char c : word) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+// Refuses a control character (a newline ends the #SBATCH line: what follows would be a shell
+// command of the job script).
+void check_text(const std::string& what, const std::string& value) {
+  for (const char c : value) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) {
+      throw InvalidArgument(fmt::format(
+          "{} {:?} holds a control character (byte 0x{:02x}); a Slurm job script cannot carry "
+          "it",
+          what, value, byte));
+    }
+  }
+}
+
+// A Slurm name (partition, account): letters, digits and ._,+- (a comma lists partitions).
+void check_name(const std::string& flag, const std::string& value) {
+  check_text(flag, value);
+  if (value.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
+                              "._,+-") != std::string::npos) {
+    throw InvalidArgument(fmt::format(
+        "{} {:?} is not a Slurm name (letters, digits and . _ , + - only)", flag, value));
+  }
+}
+
+void check_options(const SlurmOptions& o, const ExperimentConfig& config,
+                   const std::filesystem::path& dir) {
   if (o.cpus_per_task < 1)
     throw InvalidArgument(fmt::format("--slurm-cpus-per-task {} must be >= 1", o.cpus_per_task));
   static const std::regex time_format(R"(^(\d+-)?\d+(:\d{1,2}){0,2}$)");
@@ -31,13 +79,38 @@ void check_options(const SlurmOptions& o) {
     throw InvalidArgument(
         fmt::format("--slurm-time '{}' is not a Slurm time (MM, HH:MM:SS or D-HH:MM:SS)", o.time));
   }
+  static const std::regex mem_format(R"(^\d+[KMGT]?$)");
+  if (!o.mem.empty() && !std::regex_match(o.mem, mem_format)) {
+    check_text("--slurm-mem", o.mem);
+    throw InvalidArgument(
+        fmt::format("--slurm-mem '{}' is not a Slurm size (a number, then K, M, G or T)", o.mem));
+  }
+  check_name("--slurm-partition", o.partition);
+  check_name("--slurm-account", o.account);
   for (const std::string& arg : o.extra_args) {
-    if (arg.rfind("-", 0) != 0 || arg.find('\n') != std::string::npos)
+    check_text("--slurm-arg", arg);
+    if (arg.rfind("-", 0) != 0)
       throw InvalidArgument(
           fmt::format("--slurm-arg '{}' must be one sbatch option (--name=value)", arg));
   }
+  check_text("name", config.name);
+  const std::string out = std::filesystem::absolute(dir).string();
+  check_text("--out", out);
+  if (out.find('\\') != std::string::npos) {  // sbatch ignores every %A, %a, %j of such a path
+    throw InvalidArgument(fmt::format(
+        "--out {:?} holds a backslash, which turns off Slurm's log file names (%A, %a)", out));
+  }
   if (o.metaacl.empty() || !o.metaacl.is_absolute())
     throw InvalidArgument("the metaacl binary's absolute path is needed for the job scripts");
+  check_text("the metaacl binary", o.metaacl.string());
+}
+
+// A log file name for --output: '%' of the folder's path doubled, so that Slurm reads only the
+// pattern's own (%A, %a, %j).
+std::string log_pattern(const std::filesystem::path& logs, const std::string& name) {
+  std::string path;
+  for (const char c : logs.string()) path += c == '%' ? std::string("%%") : std::string(1, c);
+  return path + "/" + name;
 }
 
 int next_submission_number(const std::filesystem::path& dir) {
@@ -45,30 +118,31 @@ int next_submission_number(const std::filesystem::path& dir) {
   return previous.empty() ? 1 : previous.back().number + 1;
 }
 
-// The #SBATCH header shared by the three scripts.
+// The #SBATCH header shared by the three scripts; every value checked (check_options) and
+// written as one sbatch word.
 std::string header(const ExperimentConfig& config, const std::filesystem::path& dir,
                    const SlurmOptions& o, const std::string& job, int tasks, int number) {
   const std::filesystem::path logs = dir / "slurm" / "logs";
   std::string h = "#!/bin/bash\n";
-  h += fmt::format("#SBATCH --job-name=metaacl-{}-{}\n", config.name.empty() ? "run" : config.name,
-                   job);
+  auto line = [&h](const std::string& option) { h += "#SBATCH " + sbatch_word(option) + "\n"; };
+  line(fmt::format("--job-name=metaacl-{}-{}", config.name.empty() ? "run" : config.name, job));
   if (tasks > 0) {
-    h += fmt::format("#SBATCH --array=0-{}\n", tasks - 1);
-    h += fmt::format("#SBATCH --output={}/{}-{}-%A_%a.out\n", logs.string(), job, number);
+    line(fmt::format("--array=0-{}", tasks - 1));
+    line("--output=" + log_pattern(logs, fmt::format("{}-{}-%A_%a.out", job, number)));
   } else {
-    h += fmt::format("#SBATCH --output={}/{}-{}-%j.out\n", logs.string(), job, number);
+    line("--output=" + log_pattern(logs, fmt::format("{}-{}-%j.out", job, number)));
   }
-  h += fmt::format("#SBATCH --cpus-per-task={}\n", tasks > 0 ? o.cpus_per_task : 1);
-  if (!o.partition.empty()) h += fmt::format("#SBATCH --partition={}\n", o.partition);
-  if (!o.time.empty()) h += fmt::format("#SBATCH --time={}\n", o.time);
-  if (!o.mem.empty()) h += fmt::format("#SBATCH --mem={}\n", o.mem);
-  if (!o.account.empty()) h += fmt::format("#SBATCH --account={}\n", o.account);
-  h += "#SBATCH --open-mode=append\n";
+  line(fmt::format("--cpus-per-task={}", tasks > 0 ? o.cpus_per_task : 1));
+  if (!o.partition.empty()) line("--partition=" + o.partition);
+  if (!o.time.empty()) line("--time=" + o.time);
+  if (!o.mem.empty()) line("--mem=" + o.mem);
+  if (!o.account.empty()) line("--account=" + o.account);
+  line("--open-mode=append");
   if (tasks > 0) {
-    h += fmt::format("#SBATCH --signal=B:TERM@{}\n", o.signal_seconds);
-    h += "#SBATCH --requeue\n";
+    line(fmt::format("--signal=B:TERM@{}", o.signal_seconds));
+    line("--requeue");
   }
-  for (const std::string& arg : o.extra_args) h += fmt::format("#SBATCH {}\n", arg);
+  for (const std::string& arg : o.extra_args) line(arg);
   return h;
 }
 
@@ -118,7 +192,7 @@ void write_task_list(const std::filesystem::path& path, const std::vector<const 
 
 // Runs sbatch --parsable and returns the job id it prints.
 std::string sbatch(const std::string& command) {
-  const auto [status, output] = run_shell_command(command + " 2>&1");
+  const auto [status, output] = run_shell_command(command + " 2>&1", slurm_timeout_seconds(120));
   if (status != 0 || output.empty()) {
     throw InvalidArgument(fmt::format("sbatch refused the job ({}): {}", command,
                                       output.empty() ? "no output" : output));
@@ -148,10 +222,12 @@ nlohmann::json to_json(const SlurmSubmission& submission) {
 std::vector<SlurmSubmission> read_submissions(const std::filesystem::path& dir) {
   const std::filesystem::path path = dir / "slurm" / "submissions.json";
   std::vector<SlurmSubmission> submissions;
-  if (!std::filesystem::exists(path)) return submissions;
+  std::error_code ignored;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(path, ignored))) return submissions;
+  const std::vector<std::uint8_t> bytes =
+      store::read_regular_file(path, "a list of Slurm submissions", kMaxListBytes);
   try {
-    std::ifstream in(path);
-    for (const auto& s : nlohmann::json::parse(in)) {
+    for (const auto& s : nlohmann::json::parse(bytes)) {
       SlurmSubmission submission;
       submission.number = s.at("number").get<int>();
       for (const auto& j : s.at("jobs")) {
@@ -170,8 +246,9 @@ std::vector<SlurmSubmission> read_submissions(const std::filesystem::path& dir) 
 }
 
 store::RunKey read_task(const std::filesystem::path& task_list, int index) {
-  std::ifstream in(task_list);
-  if (!in) throw InvalidArgument(fmt::format("cannot read the task list {}", task_list.string()));
+  const std::vector<std::uint8_t> bytes =
+      store::read_regular_file(task_list, "a task list", kMaxListBytes);
+  std::istringstream in(std::string(bytes.begin(), bytes.end()));
   std::string line;
   for (int i = 0; std::getline(in, line); ++i) {
     if (i != index) continue;
@@ -194,7 +271,7 @@ store::RunKey read_task(const std::filesystem::path& task_list, int index) {
 
 SlurmSubmission submit_to_slurm(const ExperimentConfig& config, const std::filesystem::path& dir,
                                 const SlurmOptions& options) {
-  check_options(options);
+  check_options(options, config, dir);
   if (config.online_history()) {
     throw InvalidArgument(
         "history: online runs its waves one after another, each reading the trajectories of the "
@@ -218,7 +295,7 @@ SlurmSubmission submit_to_slurm(const ExperimentConfig& config, const std::files
     }
     if (todo.empty()) continue;
     if (phase == "test") {  // H as the database holds it now; tasks add the classroom's records
-      write_history_snapshot(root, history_trajectories(config, *store));
+      write_history_snapshot(root, history_trajectories(config, *store), experiment_identity(config));
     }
     SlurmJob job;
     job.phase = phase;

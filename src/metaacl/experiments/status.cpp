@@ -11,6 +11,7 @@
 #include "metaacl/experiments/config.hpp"
 #include "metaacl/experiments/experiment_plan.hpp"
 #include "metaacl/experiments/online_history.hpp"
+#include "metaacl/experiments/run_checkpoint.hpp"
 #include "metaacl/experiments/run_files.hpp"
 #include "metaacl/experiments/shell_command.hpp"
 #include "metaacl/experiments/slurm.hpp"
@@ -19,9 +20,10 @@ namespace metaacl {
 namespace {
 
 std::string run_squeue(const std::string& job_ids) {
-  const ShellOutput result =
-      run_shell_command("squeue -h -o '%i|%T' -j " + job_ids + " 2>/dev/null");
-  if (result.status != 0) throw std::runtime_error("squeue failed");
+  const ShellOutput result = run_shell_command(
+      "squeue -h -o '%i|%T' -j " + job_ids + " 2>/dev/null", slurm_timeout_seconds(30));
+  if (result.status != 0)
+    throw std::runtime_error(fmt::format("squeue failed (exit status {})", result.status));
   return result.output;
 }
 
@@ -108,7 +110,8 @@ ExperimentStatus experiment_status(const std::filesystem::path& dir, const Squeu
           (squeue ? squeue : run_squeue)(fmt::format("{}", fmt::join(ids, ",")));
       running = slurm_running(submissions.back(), lines, status.jobs);
       status.slurm_answered = true;
-    } catch (const std::exception&) {
+    } catch (const std::exception& e) {
+      status.slurm_error = e.what();
       for (const SlurmJob& j : submissions.back().jobs)
         status.jobs.push_back({j.phase, j.job_id, j.tasks, {}});
     }
@@ -133,7 +136,7 @@ ExperimentStatus experiment_status(const std::filesystem::path& dir, const Squeu
         ++c.failed;
         c.errors.emplace_back(spec.key.student, *error);
       } else if (status.slurm_answered ? running.count(spec.key) > 0
-                                       : std::filesystem::exists(checkpoint_dir(dir, spec.key))) {
+                                       : latest_checkpoint_steps(checkpoint_dir(dir, spec.key))) {
         ++c.running;
       } else {
         ++c.pending;
@@ -181,7 +184,7 @@ std::string to_text(const ExperimentStatus& status) {
       states.push_back(fmt::format("{} {}", count, state));
     text += fmt::format("slurm job {} ({}, {} task{}): {}\n", job.job_id.empty() ? "-" : job.job_id,
                         job.phase, job.tasks, job.tasks == 1 ? "" : "s",
-                        !status.slurm_answered ? "squeue did not answer"
+                        !status.slurm_answered ? "squeue did not answer: " + status.slurm_error
                         : states.empty()       ? "not in the queue (ended)"
                                                : fmt::format("{}", fmt::join(states, ", ")));
   }
@@ -218,7 +221,8 @@ nlohmann::json to_json(const ExperimentStatus& status) {
         {{"phase", job.phase}, {"job_id", job.job_id}, {"tasks", job.tasks}, {"states", states}});
   }
   return {{"conditions", conditions},
-          {"slurm", {{"answered", status.slurm_answered}, {"jobs", jobs}}},
+          {"slurm",
+           {{"answered", status.slurm_answered}, {"error", status.slurm_error}, {"jobs", jobs}}},
           {"remaining_core_hours", status.remaining_core_hours},
           {"remaining_complete", status.remaining_complete},
           {"online_waves", status.online_waves},

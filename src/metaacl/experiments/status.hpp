@@ -30,6 +30,7 @@ struct ExperimentStatus {
   std::vector<ConditionStatus> conditions;
   std::vector<SlurmJobStatus> jobs;  // the latest submission's jobs
   bool slurm_answered = false;
+  std::string slurm_error;  // why squeue gave no answer (when it was asked and did not)
   double remaining_core_hours = 0.0;  // over the conditions whose cost is known
   bool remaining_complete = true;     // false when a condition's cost is unknown
   // An online history (history: online): its waves, and how many of the first ones are whole.
@@ -38,7 +39,8 @@ struct ExperimentStatus {
 };
 
 // `squeue(job_ids)` returns squeue's "%i|%T" lines for those jobs, or throws when it does not
-// answer (the default runs `squeue -h -o '%i|%T' -j ids`).
+// answer (the default runs `squeue -h -o '%i|%T' -j ids`, stopped after
+// slurm_timeout_seconds(30)).
 using SqueueRunner = std::function<std::string(const std::string& job_ids)>;
 ExperimentStatus experiment_status(const std::filesystem::path& dir,
                                    const SqueueRunner& squeue = {});

@@ -112,9 +112,16 @@ void fit_ranges(const std::vector<Figure::Series>& series, bool fixed_x, bool fi
   }
 }
 
+// cairo's write function: appends to the std::vector<std::uint8_t> `closure`.
+cairo_status_t append_bytes(void* closure, const unsigned char* data, unsigned int length) {
+  auto* bytes = static_cast<std::vector<std::uint8_t>*>(closure);
+  bytes->insert(bytes->end(), data, data + length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
 }  // namespace
 
-void Figure::save_png(const std::filesystem::path& path) const {
+std::vector<std::uint8_t> Figure::png() const {
   Plane plane;
   plane.x_low = x_low_, plane.x_high = x_high_, plane.y_low = y_low_, plane.y_high = y_high_;
   fit_ranges(series_, has_x_range_, has_y_range_, plane);
@@ -140,12 +147,15 @@ void Figure::save_png(const std::filesystem::path& path) const {
   draw_frame_and_legend(cr, plane, series_, !categories_.empty());
 
   cairo_destroy(cr);
-  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
+  std::vector<std::uint8_t> bytes;
+  const cairo_status_t status = cairo_surface_write_to_png_stream(surface, append_bytes, &bytes);
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS) {
     throw std::runtime_error(
-        fmt::format("cannot write {}: {}", path.string(), cairo_status_to_string(status)));
+        fmt::format("cannot encode the figure '{}' as PNG: {}", title_,
+                    cairo_status_to_string(status)));
   }
+  return bytes;
 }
 
 }  // namespace metaacl::plot

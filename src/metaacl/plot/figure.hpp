@@ -3,6 +3,7 @@
 // experiment plots; not a general plotting library.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -39,8 +40,10 @@ class Figure {
                  double half_width = 0.25);
   void vertical_line(double x, Color color, const std::string& label = "", bool dashed = true);
 
-  // Throws std::runtime_error naming the path when the PNG cannot be written.
-  void save_png(const std::filesystem::path& path) const;
+  // The figure drawn and encoded as PNG, for the caller to write (the experiment plots write
+  // it to a temporary file and rename it into place: experiments/atomic_file.hpp). Throws
+  // std::runtime_error when cairo cannot encode it.
+  std::vector<std::uint8_t> png() const;
 
  // What a figure holds: plot/figure_drawing.hpp, internal to the plot module.
   struct Series;

@@ -25,7 +25,9 @@ TEST(FigureTest, WritesAPngOfTheRequestedSize) {
   figure.points({0.5, 1.5}, {1, 2}, palette(1), 4, "points", Marker::kTriangle);
   figure.vertical_line(1.0, {0, 0, 0, 1}, "marker");
   const auto path = testing::scratch_path("figure.png");
-  figure.save_png(path);
+  const std::vector<std::uint8_t> png = figure.png();
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
   std::ifstream file(path, std::ios::binary);
   std::vector<unsigned char> header(24);
   file.read(reinterpret_cast<char*>(header.data()), 24);
@@ -55,9 +57,11 @@ TEST(FigureTest, WritesAPngOfTheRequestedSize) {
   std::filesystem::remove(path);
 }
 
-TEST(FigureTest, AnUnwritablePathIsAnError) {
+TEST(FigureTest, EncodesWithoutWritingAFile) {
   Figure figure(100, 100, "", "", "");
-  EXPECT_THROW(figure.save_png("/nonexistent-folder/figure.png"), std::runtime_error);
+  const std::vector<std::uint8_t> png = figure.png();
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(std::string(png.begin() + 1, png.begin() + 4), "PNG");
 }
 
 }  // namespace

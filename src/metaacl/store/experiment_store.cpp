@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string_view>
 
@@ -46,6 +47,14 @@ void read_row(const Database& db, const char* table, const Statement& row, int r
     throw StoreError(fmt::format("{}: table {}, row {}: {}", db.path().string(), table,
                                  row.column_int(rowid_column), error.what()));
   }
+}
+
+// A wall time in seconds: finite and >= 0 (NaN would be stored as NULL, a huge or negative one
+// would make every estimate built on it meaningless).
+double checked_wall_time(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0)
+    throw StoreError(fmt::format("column wall_time_s holds {}, not a time >= 0 s", seconds));
+  return seconds;
 }
 
 }  // namespace
@@ -128,6 +137,10 @@ std::set<RunKey> ExperimentStore::finished() {
 }
 
 void ExperimentStore::save(const RunRecord& r) {
+  if (!std::isfinite(r.wall_time_s) || r.wall_time_s < 0) {
+    throw StoreError(fmt::format("run {}/{}/{}: its wall time {} s is not a time >= 0; not stored",
+                                 r.key.phase, r.key.condition, r.key.student, r.wall_time_s));
+  }
   std::lock_guard lock(mutex_);
   Transaction transaction(db_);
   {
@@ -198,7 +211,7 @@ std::vector<RunRecord> ExperimentStore::runs(const std::string& phase) {
       r.seed = static_cast<std::uint64_t>(statement.column_int(3));
       r.final_score = statement.column_double(4);
       r.episodes = statement.column_int(5);
-      r.wall_time_s = statement.column_double(6);
+      r.wall_time_s = checked_wall_time(statement.column_double(6));
       if (!statement.column_is_null(7)) r.selected = static_cast<int>(statement.column_int(7));
       if (!statement.column_is_null(8))
         r.neighbours = split_ints(statement.column_text(8), "neighbours");

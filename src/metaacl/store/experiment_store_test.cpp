@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "metaacl/testing/scratch_path.hpp"
@@ -152,6 +153,8 @@ TEST(ExperimentStore, AStoredValueThatDoesNotParseNamesTheDatabaseTableAndRow) {
   expect_row_error("row_kc_text", "UPDATE runs SET pretest_kc = 'x'",
                    "column pretest_kc holds text 'x', not a blob");
   expect_row_error("row_curve", "UPDATE curves SET score = 'high'", "table curves, row 1");
+  expect_row_error("row_wall_negative", "UPDATE runs SET wall_time_s = -1e300",
+                   "table runs, row 1: column wall_time_s holds -1e+300, not a time >= 0 s");
   expect_row_error("row_trajectory",
                    "INSERT INTO trajectories (student, data) VALUES (1, x'00010203')",
                    "table trajectories, row 1", true);
@@ -219,6 +222,34 @@ TEST(ExperimentStore, RefusesAFileThatIsNotAMetaaclDatabase) {
   }
   std::ofstream(dir / "text.db") << "not sqlite at all";
   EXPECT_THROW(ExperimentStore(dir / "text.db", Database::Mode::kReadOnly), StoreError);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ExperimentStore, RefusesAWallTimeThatIsNotATimeAndAFileThatIsNotAFile) {
+  const auto dir = testing::scratch_path("store_wall");
+  std::filesystem::create_directories(dir);
+  ExperimentStore store(dir / "experiment.db");
+  for (const double wall : {std::nan(""), -1.0}) {
+    RunRecord record;
+    record.key = {"test", "A", 0};
+    record.wall_time_s = wall;
+    try {
+      store.save(record);
+      FAIL() << "wall time " << wall << " stored";
+    } catch (const StoreError& e) {
+      EXPECT_NE(std::string(e.what()).find("test/A/0: its wall time"), std::string::npos);
+    }
+  }
+  EXPECT_TRUE(store.finished().empty());
+  std::filesystem::create_directories(dir / "folder.db");
+  try {
+    ExperimentStore(dir / "folder.db", Database::Mode::kReadOnly);
+    FAIL();
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("folder.db is a folder, not a database file"),
+              std::string::npos);
+  }
+  EXPECT_THROW(ExperimentStore("/dev/zero", Database::Mode::kReadOnly), StoreError);
   std::filesystem::remove_all(dir);
 }
 

@@ -5,6 +5,8 @@
 
 #include <fstream>
 
+#include "metaacl/store/file_read.hpp"
+
 namespace metaacl::store {
 
 Statement::Statement(sqlite3* db, std::string_view sql) : db_(db), sql_(sql) {
@@ -109,6 +111,9 @@ bool Statement::column_is_null(int index) const {
 }
 
 Database::Database(const std::filesystem::path& path, Mode mode) : path_(path), mode_(mode) {
+  // SQLite would block on a FIFO and read a device; a folder gives "unable to open".
+  if (const std::string is = not_a_regular_file(path); !is.empty() && is != "missing")
+    throw StoreError(fmt::format("{} is {}, not a database file", path.string(), is));
   const int flags =
       mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   if (sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
@@ -145,6 +150,7 @@ Database::~Database() {
 
 bool write_ahead_log_missing(const std::filesystem::path& db) {
   // The file format's bytes 18 and 19 (write and read versions) are 2 in WAL mode.
+  if (!not_a_regular_file(db).empty()) return false;  // opening it says what it is
   std::ifstream file(db, std::ios::binary);
   char header[20] = {};
   if (!file.read(header, sizeof(header))) return false;
