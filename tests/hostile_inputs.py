@@ -1,5 +1,7 @@
 #!/usr/bin/env python3
-"""The hostile-input matrix: malformed files, flags, --set values and damaged result folders.
+"""The hostile-input matrix: malformed files, flags, --set values and damaged result folders;
+special, truncated, tampered and foreign files, job-script strings and lock files
+(hostile_files.py).
 
 Every case must give a clear error: exit status 1 or 2 (never 0, never a signal), within 20 s
 (times METAACL_TEST_SLOWDOWN, which make test-sanitize sets),
@@ -12,9 +14,12 @@ import hashlib
 import os
 import shutil
 import sqlite3
+import stat
 import subprocess
 import sys
 import tempfile
+
+import hostile_files
 
 # A library's raw text reaching the user means a check is missing.
 RAW_TEXTS = ["bad conversion", "operator[]", "json.exception", "stoi", "stoul", "bad_alloc",
@@ -123,7 +128,7 @@ def config_cases():
         (condition("teacher: random, adr_steps: [0.1, 0.1]"), "adr_steps is not an option of teacher random"),
         (condition("teacher: random, random_ratio: 0.3"), "random_ratio is not an option of teacher random"),
         (condition("teacher: adr, adr_steps: [.nan, -5]"), "adr_steps"),
-        (condition("teacher: adr, adr_steps: [0.1]"), "adr_steps must hold one step per task dimension"),
+        (condition("teacher: adr, adr_steps: [0.1]"), "adr_steps = [0.1] has 1 entries: give one step per task dimension"),
         (condition("teacher: adr, adr_steps: [2, 2]"), "adr_steps"),
         (condition("teacher: adr, adr_steps: [0, 0.1]"), "adr_steps"),
         (condition("teacher: adr, adr_threshold: 1.5"), "adr_threshold"),
@@ -262,6 +267,8 @@ def damaged_store_cases(finished, work):
         ("a trajectory of the wrong student", "UPDATE trajectories SET student = student + 100", "history", "says it is student"),
         ("no runs table", "DROP TABLE runs", "report", "not a metaacl experiment database"),
         ("samples that are text", "UPDATE samples SET data = 'x'", "report", "table samples"),
+        ("a negative wall time", f"UPDATE runs SET wall_time_s = -1e300 WHERE {FIRST_TEST_RUN}", "status",
+         "column wall_time_s holds -1e+300, not a time >= 0 s"),
     ]:
         folder = os.path.join(work, "damaged_" + name.replace(" ", "_"))
         shutil.copytree(finished, folder)
@@ -284,15 +291,26 @@ def damaged_store_cases(finished, work):
 
 
 def folder_digest(path):
-    if not os.path.exists(path):
+    """What a folder holds, without following links or reading what is not a regular file
+    (a case may put a FIFO or a link to /dev/zero there). .metaacl.lock is left out: it says
+    who last held the folder, not what the folder holds."""
+    if not os.path.lexists(path):
         return None
     digest = hashlib.sha256()
     for root, dirs, files in sorted(os.walk(path)):
         dirs.sort()
-        for name in sorted(files):
+        for name in sorted(files + [d for d in dirs if os.path.islink(os.path.join(root, d))]):
+            if name == ".metaacl.lock":
+                continue
             full = os.path.join(root, name)
             digest.update(full.encode())
-            digest.update(open(full, "rb").read())
+            info = os.lstat(full)
+            if stat.S_ISLNK(info.st_mode):
+                digest.update(b"link:" + os.readlink(full).encode())
+            elif stat.S_ISREG(info.st_mode):
+                digest.update(open(full, "rb").read())
+            else:
+                digest.update(f"mode:{info.st_mode}".encode())
     return digest.hexdigest()
 
 
@@ -357,6 +375,11 @@ def main():
         cases.append(("a DRL experiment without libmetaacl_drl.so", ["run", walker, "--out", drl_out],
                       "Box2D students need libmetaacl_drl.so", [drl_out],
                       {"METAACL_DRL_LIBRARY": os.path.join(work, "nowhere", "libmetaacl_drl.so")}))
+        # Files that are not what they should be, strings that would reach a job script, lock
+        # files that are not metaacl's (tests/hostile_files.py).
+        cases += hostile_files.special_file_cases(metaacl, work, cfg)
+        cases += hostile_files.slurm_string_cases(cfg, work)
+        cases += hostile_files.lock_cases(cfg, work)
         failures = 0
         for name, argv, expected, watched, *env in cases:
             reason = check(metaacl, name, argv, expected, watched, *env)

@@ -103,8 +103,11 @@ std::vector<std::filesystem::path> record_files(const std::filesystem::path& dir
   const std::filesystem::path root = dir / "records" / escape(phase);
   if (!std::filesystem::is_directory(root)) return files;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".run")
-      files.push_back(entry.path());
+    if (entry.path().extension() != ".run") continue;
+    // A folder, FIFO or device named like a record is not skipped silently (the run would be
+    // computed again while something else holds its place).
+    store::require_regular_file(entry.path(), "a run record");
+    files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
   return files;
@@ -133,20 +136,29 @@ store::RunRecord checked_record(const std::filesystem::path& dir, const std::fil
   return record;
 }
 
-}  // namespace
-
-int import_record_files(const std::filesystem::path& dir, store::ExperimentStore& store,
-                        const ExperimentConfig& config) {
+// The records whose run `store` lacks, every file checked first: one foreign or damaged file
+// imports nothing.
+std::vector<store::RunRecord> unimported_records(const std::filesystem::path& dir,
+                                                 store::ExperimentStore& store,
+                                                 const ExperimentConfig& config) {
   const std::set<store::RunKey> finished = store.finished();
   const ExperimentPlan plan = plan_experiment(config, dir);
   const std::uint64_t identity = experiment_identity(config);
-  std::vector<store::RunRecord> records;  // every file checked before any is imported
+  std::vector<store::RunRecord> records;
   for (const std::string phase : {"classroom", "test"}) {
     for (const auto& path : record_files(dir, phase)) {
       store::RunRecord record = checked_record(dir, path, plan, identity);
       if (!finished.count(record.key)) records.push_back(std::move(record));
     }
   }
+  return records;
+}
+
+}  // namespace
+
+int import_record_files(const std::filesystem::path& dir, store::ExperimentStore& store,
+                        const ExperimentConfig& config) {
+  const std::vector<store::RunRecord> records = unimported_records(dir, store, config);
   for (const store::RunRecord& record : records) store.save(record);
   return static_cast<int>(records.size());
 }
@@ -243,9 +255,17 @@ int import_record_files(const std::filesystem::path& dir) {
   // While another process writes the folder, it is the one to import.
   const std::optional<FolderLock> lock = FolderLock::try_take(dir);
   if (!lock) return 0;
+  // Checked through a reader first: a refused file leaves the database byte for byte as it was.
   const std::filesystem::path db = dir / "experiment.db";
+  std::vector<store::RunRecord> records;
+  {
+    store::ExperimentStore reader(db, store::Database::Mode::kReadOnly);
+    records = unimported_records(dir, reader, read_saved_config(reader, db));
+  }
+  if (records.empty()) return 0;
   store::ExperimentStore store(db);
-  return import_record_files(dir, store, read_saved_config(store, db));
+  for (const store::RunRecord& record : records) store.save(record);
+  return static_cast<int>(records.size());
 }
 
 }  // namespace metaacl

@@ -239,8 +239,12 @@ std::vector<SlurmSubmission> read_submissions(const std::filesystem::path& dir) 
       submissions.push_back(std::move(submission));
     }
   } catch (const nlohmann::json::exception& e) {
-    throw InvalidArgument(
-        fmt::format("{}: not a list of submissions ({})", path.string(), e.what()));
+    // nlohmann's text starts "[json.exception.parse_error.101] ": only what follows is said.
+    const std::string reason = e.what();
+    const auto bracket = reason.find("] ");
+    throw InvalidArgument(fmt::format(
+        "{}: not a list of submissions ({}); it is written by metaacl run --executor slurm",
+        path.string(), bracket == std::string::npos ? reason : reason.substr(bracket + 2)));
   }
   return submissions;
 }

@@ -89,6 +89,7 @@ void count_online_waves(const ExperimentConfig& config, const ExperimentPlan& pl
 
 ExperimentStatus experiment_status(const std::filesystem::path& dir, const SqueueRunner& squeue) {
   const ExperimentConfig config = saved_config(dir);
+  const std::vector<SlurmSubmission> submissions = read_submissions(dir);  // before any write
   import_record_files(dir);
   store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
   const ExperimentPlan plan = plan_experiment(config, dir);
@@ -99,7 +100,6 @@ ExperimentStatus experiment_status(const std::filesystem::path& dir, const Squeu
 
   ExperimentStatus status;
   std::set<store::RunKey> running;
-  const std::vector<SlurmSubmission> submissions = read_submissions(dir);
   if (!submissions.empty()) {
     std::vector<std::string> ids;
     for (const SlurmJob& job : submissions.back().jobs) {
