@@ -137,6 +137,28 @@ fi
 cmp "$work/whole/progress.csv" "$work/cut/progress.csv" || fail "resumed run differs"
 [ ! -e "$work/cut/checkpoint" ] || fail "checkpoints left after the run finished"
 
+# Reliability (docs/reliability.md): a second train into the same --out is refused by name while
+# the first one checkpoints; removing a checkpoint's tape.bin (as an old error said) no longer
+# leaves the run stuck: it starts over and gives the uninterrupted run's progress.csv.
+"$metaacl" train --teacher alp-gmm --episodes 60000 --eval-every 5000 --seed 3 --out "$work/dup" \
+  --checkpoint-every 2000 --quiet 2> /dev/null & pid=$!
+for _ in $(seq 200); do ls "$work/dup/checkpoint" 2>/dev/null | grep -q '^step-[0-9]*$' && break; sleep 0.05; done
+set +e
+"$metaacl" train --teacher alp-gmm --episodes 60000 --eval-every 5000 --seed 3 --out "$work/dup" \
+  --checkpoint-every 2000 --quiet 2> "$work/err"; second=$?
+kill -TERM "$pid"; wait "$pid"; first=$?
+set -e
+if [ "$first" -eq 75 ]; then
+  [ "$second" -ne 0 ] && grep -q "is being written by process $pid" "$work/err" ||
+    fail "a second train into one --out: $(cat "$work/err")"
+  rm "$work/dup/checkpoint"/step-*/tape.bin
+  "$metaacl" train --teacher alp-gmm --episodes 60000 --eval-every 5000 --seed 3 --out "$work/dup" \
+    --checkpoint-every 2000 --quiet 2> "$work/err" || fail "stuck after tape.bin was removed: $(cat "$work/err")"
+  cmp "$work/whole/progress.csv" "$work/dup/progress.csv" || fail "restarted run differs"
+else
+  echo "note: the first train finished before the second started"
+fi
+
 # A `run` interrupted mid-run says, when run again, which runs continue from their checkpoint
 # (as run-task does), and finishes with the uninterrupted experiment's runs.
 cat > "$work/cut.yaml" <<'YAML'
@@ -184,4 +206,27 @@ if "$metaacl" run "$repo/configs/quickstart.yaml" --out "$work/sl" --executor sl
 grep -q -- "--slurm-time" "$work/err" || fail "error does not name --slurm-time: $(cat "$work/err")"
 "$metaacl" status "$work/sl" | grep -q "| test | AGAIN-R | 0 of 12 | 0 | 12 | 0 |" || fail "status of a new folder"
 "$metaacl" status "$work/sl" --json | grep -q '"pending": 12' || fail "status --json"
+# A plot is replaced whole (a temporary file renamed into place), never rewritten in place: a
+# hard link to the old file keeps the old inode.
+ln "$work/tiny/plots/final_scores.png" "$work/old_plot.png"
+"$metaacl" report "$work/tiny" > /dev/null 2>&1 || fail "report failed"
+[ "$(stat -c %i "$work/tiny/plots/final_scores.png")" != "$(stat -c %i "$work/old_plot.png")" ] ||
+  fail "report rewrote final_scores.png in place"
+# status: an squeue that does not answer is stopped; an error text that is not UTF-8 still gives
+# JSON.
+mkdir -p "$work/bin"
+printf '#!/bin/sh\nsleep 600\n' > "$work/bin/squeue"; chmod +x "$work/bin/squeue"
+printf '[{"number": 1, "jobs": [{"phase": "classroom", "job_id": "41", "tasks": 24, "script": "",
+  "task_list": "%s", "command": ""}]}]\n' "$work/sl/slurm/classroom-1.tasks" > "$work/sl/slurm/submissions.json"
+mkdir -p "$work/sl/errors/test/AGAIN-R"
+printf 'bad byte \xff\xfe here\n' > "$work/sl/errors/test/AGAIN-R/0.txt"
+start=$SECONDS
+PATH="$work/bin:$PATH" METAACL_SLURM_TIMEOUT=1 timeout 30 "$metaacl" status "$work/sl" > "$work/st" ||
+  fail "status with a hanging squeue: $(cat "$work/st")"
+[ $((SECONDS - start)) -lt 15 ] || fail "status waited $((SECONDS - start)) s for squeue"
+grep -q "squeue did not answer: .*did not answer within 1 s" "$work/st" || fail "status: $(cat "$work/st")"
+PATH="$work/bin:$PATH" METAACL_SLURM_TIMEOUT=1 timeout 30 "$metaacl" status "$work/sl" --json > "$work/st.json" ||
+  fail "status --json with a non-UTF-8 error text"
+python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["slurm"]["answered"] is False' \
+  "$work/st.json" || fail "status --json is not JSON: $(head -c 300 "$work/st.json")"
 echo "cli tests passed"

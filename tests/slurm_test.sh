@@ -99,22 +99,24 @@ wait_job() {
   squeue; fail "job $job still queued after $limit s"
 }
 
-# Scenario 1: the toy (the whole quickstart with METAACL_SLURM_TEST_FULL=1, a reduced one else).
+# Scenario 1: the toy, in a folder whose name holds a space, quotes, '#' and '%' (quoted in the
+# #SBATCH lines as sbatch parses them, '%' doubled in the log names; docs/reliability.md) (the whole quickstart with METAACL_SLURM_TEST_FULL=1, a reduced one else).
+toy_slurm="$tmp/toy slurm #1 'q' 50%"
 toy_sets=(--set classroom.students=8 --set test.students=4 --set budget=40000
           --set eval_every=10000 --set pretest_at=10000)
 [[ ${METAACL_SLURM_TEST_FULL:-0} == 1 ]] && toy_sets=(--set jobs=0)
 "$metaacl" run "$repo/configs/quickstart.yaml" --out "$tmp/toy_local" "${toy_sets[@]}" --quiet --no-plots >/dev/null
-"$metaacl" run "$repo/configs/quickstart.yaml" --out "$tmp/toy_slurm" "${toy_sets[@]}" \
+"$metaacl" run "$repo/configs/quickstart.yaml" --out "$toy_slurm" "${toy_sets[@]}" \
   --executor slurm --slurm-time 00:10:00 > "$tmp/submit.txt"
 cat "$tmp/submit.txt"
 collect=$(awk '/submitted collect job/ {print $4}' "$tmp/submit.txt")
 [[ -n $collect ]] || fail "no collect job in: $(cat "$tmp/submit.txt")"
 wait_job "$collect" 900
-[[ -f $tmp/toy_slurm/report.json ]] || { cat "$tmp"/toy_slurm/slurm/logs/* | tail -20; fail "the collect job wrote no report"; }
+[[ -f $toy_slurm/report.json ]] || { cat "$toy_slurm"/slurm/logs/* | tail -20; fail "the collect job wrote no report"; }
 "$metaacl" report "$tmp/toy_local" --json --no-plots > "$tmp/local.json"
-"$metaacl" report "$tmp/toy_slurm" --json --no-plots > "$tmp/slurm.json"
+"$metaacl" report "$toy_slurm" --json --no-plots > "$tmp/slurm.json"
 diff "$tmp/local.json" "$tmp/slurm.json" || fail "the Slurm report differs from the local one"
-"$metaacl" status "$tmp/toy_slurm" | tee "$tmp/status.txt"
+"$metaacl" status "$toy_slurm" | tee "$tmp/status.txt"
 grep -qE '\| test \| AGAIN-R \| ([0-9]+) of \1 \|' "$tmp/status.txt" || fail "status does not count the finished runs"
 [[ -z ${METAACL_SLURM_TEST_REPORT:-} ]] || cp "$tmp/slurm.json" "$METAACL_SLURM_TEST_REPORT"
 echo "slurm_test: scenario 1 passed (identical report)"
