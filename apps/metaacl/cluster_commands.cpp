@@ -44,7 +44,8 @@ void run_task_command(const TaskOptions& options) {
   std::error_code ignored;
   if (std::filesystem::exists(std::filesystem::symlink_status(record, ignored))) {
     read_record_file(record, experiment_identity(config));  // refuses a damaged or foreign one
-    fmt::print(stderr, "metaacl run-task: {}/{}/{} is finished already (record {}); nothing to do\n",
+    fmt::print(stderr,
+               "metaacl run-task: {}/{}/{} is finished already (record {}); nothing to do\n",
                key.phase, key.condition, key.student, record.string());
     return;
   }

@@ -43,7 +43,8 @@ class CheckpointTrustTest : public ::testing::Test {
   }
   void write(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) const {
     std::ofstream(path, std::ios::binary | std::ios::trunc)
-        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+        .write(reinterpret_cast<const char*>(bytes.data()),
+               static_cast<std::streamsize>(bytes.size()));
   }
 
   std::filesystem::path dir_;
@@ -54,8 +55,9 @@ class CheckpointTrustTest : public ::testing::Test {
 TEST_F(CheckpointTrustTest, AChangedRewardIsRefusedNamingTheFolderToRemove) {
   std::vector<std::uint8_t> bytes = store::read_regular_file(step() / "tape.bin", "x");
   const double reward = taped_.tape().entries[2].value;
-  const auto at = std::search(bytes.begin(), bytes.end(), reinterpret_cast<const std::uint8_t*>(&reward),
-                              reinterpret_cast<const std::uint8_t*>(&reward) + sizeof reward);
+  const auto* reward_bytes = reinterpret_cast<const std::uint8_t*>(&reward);
+  const auto at =
+      std::search(bytes.begin(), bytes.end(), reward_bytes, reward_bytes + sizeof reward);
   ASSERT_NE(at, bytes.end());
   const double changed = reward + 1.0;
   std::memcpy(&*at, &changed, sizeof changed);
@@ -66,11 +68,12 @@ TEST_F(CheckpointTrustTest, AChangedRewardIsRefusedNamingTheFolderToRemove) {
 }
 
 TEST_F(CheckpointTrustTest, AChangedStudentFileIsRefused) {
-  std::vector<std::uint8_t> bytes = store::read_regular_file(step() / "student" / "toy_student.bin", "x");
+  const std::filesystem::path file = step() / "student" / "toy_student.bin";
+  std::vector<std::uint8_t> bytes = store::read_regular_file(file, "x");
   bytes[10] ^= 1;
-  write(step() / "student" / "toy_student.bin", bytes);
+  write(file, bytes);
   EXPECT_NE(refusal().find("are not those it was written with"), std::string::npos) << refusal();
-  std::filesystem::remove(step() / "student" / "toy_student.bin");
+  std::filesystem::remove(file);
   EXPECT_NE(refusal().find("are not those it was written with"), std::string::npos);
 }
 

@@ -46,8 +46,8 @@ TEST(FolderLock, ASecondTakerIsToldWhoHoldsIt) {
     FolderLock::take(dir);
     FAIL() << "taken twice";
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("is being written by process " + std::to_string(::getpid())),
-              std::string::npos)
+    const std::string holder = "is being written by process " + std::to_string(::getpid());
+    EXPECT_NE(std::string(e.what()).find(holder), std::string::npos)
         << e.what();
   }
   std::filesystem::remove_all(dir);

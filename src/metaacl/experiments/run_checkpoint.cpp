@@ -25,8 +25,8 @@ std::vector<std::pair<long long, std::filesystem::path>> complete_checkpoints(
     const std::string name = entry.path().filename().string();
     if (!entry.is_directory() || name.rfind(kPrefix, 0) != 0 || name.ends_with(".tmp")) continue;
     std::error_code ignored;
-    if (!std::filesystem::exists(std::filesystem::symlink_status(entry.path() / "tape.bin", ignored)))
-      continue;
+    const auto tape = std::filesystem::symlink_status(entry.path() / "tape.bin", ignored);
+    if (!std::filesystem::exists(tape)) continue;
     try {
       found.emplace_back(std::stoll(name.substr(std::string(kPrefix).size())), entry.path());
     } catch (const std::exception&) {

@@ -196,7 +196,8 @@ TEST_F(CheckpointTest, RefusesAnotherRunsOrACorruptedCheckpoint) {
     RunCheckpoint(dir_, "run a").latest();
     FAIL() << "a corrupted checkpoint was read";
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("tape.bin: damaged or changed checkpoint"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("tape.bin: damaged or changed checkpoint"),
+              std::string::npos)
         << e.what();
   }
 }

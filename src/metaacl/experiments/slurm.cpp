@@ -299,7 +299,8 @@ SlurmSubmission submit_to_slurm(const ExperimentConfig& config, const std::files
     }
     if (todo.empty()) continue;
     if (phase == "test") {  // H as the database holds it now; tasks add the classroom's records
-      write_history_snapshot(root, history_trajectories(config, *store), experiment_identity(config));
+      write_history_snapshot(root, history_trajectories(config, *store),
+                             experiment_identity(config));
     }
     SlurmJob job;
     job.phase = phase;

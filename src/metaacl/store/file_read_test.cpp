@@ -36,7 +36,8 @@ class FileReadTest : public ::testing::Test {
 TEST_F(FileReadTest, ReadsARegularFileAndALinkToOne) {
   std::ofstream(dir_ / "a.bin", std::ios::binary) << "hello";
   std::filesystem::create_symlink(dir_ / "a.bin", dir_ / "link");
-  EXPECT_EQ(read_regular_file(dir_ / "a.bin", "x"), (std::vector<std::uint8_t>{'h', 'e', 'l', 'l', 'o'}));
+  EXPECT_EQ(read_regular_file(dir_ / "a.bin", "x"),
+            (std::vector<std::uint8_t>{'h', 'e', 'l', 'l', 'o'}));
   EXPECT_EQ(read_regular_file(dir_ / "link", "x").size(), 5u);
   EXPECT_EQ(not_a_regular_file(dir_ / "link"), "");
 }

@@ -83,7 +83,8 @@ Unsealed unseal(SealedKind kind, std::vector<std::uint8_t> bytes) {
                                  version, kVersion));
   if (written_kind != static_cast<std::uint32_t>(kind)) {
     throw StoreError(fmt::format("it holds {}, not {}",
-                                 kind_name(static_cast<SealedKind>(written_kind)), kind_name(kind)));
+                                 kind_name(static_cast<SealedKind>(written_kind)),
+                                 kind_name(kind)));
   }
   if (size != bytes.size() - kHeader - kTrailer) {
     throw StoreError(fmt::format("truncated or extended: its header promises {} bytes of data, "
