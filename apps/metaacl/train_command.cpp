@@ -9,6 +9,7 @@
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/single_run.hpp"
 #include "metaacl/teachers/factory.hpp"
+#include "metaacl/teachers/teacher_options.hpp"
 #include "cli_checks.hpp"
 #include "interrupt.hpp"
 #include "progress.hpp"
@@ -16,32 +17,74 @@
 namespace metaacl::cli {
 namespace {
 
+// A flag of one teacher option, kept as text until the teacher is known.
+struct OptionFlag {
+  const TeacherOption* option = nullptr;
+  CLI::Option* flag = nullptr;
+  std::string text;
+};
+
 struct TrainOptions {
   SingleRunSettings settings;
   std::string toy_variant = "v1";
-  std::string criterion = "aic";
   std::string teacher;
   std::string selection = "kc";
-  std::string curriculum = "reward";
   std::filesystem::path out;
   bool overwrite = false;
   bool quiet = false;
-  int threads = 0;  // 0: all cores
   long long checkpoint_every = 0;  // episodes; 0: off
+  std::vector<OptionFlag> option_flags;  // one per teacher option
 };
+
+// The teacher options given as flags, checked by the option table and refused when the teacher
+// does not take them.
+void apply_option_flags(const std::vector<OptionFlag>& flags, TeacherOptions& teacher) {
+  for (const OptionFlag& f : flags) {
+    if (f.flag->count() == 0) continue;
+    const TeacherOption& option = *f.option;
+    const std::string given = fmt::format("{} {}", option.flag(), f.text);
+    if (!option.taken_by(teacher.kind)) {
+      throw InvalidArgument(fmt::format("{}: not an option of teacher {} (its options: {})", given,
+                                        to_string(teacher.kind),
+                                        option_names_of(teacher.kind)));
+    }
+    nlohmann::json value;
+    try {
+      value = option.value_from_text(f.text);
+    } catch (const OptionTypeError& error) {
+      throw InvalidArgument(fmt::format("{}: {}", given, error.what()));
+    }
+    if (const auto problem = option.check(value))
+      throw InvalidArgument(fmt::format("{}: must be {}", given, *problem));
+    option.put(teacher, value);
+  }
+}
+
+void add_option_flags(CLI::App& train, TrainOptions& options) {
+  options.option_flags.reserve(teacher_options().size());  // stable addresses for CLI11
+  for (const auto& option : teacher_options()) {
+    OptionFlag& f = options.option_flags.emplace_back();
+    f.option = &option;
+    std::vector<std::string> takers;
+    for (TeacherKind kind : option.teachers) takers.push_back(to_string(kind));
+    const std::string help = fmt::format("{}: {} ({})", fmt::join(takers, ", "), option.help,
+                                         option.expected());
+    static const char* const kTypeNames[] = {"REAL", "INT", "TEXT", "REAL,..."};
+    f.flag = train.add_option(option.flag(), f.text, help)
+                 ->type_name(kTypeNames[static_cast<int>(option.type)])
+                 ->default_str(describe_value(option.default_value()));
+    if (option.type == OptionType::kChoice) f.flag->check(CLI::IsMember(option.choices));
+  }
+}
 
 void run_train(const TrainOptions& options) {
   SingleRunSettings settings = options.settings;
   settings.toy_variant = parse_toy_variant(options.toy_variant);
   settings.teacher.kind = parse_teacher_kind(options.teacher);
   settings.selection = parse_prior_selection(options.selection);
-  settings.teacher.again.curriculum.mode = parse_curriculum_mode(options.curriculum);
   if (!settings.history.empty() && !uses_history(settings.teacher.kind))
     throw InvalidArgument(fmt::format("--history is for teachers again and in, not {}", options.teacher));
-  settings.teacher.alp_gmm.selection.criterion =
-      options.criterion == "bic" ? gmm::Criterion::kBic : gmm::Criterion::kAic;
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  settings.teacher.alp_gmm.selection.threads = options.threads > 0 ? options.threads : cores;
+  apply_option_flags(options.option_flags, settings.teacher);
   if (settings.student_type >= ToyEnv::student_types(settings.toy_variant)) {
     throw InvalidArgument(
         fmt::format("--student-type {} is not in [0, {}) for toy {}", settings.student_type,
@@ -113,34 +156,7 @@ void register_train_command(CLI::App& app) {
       ->check(kNonNegativeInteger)
       ->capture_default_str();
   train->add_flag("--quiet", options->quiet, "No progress output");
-  auto& alp = s.teacher.alp_gmm;
-  train
-      ->add_option("--random-ratio", alp.random_ratio,
-                   "ALP-GMM: probability of a uniform task (rho_rnd)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  train
-      ->add_option("--fit-rate", alp.fit_rate,
-                   "ALP-GMM: episodes between GMM fits, and the fit window")
-      ->check(CLI::Range(2, 1000000))
-      ->capture_default_str();
-  train->add_option("--bootstrap", alp.bootstrap, "ALP-GMM: random episodes before the first fit")
-      ->check(kNonNegativeInteger)
-      ->capture_default_str();
-  train
-      ->add_option("--k-max", alp.selection.k_max,
-                   "ALP-GMM: largest number of Gaussians tried (from 2)")
-      ->check(CLI::Range(2, 50))
-      ->capture_default_str();
-  train->add_option("--criterion", options->criterion, "ALP-GMM: model selection criterion")
-      ->check(CLI::IsMember({"aic", "bic"}))
-      ->capture_default_str();
-  train
-      ->add_option("--threads", options->threads,
-                   "Threads for the GMM fits (0: all cores); results do not change")
-      ->check(kNonNegativeInteger)
-      ->capture_default_str();
-  auto& again = s.teacher.again;
+  add_option_flags(*train, *options);
   train
       ->add_option("--history", s.history,
                    "again, in: the history H, an experiment folder (or its experiment.db) whose "
@@ -153,22 +169,6 @@ void register_train_command(CLI::App& app) {
       ->capture_default_str();
   train->add_option("--knn", s.knn, "again, in: k of the KC and ground-truth selections")
       ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
-  train->add_option("--curriculum", options->curriculum, "again, in: IN's schedule (R, T, P)")
-      ->check(CLI::IsMember(curriculum_mode_names()))
-      ->capture_default_str();
-  train
-      ->add_option("--random-ratio-low", again.random_ratio_low,
-                   "again: probability of a uniform task after the selection (rho_low)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  auto& adr = s.teacher.adr;
-  train->add_option("--adr-threshold", adr.reward_threshold,
-                    "adr: mean normalised reward that moves a bound out")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  train->add_option("--adr-queue", adr.queue_length, "adr: rewards per bound before a decision")
-      ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
   train->callback([options] { run_train(*options); });
 }

@@ -13,6 +13,7 @@ cheap to read every episode), `fits` (of the ALP-GMM it runs: ALP-GMM itself, AG
 while it pre-trains; dicts converted once, the same objects at every access: copy one before
 changing it) and `choice` (AGAIN, IN: the earlier student followed).
 """
+import inspect as _inspect
 import json as _json
 import numbers as _numbers
 from collections.abc import Mapping as _Mapping
@@ -21,13 +22,12 @@ from . import _metaacl
 
 ORIGIN_UNIFORM, ORIGIN_ALP_GMM, ORIGIN_NICHE = 0, 1, 2
 
-# The type of each keyword option (the C++ side checks the ranges, naming the same keywords).
-_INTEGER_OPTIONS = {"fit_rate", "bootstrap", "k_max", "threads", "adr_queue", "reward_window",
-                    "time_period", "relay_after", "end_pool"}
-_REAL_OPTIONS = {"random_ratio", "random_ratio_low", "adr_threshold", "adr_boundary_probability",
-                 "oracle_threshold"}
-_STRING_OPTIONS = {"criterion", "curriculum"}
-_SEQUENCE_OPTIONS = {"adr_steps"}
+# Every teacher option, written once in C++ (teachers/teacher_options.cpp): the keyword
+# arguments of the classes below, their defaults, types and docstrings come from it; the C++
+# side checks the bounds, naming the same keywords.
+_OPTION_TABLE = [dict(row, default=_json.loads(row["default_json"]))
+                 for row in _metaacl.teacher_option_table()]
+_OPTIONS = {row["name"]: row for row in _OPTION_TABLE}
 
 
 def _describe(value):
@@ -105,15 +105,67 @@ def _seed(where, value):
 
 
 def _option(where, name, value):
-    if name in _INTEGER_OPTIONS:
+    row = _OPTIONS.get(name)
+    kind = row["type"] if row else None
+    if kind == "integer":
         return _integer(where, name, value)
-    if name in _REAL_OPTIONS:
+    if kind == "real":
         return _real(where, name, value)
-    if name in _STRING_OPTIONS:
+    if kind == "choice":
         return _string(where, name, value)
-    if name in _SEQUENCE_OPTIONS:
+    if kind == "reals":
         return _reals(where, name, value)
     return value  # not an option: refused by the C++ side, which lists the teacher's options
+
+
+_REQUIRED = object()  # a parameter without a default
+
+
+def _options_of(kind):
+    return [row for row in _OPTION_TABLE if kind in row["teachers"]]
+
+
+def _option_docs(kind):
+    """The "Options" part of a class docstring, from the option table."""
+    rows = _options_of(kind)
+    if not rows:
+        return ""
+    lines = ["", "", "Options (keyword arguments; the experiment files' keys):"]
+    for row in rows:
+        lines.append("    %s=%r: %s (%s)." % (row["name"], _python_default(row), row["help"],
+                                             row["expected"]))
+    return "\n".join(lines)
+
+
+def _python_default(row):
+    return tuple(row["default"]) if row["type"] == "reals" else row["default"]
+
+
+def _with_options(cls):
+    """Gives `cls` (a teacher class with `_kind` and `_PARAMETERS`) its keyword options: an
+    __init__ signature with the table's defaults, and their docs."""
+    parameters = [_inspect.Parameter("self", _inspect.Parameter.POSITIONAL_OR_KEYWORD),
+                  _inspect.Parameter("low", _inspect.Parameter.POSITIONAL_OR_KEYWORD),
+                  _inspect.Parameter("high", _inspect.Parameter.POSITIONAL_OR_KEYWORD),
+                  _inspect.Parameter("names", _inspect.Parameter.POSITIONAL_OR_KEYWORD,
+                                     default=None)]
+    for name, default in cls._PARAMETERS:
+        parameters.append(_inspect.Parameter(
+            name, _inspect.Parameter.KEYWORD_ONLY,
+            default=_inspect.Parameter.empty if default is _REQUIRED else default))
+    for row in _options_of(cls._kind):
+        parameters.append(_inspect.Parameter(row["name"], _inspect.Parameter.KEYWORD_ONLY,
+                                             default=_python_default(row)))
+
+    def __init__(self, low, high, names=None, **keywords):
+        _TeacherClass.__init__(self, low, high, names, **keywords)
+
+    __init__.__signature__ = _inspect.Signature(parameters)
+    __init__.__qualname__ = cls.__name__ + ".__init__"
+    __init__.__doc__ = "See %s." % cls.__name__
+    cls.__init__ = __init__
+    cls.__doc__ = (cls.__doc__ or "") + _option_docs(cls._kind)
+    return cls
 
 
 class Teacher(_metaacl.Teacher):
@@ -187,81 +239,74 @@ def _rebuild(cls, arguments, log):
     return teacher
 
 
-class Random(Teacher):
+class _TeacherClass(Teacher):
+    """What the classes below share: their own parameters (`_PARAMETERS`, with defaults) and the
+    options of their kind are keyword-only; an option not given keeps the table's default."""
+
+    _PARAMETERS = (("seed", 0), ("reward_range", None))
+
+    def __init__(self, low, high, names=None, **keywords):
+        where = "metaacl.teachers.%s" % type(self).__name__
+        own = dict(self._PARAMETERS)
+        taken = {row["name"] for row in _options_of(self._kind)}
+        options = {}
+        for key, value in keywords.items():
+            if key in own:
+                own[key] = value
+            elif key in taken:
+                options[key] = value
+            else:
+                raise TypeError("%s() got an unexpected keyword argument '%s' (its options: %s)"
+                                % (where, key, ", ".join(sorted(taken)) or "none"))
+        missing = [key for key, value in own.items() if value is _REQUIRED]
+        if missing:
+            raise TypeError("%s() missing required keyword argument: '%s'" % (where, missing[0]))
+        super().__init__(low, high, names, options=options, **own)
+
+
+@_with_options
+class Random(_TeacherClass):
     """Tasks uniform over the task space (the lower baseline)."""
 
     _kind = "random"
 
-    def __init__(self, low, high, names=None, *, seed=0, reward_range=None):
-        super().__init__(low, high, names, seed=seed, reward_range=reward_range)
 
-
-class AlpGmm(Teacher):
+@_with_options
+class AlpGmm(_TeacherClass):
     """ALP-GMM (Portelas et al. 2019): every `fit_rate` episodes, GMMs with 2..`k_max` Gaussians
     over [task, ALP] of the last `fit_rate` episodes, the lowest `criterion` ("aic" or "bic")
     kept; tasks from a Gaussian chosen in proportion to its mean ALP, or uniform with
-    probability `random_ratio` and during the first `bootstrap` episodes. `threads` fit the
-    candidate GMMs in parallel (0: all cores; the results do not depend on it). The defaults are
-    those of `metaacl train`."""
+    probability `random_ratio` and during the first `bootstrap` episodes."""
 
     _kind = "alp-gmm"
 
-    def __init__(self, low, high, names=None, *, seed=0, reward_range=None, random_ratio=0.1,
-                 fit_rate=250, bootstrap=250, k_max=10, criterion="aic", threads=0):
-        super().__init__(low, high, names, seed=seed, reward_range=reward_range,
-                         options=dict(random_ratio=random_ratio, fit_rate=fit_rate,
-                                      bootstrap=bootstrap, k_max=k_max, criterion=criterion,
-                                      threads=threads))
 
-
-class Adr(Teacher):
+@_with_options
+class Adr(_TeacherClass):
     """ADR as the paper's baseline: a box grown from `initial_task` (default: a corner drawn
     from the seed) by `adr_steps` (one per dimension, each in (0, the dimension's width)) when
     the last `adr_queue` rewards on a bound average at least `adr_threshold`; a bound is sampled
     with probability `adr_boundary_probability`."""
 
     _kind = "adr"
-
-    def __init__(self, low, high, names=None, *, seed=0, reward_range=None, initial_task=None,
-                 adr_steps=(0.05, 0.1), adr_threshold=1.0, adr_queue=10,
-                 adr_boundary_probability=0.5):
-        super().__init__(low, high, names, seed=seed, reward_range=reward_range,
-                         initial_task=initial_task,
-                         options=dict(adr_steps=adr_steps, adr_threshold=adr_threshold,
-                                      adr_queue=adr_queue,
-                                      adr_boundary_probability=adr_boundary_probability))
+    _PARAMETERS = _TeacherClass._PARAMETERS + (("initial_task", None),)
 
 
-class GaussianOracle(Teacher):
+@_with_options
+class GaussianOracle(_TeacherClass):
     """The BipedalWalker oracle: 50 Gaussians (variance 0.05) on a line from (low0, high1) to
     (high0, low1), the next one once the last 50 rewards average `oracle_threshold`."""
 
     _kind = "oracle"
 
-    def __init__(self, low, high, names=None, *, seed=0, reward_range=None,
-                 oracle_threshold=0.76):
-        super().__init__(low, high, names, seed=seed, reward_range=reward_range,
-                         options=dict(oracle_threshold=oracle_threshold))
+
+class _FromHistory(_TeacherClass):
+    _PARAMETERS = _TeacherClass._PARAMETERS + (
+        ("history", _REQUIRED), ("selection", "kc"), ("knn", 5), ("pretest_at", None),
+        ("trajectory", None), ("student_type", None))
 
 
-class _FromHistory(Teacher):
-    def __init__(self, low, high, names=None, *, history, seed=0, reward_range=None,
-                 selection="kc", knn=5, pretest_at=None, trajectory=None, student_type=None,
-                 curriculum="reward", random_ratio=0.1, random_ratio_low=0.02, fit_rate=250,
-                 bootstrap=250, reward_window=10, time_period=250, relay_after=0, end_pool=0,
-                 k_max=10, criterion="aic", threads=0):
-        super().__init__(low, high, names, seed=seed, reward_range=reward_range,
-                         history=history, selection=selection, knn=knn, pretest_at=pretest_at,
-                         trajectory=trajectory, student_type=student_type,
-                         options=dict(curriculum=curriculum, random_ratio=random_ratio,
-                                      # IN never samples uniformly after the selection
-                                      random_ratio_low=None if self._kind == "in" else random_ratio_low,
-                                      fit_rate=fit_rate, bootstrap=bootstrap,
-                                      reward_window=reward_window, time_period=time_period,
-                                      relay_after=relay_after, end_pool=end_pool, k_max=k_max,
-                                      criterion=criterion, threads=threads))
-
-
+@_with_options
 class Again(_FromHistory):
     """AGAIN (paper section 3): ALP-GMM with random_ratio until the pre-test, where
     `observe_kc(kc)` chooses an earlier student of `history` (selection "kc": the best j_s among
@@ -272,12 +317,12 @@ class Again(_FromHistory):
     curriculum after N niche tasks below the reward threshold (curriculum "reward"), and
     `end_pool=M` adds M further candidates' last niches at the last GMM; `choice["relayed"]`
     lists the students a relay went on to. `history` must have been recorded on this task space
-    (`History.task_space`); `trajectory` must be one of its ids. `k_max`, `criterion` and
-    `threads` are AlpGmm's, for its ALP-GMM."""
+    (`History.task_space`); `trajectory` must be one of its ids."""
 
     _kind = "again"
 
 
+@_with_options
 class In(_FromHistory):
     """IN: the same pre-training and selection as Again, then only the chosen student's niches.
     Its ALP-GMM keeps hearing every episode after the pre-training (it draws no task), so that

@@ -1,4 +1,5 @@
-from typing import Any, List, Mapping, Optional, Sequence, Tuple, Union
+# Made by metaacl._option_docs from the teacher option table: do not edit by hand.
+from typing import Any, Literal, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -27,38 +28,50 @@ class Teacher(_metaacl.Teacher):
                  selection: str = "kc", knn: int = 5, pretest_at: Optional[int] = None,
                  trajectory: Optional[int] = None, student_type: Optional[int] = None) -> None: ...
 
-class Random(Teacher):
+class _TeacherClass(Teacher):
+    def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None,
+                 **keywords: Any) -> None: ...
+
+class _FromHistory(_TeacherClass): ...
+
+class Random(_TeacherClass):
     def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None, *,
                  seed: int = 0, reward_range: _Range = None) -> None: ...
 
-class AlpGmm(Teacher):
+class AlpGmm(_TeacherClass):
     def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None, *,
                  seed: int = 0, reward_range: _Range = None, random_ratio: float = 0.1,
                  fit_rate: int = 250, bootstrap: int = 250, k_max: int = 10,
-                 criterion: str = "aic", threads: int = 0) -> None: ...
+                 criterion: Literal["aic", "bic"] = "aic", threads: int = 1) -> None: ...
 
-class Adr(Teacher):
+class Adr(_TeacherClass):
     def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None, *,
-                 seed: int = 0, reward_range: _Range = None,
-                 initial_task: Optional[_Vector] = None,
-                 adr_steps: _Vector = (0.05, 0.1), adr_threshold: float = 1.0,
-                 adr_queue: int = 10, adr_boundary_probability: float = 0.5) -> None: ...
+                 seed: int = 0, reward_range: _Range = None, initial_task: Optional[_Vector] = None,
+                 adr_steps: _Vector = (0.05, 0.1), adr_threshold: float = 1.0, adr_queue: int = 10,
+                 adr_boundary_probability: float = 0.5) -> None: ...
 
-class GaussianOracle(Teacher):
+class GaussianOracle(_TeacherClass):
     def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None, *,
                  seed: int = 0, reward_range: _Range = None,
                  oracle_threshold: float = 0.76) -> None: ...
 
-class _FromHistory(Teacher):
+class Again(_FromHistory):
     def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None, *,
-                 history: Optional[History], seed: int = 0, reward_range: _Range = None,
+                 seed: int = 0, reward_range: _Range = None, history: History,
                  selection: str = "kc", knn: int = 5, pretest_at: Optional[int] = None,
                  trajectory: Optional[int] = None, student_type: Optional[int] = None,
-                 curriculum: str = "reward", random_ratio: float = 0.1,
-                 random_ratio_low: float = 0.02, fit_rate: int = 250, bootstrap: int = 250,
-                 reward_window: int = 10, time_period: int = 250, relay_after: int = 0,
-                 end_pool: int = 0, k_max: int = 10, criterion: str = "aic",
-                 threads: int = 0) -> None: ...
+                 random_ratio: float = 0.1, fit_rate: int = 250, bootstrap: int = 250,
+                 k_max: int = 10, criterion: Literal["aic", "bic"] = "aic", threads: int = 1,
+                 curriculum: Literal["reward", "time", "pool"] = "reward",
+                 random_ratio_low: float = 0.02, reward_window: int = 10, time_period: int = 250,
+                 relay_after: int = 0, end_pool: int = 0) -> None: ...
 
-class Again(_FromHistory): ...
-class In(_FromHistory): ...
+class In(_FromHistory):
+    def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None, *,
+                 seed: int = 0, reward_range: _Range = None, history: History,
+                 selection: str = "kc", knn: int = 5, pretest_at: Optional[int] = None,
+                 trajectory: Optional[int] = None, student_type: Optional[int] = None,
+                 random_ratio: float = 0.1, fit_rate: int = 250, bootstrap: int = 250,
+                 k_max: int = 10, criterion: Literal["aic", "bic"] = "aic", threads: int = 1,
+                 curriculum: Literal["reward", "time", "pool"] = "reward", reward_window: int = 10,
+                 time_period: int = 250, relay_after: int = 0, end_pool: int = 0) -> None: ...

@@ -16,6 +16,7 @@
 #include "metaacl/core/error.hpp"
 #include "metaacl/core/reward_range.hpp"
 #include "metaacl/experiments/config.hpp"
+#include "metaacl/teachers/teacher_options.hpp"
 #include "py_history.hpp"
 
 namespace metaacl::python {
@@ -30,136 +31,14 @@ std::string class_name(const std::string& kind) {
   return found == names.end() ? kind : found->second;
 }
 
-// The keyword options of each kind's Python class, in the order of its signature.
-const std::vector<std::string>& python_options(TeacherKind kind) {
-  static const std::vector<std::string> none,
-      alp_gmm = {"random_ratio", "fit_rate", "bootstrap", "k_max", "criterion", "threads"},
-      adr = {"adr_steps", "adr_threshold", "adr_queue", "adr_boundary_probability"},
-      oracle = {"oracle_threshold"},
-      again = {"curriculum", "random_ratio", "random_ratio_low", "fit_rate", "bootstrap",
-               "k_max", "criterion", "threads", "reward_window", "time_period", "relay_after",
-               "end_pool"},
-      in = {"curriculum", "random_ratio", "fit_rate", "bootstrap", "k_max", "criterion",
-            "threads", "reward_window", "time_period", "relay_after", "end_pool"};
-  switch (kind) {
-    case TeacherKind::kRandom: return none;
-    case TeacherKind::kAlpGmm: return alp_gmm;
-    case TeacherKind::kAdr: return adr;
-    case TeacherKind::kOracle: return oracle;
-    case TeacherKind::kAgain: return again;
-    case TeacherKind::kIn: return in;
-  }
-  return none;
-}
-
-// An integer option of the JSON object (already taken out of it), checked to be >= `minimum`
-// and <= `maximum`, named as the Python keyword in errors.
-int integer_option(const std::string& source, const std::string& key, const nlohmann::json& value,
-                   long long minimum, long long maximum, const std::string& meaning) {
-  if (!value.is_number_integer())
-    throw py::type_error(fmt::format("{}: {}= must be an integer, not {}", source, key, value.dump()));
-  const long long v = value.get<long long>();
-  if (v < minimum || v > maximum) {
-    const std::string range = maximum == std::numeric_limits<int>::max()
-                                  ? fmt::format(">= {}", minimum)
-                                  : fmt::format("in [{}, {}]", minimum, maximum);
-    throw InvalidArgument(fmt::format("{}: {} = {} must be {}{}", source, key, v, range, meaning));
-  }
-  return static_cast<int>(v);
-}
-
-// The options the bindings read themselves (Python-only ones, the shared ALP-GMM and IN
-// settings an experiment file gives under alp_gmm: and meta:, and adr_steps, checked against
-// the task space), taken out of `keys`; the rest go to parse_teacher_options.
-struct BindingOptions {
-  nlohmann::json fit_rate, bootstrap, k_max, criterion, threads, reward_window, time_period,
-      adr_steps;
-};
-
-BindingOptions take_binding_options(nlohmann::json& keys) {
-  BindingOptions taken;
-  auto take = [&](const char* key, nlohmann::json& into) {
-    const auto found = keys.find(key);
-    if (found == keys.end()) return;
-    into = *found;
-    keys.erase(found);
-  };
-  take("fit_rate", taken.fit_rate);
-  take("bootstrap", taken.bootstrap);
-  take("k_max", taken.k_max);
-  take("criterion", taken.criterion);
-  take("threads", taken.threads);
-  take("reward_window", taken.reward_window);
-  take("time_period", taken.time_period);
-  take("adr_steps", taken.adr_steps);
-  return taken;
-}
-
-void apply_binding_options(const std::string& source, const BindingOptions& taken,
-                           const TaskSpace& space, TeacherOptions& options) {
-  constexpr long long kInt = std::numeric_limits<int>::max();
-  AlpGmmOptions& alp = options.alp_gmm;
-  if (!taken.fit_rate.is_null())
-    alp.fit_rate = integer_option(source, "fit_rate", taken.fit_rate, 2, kInt, " (a GMM needs points)");
-  if (!taken.bootstrap.is_null())
-    alp.bootstrap = integer_option(source, "bootstrap", taken.bootstrap, 1, kInt, "");
-  // metaacl train's --k-max, --criterion and --threads, with their defaults.
-  if (!taken.k_max.is_null())
-    alp.selection.k_max = integer_option(source, "k_max", taken.k_max, 2, 50,
-                                         " (GMMs of 2 to k_max Gaussians are fitted)");
-  if (!taken.criterion.is_null()) {
-    const std::string criterion = taken.criterion.is_string() ? taken.criterion.get<std::string>() : "";
-    if (criterion != "aic" && criterion != "bic")
-      throw InvalidArgument(fmt::format("{}: criterion = {} must be 'aic' or 'bic'", source,
-                                        taken.criterion.dump()));
-    alp.selection.criterion = criterion == "bic" ? gmm::Criterion::kBic : gmm::Criterion::kAic;
-  }
-  const int threads = taken.threads.is_null()
-                          ? 0
-                          : integer_option(source, "threads", taken.threads, 0, kInt,
-                                           " (0: all cores; results do not depend on it)");
-  alp.selection.threads =
-      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (!taken.reward_window.is_null())
-    options.again.curriculum.reward_window =
-        integer_option(source, "reward_window", taken.reward_window, 1, kInt, "");
-  if (!taken.time_period.is_null())
-    options.again.curriculum.period =
-        integer_option(source, "time_period", taken.time_period, 1, kInt, "");
-  if (!taken.adr_steps.is_null()) {
-    if (!taken.adr_steps.is_array())
-      throw py::type_error(fmt::format("{}: adr_steps= must be a list of numbers, not {}", source,
-                                       taken.adr_steps.dump()));
-    std::vector<double> steps;
-    for (const auto& step : taken.adr_steps) {
-      if (!step.is_number())
-        throw py::type_error(fmt::format("{}: adr_steps= must be a list of numbers, not {}",
-                                         source, taken.adr_steps.dump()));
-      steps.push_back(step.get<double>());
-    }
-    options.adr.step_sizes = std::move(steps);
-  }
-  if (options.kind == TeacherKind::kAdr) {
-    // The experiment files' check: a step of 0 or less never grows the box, one as wide as the
-    // space jumps to its bound at once (ADR then acts as a random teacher).
-    const auto& steps = options.adr.step_sizes;
-    if (static_cast<int>(steps.size()) != space.size())
-      throw InvalidArgument(fmt::format(
-          "{}: adr_steps = [{}] has {} entries: give one step per task dimension ({})", source,
-          fmt::join(steps, ", "), steps.size(), space.size()));
-    for (int d = 0; d < space.size(); ++d) {
-      const double width = space.highs()[d] - space.lows()[d];
-      if (!(steps[d] > 0.0 && steps[d] < width))
-        throw InvalidArgument(fmt::format(
-            "{}: adr_steps[{}] = {} must be in (0, {}) (the width of dimension '{}')", source, d,
-            steps[d], width, space.dimensions()[d].name));
-    }
-  }
-}
-
+// The keyword options of `options_json` (a JSON object from metaacl.teachers), each checked and
+// set by the option table (teachers/teacher_options.hpp): a wrong type is a TypeError, a value
+// out of bounds a ValueError, each naming the keyword; ADR's steps are checked against the
+// task space.
 TeacherOptions teacher_options(const std::string& kind, const std::string& options_json,
                                const std::string& source, const TaskSpace& space) {
-  const TeacherKind parsed_kind = parse_teacher_kind(kind);
+  TeacherOptions options;
+  options.kind = parse_teacher_kind(kind);
   nlohmann::json keys;
   try {
     keys = nlohmann::json::parse(options_json);
@@ -168,19 +47,48 @@ TeacherOptions teacher_options(const std::string& kind, const std::string& optio
   }
   if (!keys.is_object())
     throw InvalidArgument(fmt::format("{}: the options must be a mapping", source));
-  const auto& valid = python_options(parsed_kind);
-  for (const auto& entry : keys.items()) {
-    if (std::find(valid.begin(), valid.end(), entry.key()) != valid.end()) continue;
-    std::vector<std::string> keywords;
-    for (const auto& option : valid) keywords.push_back(option + "=");
-    throw InvalidArgument(fmt::format(
-        "{}: {} is not an option of this teacher (its options: {})", source, entry.key(),
-        keywords.empty() ? std::string("none") : fmt::format("{}", fmt::join(keywords, ", "))));
+  for (const auto& [key, value] : keys.items()) {
+    const TeacherOption* option = find_teacher_option(key);
+    if (option == nullptr || !option->taken_by(options.kind)) {
+      throw InvalidArgument(fmt::format("{}: {} is not an option of this teacher (its options: {})",
+                                        source, key, option_names_of(options.kind, "=")));
+    }
+    try {
+      option->set(options, value, source);
+    } catch (const OptionTypeError& error) {
+      throw py::type_error(error.what());
+    }
   }
-  const BindingOptions taken = take_binding_options(keys);
-  TeacherOptions options = parse_teacher_options(kind, keys.dump(), source);
-  apply_binding_options(source, taken, space, options);
+  if (options.kind == TeacherKind::kAdr) {
+    if (const auto problem = adr_steps_problem(options.adr.step_sizes, space)) {
+      const std::string key = problem->index < 0 ? "adr_steps"
+                                                 : fmt::format("adr_steps[{}]", problem->index);
+      throw InvalidArgument(fmt::format("{}: {} {}", source, key, problem->what));
+    }
+  }
   return options;
+}
+
+// The option table for metaacl.teachers: its signatures, docstrings and stubs.
+py::list option_table() {
+  py::list out;
+  for (const auto& option : metaacl::teacher_options()) {
+    static const char* const kTypes[] = {"real", "integer", "choice", "reals"};
+    static const char* const kSections[] = {"condition", "alp_gmm", "meta", "call"};
+    std::vector<std::string> teachers;
+    for (TeacherKind kind : option.teachers) teachers.push_back(to_string(kind));
+    py::dict row;
+    row["name"] = option.name;
+    row["type"] = kTypes[static_cast<int>(option.type)];
+    row["section"] = kSections[static_cast<int>(option.section)];
+    row["teachers"] = teachers;
+    row["help"] = option.help;
+    row["expected"] = option.expected();
+    row["default_json"] = option.default_value().dump();
+    row["choices"] = option.choices;
+    out.append(row);
+  }
+  return out;
 }
 
 // Names must tell the dimensions apart (they name them in messages and in task_space).
@@ -494,6 +402,9 @@ void bind_teachers(py::module_& m) {
       .def("_replay", &PyTeacher::replay, py::arg("calls"), py::arg("tasks"), py::arg("rewards"),
            py::arg("kcs"), "Replay a log on a fresh teacher (unpickling).");
   m.def("teacher_kinds", &teacher_kind_names, "The teacher names the factory knows.");
+  m.def("teacher_option_table", &option_table,
+        "Every teacher option: name, type, section, teachers, help, expected, default_json, "
+        "choices (teachers/teacher_options.cpp).");
 }
 
 }  // namespace metaacl::python

@@ -302,7 +302,7 @@ def test_k_max_criterion_and_threads_as_metaacl_train_has_them():
     assert np.array_equal(run(threads=3)[1], default_tasks)
     with pytest.raises(ValueError, match=r"k_max = 1 must be in \[2, 50\]"):
         teachers.AlpGmm([0, 0], [1, 1], k_max=1)
-    with pytest.raises(ValueError, match="criterion = \"aicc\" must be 'aic' or 'bic'"):
+    with pytest.raises(ValueError, match="criterion = aicc must be aic or bic"):
         teachers.AlpGmm([0, 0], [1, 1], criterion="aicc")
     with pytest.raises(ValueError, match="threads = -1 must be >= 0"):
         teachers.AlpGmm([0, 0], [1, 1], threads=-1)

@@ -48,7 +48,7 @@ metaacl_module(core DIRS core SOURCES ${build_info_cpp} LINK Eigen3::Eigen fmt::
 add_dependencies(metaacl_core metaacl_build_info)
 metaacl_module(stats DIRS stats LINK metaacl_core Boost::headers)
 metaacl_module(gmm DIRS gmm LINK metaacl_core Threads::Threads)
-metaacl_module(teachers DIRS teachers LINK metaacl_gmm)
+metaacl_module(teachers DIRS teachers LINK metaacl_gmm nlohmann_json::nlohmann_json)
 metaacl_module(meta DIRS meta LINK metaacl_teachers)
 # CMake 4 names SQLite's target SQLite3::SQLite3 (the old name is deprecated there).
 if(TARGET SQLite3::SQLite3)

@@ -114,14 +114,12 @@ void read_shared_teacher_settings(MapReader& r, ExperimentConfig& c, const std::
     MapReader m(meta, source, "meta");
     m.read("lp_threshold", c.lp_threshold, probability(), "in [0, 1]");
     m.read("knn", c.knn, at_least(1), ">= 1");
-    m.read("reward_window", c.in_schedule.reward_window, at_least(1), ">= 1");
-    m.read("time_period", c.in_schedule.period, at_least(1), ">= 1");
+    read_teacher_options(m, OptionSection::kMeta, c.shared_teacher);
     m.finish();
   }
   if (YAML::Node alp_gmm = r.child("alp_gmm")) {
     MapReader m(alp_gmm, source, "alp_gmm");
-    m.read("fit_rate", c.alp_gmm.fit_rate, at_least(2), ">= 2 (a GMM needs points)");
-    m.read("bootstrap", c.alp_gmm.bootstrap, at_least(1), ">= 1");
+    read_teacher_options(m, OptionSection::kAlpGmm, c.shared_teacher);
     m.finish();
   }
 }
@@ -159,9 +157,7 @@ void read_phases(MapReader& r, ExperimentConfig& c, const std::string& source) {
 // What every condition starts from: the shared settings, and ADR's start rule for the env.
 ConditionConfig condition_defaults(const ExperimentConfig& c) {
   ConditionConfig condition;
-  condition.teacher.alp_gmm.fit_rate = c.alp_gmm.fit_rate;
-  condition.teacher.alp_gmm.bootstrap = c.alp_gmm.bootstrap;
-  condition.teacher.again.curriculum = c.in_schedule;
+  condition.teacher = c.shared_teacher;
   condition.teacher.adr.start = c.box2d() ? AdrStart::kUniformRounded : AdrStart::kCorner;
   return condition;
 }
@@ -182,28 +178,14 @@ ConditionConfig read_condition(YAML::Node node, ConditionConfig c, const std::st
            fmt::format("is required: one of {}", fmt::join(teacher_kind_names(), ", ")));
   r.read_parsed("teacher", t.kind, &parse_teacher_kind);
   if (strict) refuse_unused_options(node, c, r);
-  r.read_parsed("curriculum", t.again.curriculum.mode, &parse_curriculum_mode);
+  read_teacher_options(r, OptionSection::kCondition, t);
   r.read_parsed("selection", c.selection, &parse_prior_selection);
-  r.read("random_ratio", t.alp_gmm.random_ratio, probability(), "in [0, 1]");
-  r.read("random_ratio_low", t.again.random_ratio_low, probability(), "in [0, 1]");
-  r.read<long long>("relay_after", t.again.relay_after, at_least(0LL),
-                    ">= 0 (episodes; 0: no relay)");
-  r.read("end_pool", t.again.end_pool, at_least(0), ">= 0 (candidates; 0: no end pool)");
   r.read<double>(
       "history_portion", c.history_portion, [](const double& v) { return v > 0.0 && v <= 1.0; },
       "in (0, 1]");
-  r.read("adr_steps", t.adr.step_sizes);
-  r.read<double>("adr_threshold", t.adr.reward_threshold, probability(),
-                 "in [0, 1] (a normalised reward)");
-  r.read("adr_queue", t.adr.queue_length, at_least(1), ">= 1");
-  r.read("adr_boundary_probability", t.adr.boundary_probability, probability(), "in [0, 1]");
-  r.read<double>("oracle_threshold", t.oracle.reward_threshold, probability(),
-                 "in [0, 1] (a normalised reward)");
   r.read<long long>("budget", c.budget, at_least(0LL), ">= 0 (0: the experiment's budget)");
   r.read("fine_tune", c.fine_tune);
   r.finish();
-  if (t.kind == TeacherKind::kAdr && t.adr.step_sizes.size() != 2)
-    r.fail(r.key_path("adr_steps"), "must hold one step per task dimension (2)");
   return c;
 }
 
@@ -266,15 +248,10 @@ void validate_conditions(const ExperimentConfig& c, const MapReader& r) {
              fmt::format("= {} must be above pretest_at = {}", condition.budget, c.pretest_at));
     }
     if (condition.teacher.kind == TeacherKind::kAdr) {
-      const TaskSpace space = task_space_of(c);
-      const auto& steps = condition.teacher.adr.step_sizes;
-      for (int d = 0; d < space.size() && d < static_cast<int>(steps.size()); ++d) {
-        const double width = space.highs()[d] - space.lows()[d];
-        if (!(steps[d] > 0.0 && steps[d] < width)) {
-          r.fail(fmt::format("{}.adr_steps[{}]", at, d),
-                 fmt::format("= {} must be in (0, {}) (the width of {})", steps[d], width,
-                             space.dimensions()[d].name));
-        }
+      if (const auto problem = adr_steps_problem(condition.teacher.adr.step_sizes, task_space_of(c))) {
+        const std::string key = problem->index < 0 ? at + ".adr_steps"
+                                                   : fmt::format("{}.adr_steps[{}]", at, problem->index);
+        r.fail(key, problem->what);
       }
     }
   }
@@ -342,33 +319,6 @@ ExperimentConfig parse_config(const std::string& yaml_text, const std::string& s
 ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& source,
                                          const std::vector<std::string>& overrides) {
   return parse_config(yaml_text, source, overrides, true);
-}
-
-TeacherOptions parse_teacher_options(const std::string& kind, const std::string& keys_json,
-                                     const std::string& source) {
-  const YAML::Node keys = load_yaml_document(keys_json, source);
-  if (!keys.IsMap())
-    throw InvalidArgument(fmt::format("{}: the options must be a mapping", source));
-  YAML::Node shared(YAML::NodeType::Map), condition(YAML::NodeType::Map);
-  condition["name"] = kind;  // a name the checks accept; errors name `source`
-  condition["teacher"] = kind;
-  for (const auto& entry : keys) {
-    const auto key = entry.first.as<std::string>();
-    if (key == "fit_rate" || key == "bootstrap") {
-      shared["alp_gmm"][key] = entry.second;
-    } else if (key == "reward_window" || key == "time_period") {
-      shared["meta"][key] = entry.second;
-    } else if (key == "name" || key == "teacher") {
-      throw InvalidArgument(fmt::format("{}: {} is not an option", source, key));
-    } else {
-      condition[key] = entry.second;
-    }
-  }
-  MapReader r(shared, source, "");
-  ExperimentConfig c;
-  read_shared_teacher_settings(r, c, source);
-  r.finish();
-  return read_condition(condition, condition_defaults(c), source, "", true).teacher;
 }
 
 TaskSpace task_space_of(const ExperimentConfig& config) {

@@ -22,10 +22,8 @@ inline constexpr long long kBox2dCheckpointEvery = 250'000;
 
 struct ConditionConfig {
   std::string name;  // as shown in reports, e.g. "AGAIN-R"
-  // The teacher and its options. YAML keys: teacher (the kind), random_ratio (alp-gmm ρ_rnd;
-  // again/in ρ_high while pre-training), random_ratio_low (again ρ_low), curriculum (again/in:
-  // reward, time, pool), adr_steps, adr_threshold, adr_queue, adr_boundary_probability,
-  // oracle_threshold (thresholds in normalised reward: 230 in [-150, 350] is 0.76).
+  // The teacher (key teacher) and its options (teachers/teacher_options.cpp: the keys, their
+  // bounds, and which teacher takes which).
   TeacherOptions teacher;
   PriorSelection selection = PriorSelection::kKnowledgeComponents;  // again, in
   double history_portion = 1.0;  // again, in: share of H used (classroom-size experiment)
@@ -53,12 +51,11 @@ struct ExperimentConfig {
   // The meta-learning settings (meta.lp_threshold, meta.knn).
   double lp_threshold = 0.2;  // δ_LP
   int knn = 5;                // k of the KC-based selection
-  // Teacher settings every condition starts from (and the classroom): ALP-GMM's schedule in
-  // episodes, a fit every `fit_rate` after `bootstrap` random ones (docs/reference.md §1.2;
-  // keys alp_gmm.fit_rate, alp_gmm.bootstrap; not scaled: a reduced Box2D run whose students
-  // play few episodes can lower them), and IN's (meta.time_period, meta.reward_window).
-  AlpGmmOptions alp_gmm;
-  InScheduleOptions in_schedule;
+  // The teacher options an experiment gives once for every condition and the classroom, under
+  // alp_gmm: (fit_rate, bootstrap, k_max, criterion; in episodes, not scaled: a reduced Box2D
+  // run whose students play few episodes can lower them) and meta: (reward_window,
+  // time_period): the options of teachers/teacher_options.cpp whose section says so.
+  TeacherOptions shared_teacher;
   // Classroom phase: ALP-GMM students whose trajectories make H.
   int classroom_students = 128;
   std::string classroom_types = "random";  // random | each (student i has type i mod types)
@@ -96,14 +93,6 @@ ExperimentConfig load_experiment_config(const std::filesystem::path& path,
                                         const std::vector<std::string>& overrides = {});
 ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& source,
                                          const std::vector<std::string>& overrides = {});
-
-// One teacher's options from the keys an experiment file gives a condition (random_ratio,
-// random_ratio_low, curriculum, adr_steps, adr_threshold, adr_queue, adr_boundary_probability,
-// oracle_threshold) and the shared ones (fit_rate, bootstrap, reward_window, time_period), in a
-// JSON object: the same defaults and checks as the file's, errors naming `source` and the key.
-// What the Python package builds its teachers from.
-TeacherOptions parse_teacher_options(const std::string& kind, const std::string& keys_json,
-                                     const std::string& source);
 
 // The configuration saved in a results folder (to_json's text), read by the same parser.
 ExperimentConfig parse_saved_config(const std::string& json_text, const std::string& source);

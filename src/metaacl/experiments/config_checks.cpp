@@ -26,48 +26,65 @@ bool safe_condition_name(const std::string& name) {
   });
 }
 
-const std::vector<std::string>& keys_of(TeacherKind kind) {
-  static const std::vector<std::string> none,
-      alp_gmm = {"random_ratio"},
-      adr = {"adr_steps", "adr_threshold", "adr_queue", "adr_boundary_probability"},
-      oracle = {"oracle_threshold"},
-      again = {"random_ratio",    "random_ratio_low", "curriculum", "selection",
-               "history_portion", "relay_after",      "end_pool"},
-      in = {"random_ratio",    "curriculum",  "selection",
-            "history_portion", "relay_after", "end_pool"};
-  switch (kind) {
-    case TeacherKind::kRandom:
-      return none;
-    case TeacherKind::kAlpGmm:
-      return alp_gmm;
-    case TeacherKind::kAdr:
-      return adr;
-    case TeacherKind::kOracle:
-      return oracle;
-    case TeacherKind::kAgain:
-      return again;
-    case TeacherKind::kIn:
-      return in;
+void read_teacher_option(MapReader& r, const TeacherOption& option, TeacherOptions& options) {
+  const YAML::Node node = r.child(option.name);
+  if (!node) return;
+  nlohmann::json value;
+  auto read_as = [&](auto v) {
+    r.read(option.name, v);
+    value = v;
+  };
+  switch (option.type) {
+    case OptionType::kReal:
+      read_as(0.0);
+      break;
+    case OptionType::kInteger:
+      read_as(0LL);
+      break;
+    case OptionType::kChoice:
+      read_as(std::string());
+      break;
+    case OptionType::kReals:
+      read_as(std::vector<double>());
+      break;
   }
-  return none;
+  if (const auto problem = option.check(value))
+    r.fail_value(option.name, node, fmt::format("= {} must be {}", YAML::Dump(node), *problem));
+  option.put(options, value);
+}
+
+void read_teacher_options(MapReader& r, OptionSection section, TeacherOptions& options) {
+  for (const auto& option : teacher_options()) {
+    if (option.section == section) read_teacher_option(r, option, options);
+  }
 }
 
 bool condition_uses_key(TeacherKind kind, const std::string& key) {
   if (key == "name" || key == "teacher" || key == "budget" || key == "fine_tune") return true;
-  const auto& used = keys_of(kind);
-  return std::find(used.begin(), used.end(), key) != used.end();
+  if (uses_history(kind) && (key == "selection" || key == "history_portion")) return true;
+  const TeacherOption* option = find_teacher_option(key);
+  return option != nullptr && option->section == OptionSection::kCondition &&
+         option->taken_by(kind);
 }
 
 void refuse_unused_options(const YAML::Node& node, const ConditionConfig& c, const MapReader& r) {
-  const auto& used = keys_of(c.teacher.kind);
+  const TeacherKind kind = c.teacher.kind;
   for (const auto& entry : node) {
     const auto key = entry.first.as<std::string>();
-    if (!condition_uses_key(c.teacher.kind, key)) {
-      r.fail(
-          r.key_path(key),
-          fmt::format("is not an option of teacher {} (its options: {})", to_string(c.teacher.kind),
-                      used.empty() ? "none" : fmt::format("{}", fmt::join(used, ", "))));
+    if (condition_uses_key(kind, key)) continue;
+    const TeacherOption* option = find_teacher_option(key);
+    if (option != nullptr && option->section == OptionSection::kAlpGmm)
+      r.fail(r.key_path(key), "is set once for every condition, under alp_gmm:");
+    if (option != nullptr && option->section == OptionSection::kMeta)
+      r.fail(r.key_path(key), "is set once for every condition, under meta:");
+    std::vector<std::string> keys;
+    for (const TeacherOption* o : options_of(kind)) {
+      if (o->section == OptionSection::kCondition) keys.push_back(o->name);
     }
+    if (uses_history(kind)) keys.insert(keys.end(), {"selection", "history_portion"});
+    r.fail(r.key_path(key),
+           fmt::format("is not an option of teacher {} (its options: {})", to_string(kind),
+                       keys.empty() ? "none" : fmt::format("{}", fmt::join(keys, ", "))));
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "metaacl/experiments/config.hpp"
 #include "metaacl/experiments/yaml_map_reader.hpp"
+#include "metaacl/teachers/teacher_options.hpp"
 
 namespace metaacl {
 
@@ -18,11 +19,16 @@ void read_seed(MapReader& r, std::uint64_t& seed);
 // digits, spaces and _ - + % ( ) [ ].
 bool safe_condition_name(const std::string& name);
 
-// The condition keys each teacher uses (besides name, teacher, budget and fine_tune).
-const std::vector<std::string>& keys_of(TeacherKind kind);
+// Reads `option` from the mapping of `r` into `options` when it is there: its type, then its
+// bounds (teachers/teacher_options.hpp), errors naming the key and the value.
+void read_teacher_option(MapReader& r, const TeacherOption& option, TeacherOptions& options);
 
-// Whether a condition of this teacher takes `key`: its own options, and name, teacher, budget
-// and fine_tune, which every condition takes.
+// Reads every option of `section` from the mapping of `r`.
+void read_teacher_options(MapReader& r, OptionSection section, TeacherOptions& options);
+
+// Whether a condition of this teacher takes `key`: its options of the condition section, and
+// name, teacher, budget and fine_tune, which every condition takes (selection and
+// history_portion for AGAIN and IN).
 bool condition_uses_key(TeacherKind kind, const std::string& key);
 
 // An option given to a teacher that does not use it is a mistake (adr_steps on random).

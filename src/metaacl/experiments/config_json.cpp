@@ -13,26 +13,27 @@
 namespace metaacl {
 namespace {
 
+// The options of `section` in `t`: every one, or, for one added after experiments were saved,
+// only a value that is not its default (so that those experiments' text stays the same).
+nlohmann::json section_json(const TeacherOptions& t, OptionSection section) {
+  nlohmann::json json = nlohmann::json::object();
+  for (const auto& option : teacher_options()) {
+    if (option.section != section) continue;
+    const nlohmann::json value = option.get(t);
+    if (option.saved_always || value != option.default_value()) json[option.name] = value;
+  }
+  return json;
+}
+
+// Every condition option, used by the condition's teacher or not.
 nlohmann::json condition_json(const ConditionConfig& d) {
-  const TeacherOptions& t = d.teacher;
-  nlohmann::json json = {{"name", d.name},
-                         {"teacher", to_string(t.kind)},
-                         {"curriculum", to_string(t.again.curriculum.mode)},
-                         {"selection", to_string(d.selection)},
-                         {"random_ratio", t.alp_gmm.random_ratio},
-                         {"random_ratio_low", t.again.random_ratio_low},
-                         {"history_portion", d.history_portion},
-                         {"adr_steps", t.adr.step_sizes},
-                         {"adr_threshold", t.adr.reward_threshold},
-                         {"adr_queue", t.adr.queue_length},
-                         {"adr_boundary_probability", t.adr.boundary_probability},
-                         {"oracle_threshold", t.oracle.reward_threshold},
-                         {"budget", d.budget},
-                         {"fine_tune", d.fine_tune}};
-  // Only when set (as sac.precision below): experiments from before the key keep their
-  // configuration.
-  if (t.again.relay_after > 0) json["relay_after"] = t.again.relay_after;
-  if (t.again.end_pool > 0) json["end_pool"] = t.again.end_pool;
+  nlohmann::json json = section_json(d.teacher, OptionSection::kCondition);
+  json.update({{"name", d.name},
+               {"teacher", to_string(d.teacher.kind)},
+               {"selection", to_string(d.selection)},
+               {"history_portion", d.history_portion},
+               {"budget", d.budget},
+               {"fine_tune", d.fine_tune}});
   return json;
 }
 
@@ -73,6 +74,8 @@ nlohmann::json to_json(const ExperimentConfig& c) {
   for (const auto& d : c.conditions) conditions.push_back(condition_json(d));
   const nlohmann::json leg_scale =
       c.leg_scale < 0 ? nlohmann::json("random") : nlohmann::json(c.leg_scale);
+  nlohmann::json meta = section_json(c.shared_teacher, OptionSection::kMeta);
+  meta.update({{"lp_threshold", c.lp_threshold}, {"knn", c.knn}});
   nlohmann::json json = {
       {"name", c.name},
       {"seed", c.seed},
@@ -85,12 +88,8 @@ nlohmann::json to_json(const ExperimentConfig& c) {
       {"budget", c.budget},
       {"eval_every", c.eval_every},
       {"pretest_at", c.pretest_at},
-      {"meta",
-       {{"lp_threshold", c.lp_threshold},
-        {"knn", c.knn},
-        {"reward_window", c.in_schedule.reward_window},
-        {"time_period", c.in_schedule.period}}},
-      {"alp_gmm", {{"fit_rate", c.alp_gmm.fit_rate}, {"bootstrap", c.alp_gmm.bootstrap}}},
+      {"meta", meta},
+      {"alp_gmm", section_json(c.shared_teacher, OptionSection::kAlpGmm)},
       {"classroom",
        {{"students", c.classroom_students},
         {"types", c.classroom_types},

@@ -12,7 +12,7 @@ std::unique_ptr<ConditionConfig> classroom_condition(const ExperimentConfig& con
   auto c = std::make_unique<ConditionConfig>();
   c->name = "ALP-GMM";
   c->teacher.kind = TeacherKind::kAlpGmm;
-  c->teacher.alp_gmm = config.alp_gmm;
+  c->teacher.alp_gmm = config.shared_teacher.alp_gmm;
   c->teacher.alp_gmm.random_ratio = config.classroom_random_ratio;
   return c;
 }

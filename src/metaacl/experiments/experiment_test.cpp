@@ -132,7 +132,7 @@ TEST(ExperimentTest, AlpGmmScheduleComesFromTheConfig) {
     if (fit_rate != 250) overrides.push_back("alp_gmm={fit_rate: 100, bootstrap: 100}");
     const ExperimentConfig config =
         parse_experiment_config(kSmallExperiment, "small.yaml", overrides);
-    EXPECT_EQ(config.alp_gmm.fit_rate, fit_rate);
+    EXPECT_EQ(config.shared_teacher.alp_gmm.fit_rate, fit_rate);
     EXPECT_EQ(config.conditions[0].teacher.alp_gmm.fit_rate, fit_rate);
     ASSERT_TRUE(run_experiment(config, dir).complete);
     store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);

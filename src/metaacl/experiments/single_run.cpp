@@ -12,6 +12,7 @@
 #include "metaacl/experiments/student_run.hpp"
 #include "metaacl/meta/history_priors.hpp"
 #include "metaacl/students/toy_student.hpp"
+#include "metaacl/teachers/teacher_options.hpp"
 
 namespace metaacl {
 
@@ -64,8 +65,7 @@ SingleRunResult run_single(SingleRunSettings settings, const TrainingHooks& hook
   if (settings.student_type < 0)
     settings.student_type = draw_student_type(settings.toy_variant, settings.seed);
   ToyStudent toy(settings.toy_variant, settings.student_type);
-  nlohmann::json fingerprint = to_json(settings);
-  if (fingerprint.contains("alp_gmm")) fingerprint["alp_gmm"].erase("threads");  // no effect
+  const nlohmann::json fingerprint = to_json(settings);
   const std::uint64_t teacher_seed = Rng(settings.seed).split("teacher").seed();
   long long pretest_at = 0;
   const auto priors = single_run_priors(settings, teacher_seed, pretest_at);
@@ -90,24 +90,15 @@ nlohmann::json to_json(const SingleRunSettings& settings) {
       {"eval_every", settings.schedule.eval_every},
       {"seed", settings.seed},
   };
-  if (teacher.kind == TeacherKind::kAlpGmm || uses_history(teacher.kind)) {
-    const auto& options = teacher.alp_gmm;
-    json["alp_gmm"] = {
-        {"fit_rate", options.fit_rate},
-        {"bootstrap", options.bootstrap},
-        {"random_ratio", options.random_ratio},
-        {"k_min", options.selection.k_min},
-        {"k_max", options.selection.k_max},
-        {"criterion", options.selection.criterion == gmm::Criterion::kAic ? "aic" : "bic"},
-        {"threads", options.selection.threads},
-    };
+  // The teacher's options (teachers/teacher_options.cpp), those that change results.
+  nlohmann::json& options = json["options"] = nlohmann::json::object();
+  for (const TeacherOption* option : options_of(teacher.kind)) {
+    if (option->section != OptionSection::kCall) options[option->name] = option->get(teacher);
   }
   if (uses_history(teacher.kind)) {
     json["history"] = {{"path", settings.history.string()},
                        {"selection", to_string(settings.selection)},
-                       {"knn", settings.knn},
-                       {"curriculum", to_string(teacher.again.curriculum.mode)},
-                       {"random_ratio_low", teacher.again.random_ratio_low}};
+                       {"knn", settings.knn}};
   }
   return json;
 }

@@ -8,14 +8,31 @@
 
 namespace metaacl {
 
+std::optional<AdrStepsProblem> adr_steps_problem(const std::vector<double>& steps,
+                                                 const TaskSpace& space) {
+  if (static_cast<int>(steps.size()) != space.size()) {
+    return AdrStepsProblem{
+        -1, fmt::format("= [{}] has {} entries: give one step per task dimension ({})",
+                        fmt::join(steps, ", "), steps.size(), space.size())};
+  }
+  for (int d = 0; d < space.size(); ++d) {
+    const double width = space.highs()[d] - space.lows()[d];
+    if (!(steps[d] > 0.0 && steps[d] < width)) {
+      return AdrStepsProblem{d, fmt::format("= {} must be in (0, {}) (the width of {})", steps[d],
+                                            width, space.dimensions()[d].name)};
+    }
+  }
+  return std::nullopt;
+}
+
 AdrTeacher::AdrTeacher(TaskSpace space, AdrOptions options, std::uint64_t seed)
     : space_(std::move(space)), options_(std::move(options)), rng_(Rng(seed).split("adr")) {
   const int dims = space_.size();
   // The box starts inside the task space (the published Parkour code could start outside it).
   space_.check_contains(options_.initial_task);
-  if (static_cast<int>(options_.step_sizes.size()) != dims) {
-    throw InvalidArgument(
-        fmt::format("ADR: {} step sizes for {} dimensions", options_.step_sizes.size(), dims));
+  if (const auto problem = adr_steps_problem(options_.step_sizes, space_)) {
+    const std::string key = problem->index < 0 ? "adr_steps" : fmt::format("adr_steps[{}]", problem->index);
+    throw InvalidArgument(fmt::format("ADR: {} {}", key, problem->what));
   }
   if (options_.queue_length < 1)
     throw InvalidArgument(fmt::format("ADR: queue length {} < 1", options_.queue_length));

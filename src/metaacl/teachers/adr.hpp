@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "metaacl/core/rng.hpp"
@@ -30,6 +32,16 @@ struct AdrOptions {
 };
 
 Task draw_adr_start(const TaskSpace& space, AdrStart rule, std::uint64_t seed);
+
+// Why `steps` cannot grow a box over `space`, or nullopt: one step per dimension, each in
+// (0, the dimension's width) (a step of 0 never grows the box; one as wide as the space jumps
+// to its bound at once, and ADR acts as Random). `index` is the step at fault, -1 the list.
+struct AdrStepsProblem {
+  int index = -1;
+  std::string what;  // "= 0.5 must be in (0, 0.4) (the width of gap)"
+};
+std::optional<AdrStepsProblem> adr_steps_problem(const std::vector<double>& steps,
+                                                 const TaskSpace& space);
 
 class AdrTeacher : public Teacher {
  public:

@@ -1,0 +1,292 @@
+#include "metaacl/teachers/teacher_options.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <string_view>
+#include <thread>
+
+#include "metaacl/core/parse_integer.hpp"
+
+namespace metaacl {
+namespace {
+
+using K = TeacherKind;
+using S = OptionSection;
+using T = OptionType;
+
+// The accessors of one TeacherOptions member (a number, or a list of numbers).
+#define METAACL_FIELD(member)                                                   \
+  .get = [](const TeacherOptions& t) { return nlohmann::json(t.member); },      \
+  .put = [](TeacherOptions& t, const nlohmann::json& v) {                       \
+    t.member = v.get<std::remove_cvref_t<decltype(t.member)>>();                \
+  }
+// Those of an enum member, through its to_string and parse functions.
+#define METAACL_ENUM_FIELD(member, parse)                                        \
+  .get = [](const TeacherOptions& t) { return nlohmann::json(to_string(t.member)); }, \
+  .put = [](TeacherOptions& t, const nlohmann::json& v) { t.member = parse(v.get<std::string>()); }
+
+std::string to_string(gmm::Criterion criterion) {
+  return criterion == gmm::Criterion::kBic ? "bic" : "aic";
+}
+gmm::Criterion parse_criterion(const std::string& text) {
+  return text == "bic" ? gmm::Criterion::kBic : gmm::Criterion::kAic;  // checked by choices
+}
+
+// 0 asks for every core; the fits do not depend on the count (gmm/model_selection.hpp).
+void put_threads(TeacherOptions& t, const nlohmann::json& v) {
+  const int threads = v.get<int>();
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  t.alp_gmm.selection.threads = threads > 0 ? threads : cores;
+}
+
+const std::vector<K> kAlpGmmFamily = {K::kAlpGmm, K::kAgain, K::kIn};
+const std::vector<K> kHistory = {K::kAgain, K::kIn};
+
+std::vector<TeacherOption> make_table() {
+  return {
+      {.name = "random_ratio", .type = T::kReal, .teachers = kAlpGmmFamily,
+       .help = "probability of a uniform task once GMMs exist (rho_rnd; AGAIN and IN: rho_high, "
+               "while pre-training)",
+       .low = 0, .high = 1, METAACL_FIELD(alp_gmm.random_ratio)},
+      {.name = "fit_rate", .type = T::kInteger, .section = S::kAlpGmm, .teachers = kAlpGmmFamily,
+       .help = "episodes between two GMM fits, each on the last fit_rate (task, ALP) points",
+       .low = 2, .high = 1e9, .note = "(a GMM needs points)", METAACL_FIELD(alp_gmm.fit_rate)},
+      {.name = "bootstrap", .type = T::kInteger, .section = S::kAlpGmm, .teachers = kAlpGmmFamily,
+       .help = "uniform tasks before the first fit", .low = 1, .high = 1e9,
+       METAACL_FIELD(alp_gmm.bootstrap)},
+      {.name = "k_max", .type = T::kInteger, .section = S::kAlpGmm, .teachers = kAlpGmmFamily,
+       .help = "largest number of Gaussians tried (GMMs of 2 to k_max are fitted)", .low = 2,
+       .high = 50, .saved_always = false, METAACL_FIELD(alp_gmm.selection.k_max)},
+      {.name = "criterion", .type = T::kChoice, .section = S::kAlpGmm, .teachers = kAlpGmmFamily,
+       .help = "the model-selection criterion that picks the GMM kept", .choices = {"aic", "bic"},
+       .saved_always = false, METAACL_ENUM_FIELD(alp_gmm.selection.criterion, parse_criterion)},
+      {.name = "threads", .type = T::kInteger, .section = S::kCall, .teachers = kAlpGmmFamily,
+       .help = "candidate GMMs fitted in parallel (0: all cores); the results do not depend on it",
+       .low = 0, .high = 1e9,
+       .get = [](const TeacherOptions& t) { return nlohmann::json(t.alp_gmm.selection.threads); },
+       .put = &put_threads},
+      {.name = "curriculum", .type = T::kChoice, .teachers = kHistory,
+       .help = "how IN steps through the chosen curriculum: reward (IN-R), time (IN-T), pool "
+               "(IN-P)",
+       .choices = curriculum_mode_names(),
+       METAACL_ENUM_FIELD(again.curriculum.mode, parse_curriculum_mode)},
+      {.name = "random_ratio_low", .type = T::kReal, .teachers = {K::kAgain},
+       .help = "probability of a uniform task after the pre-test (rho_low)", .low = 0, .high = 1,
+       METAACL_FIELD(again.random_ratio_low)},
+      {.name = "reward_window", .type = T::kInteger, .section = S::kMeta, .teachers = kHistory,
+       .help = "IN-R: rewards averaged before a step to the next GMM", .low = 1, .high = 1e9,
+       METAACL_FIELD(again.curriculum.reward_window)},
+      {.name = "time_period", .type = T::kInteger, .section = S::kMeta, .teachers = kHistory,
+       .help = "IN-T: episodes per GMM of the curriculum", .low = 1, .high = 1e9,
+       METAACL_FIELD(again.curriculum.period)},
+      {.name = "relay_after", .type = T::kInteger, .teachers = kHistory,
+       .help = "beyond the paper: after this many niche tasks below the reward threshold, go on "
+               "with the next candidate's curriculum (0: off; curriculum reward only)",
+       .low = 0, .high = 9e15, .note = "(episodes; 0: no relay)", .saved_always = false,
+       METAACL_FIELD(again.relay_after)},
+      {.name = "end_pool", .type = T::kInteger, .teachers = kHistory,
+       .help = "beyond the paper: at the last GMM, add this many further candidates' last niches",
+       .low = 0, .high = 1e9, .note = "(candidates; 0: no end pool)", .saved_always = false,
+       METAACL_FIELD(again.end_pool)},
+      {.name = "adr_steps", .type = T::kReals, .teachers = {K::kAdr},
+       .help = "the step of each bound, one per task dimension, each in (0, its width) (Delta)",
+       METAACL_FIELD(adr.step_sizes)},  // checked against the task space by ADR
+      {.name = "adr_threshold", .type = T::kReal, .teachers = {K::kAdr},
+       .help = "mean normalised reward on a bound that moves it out", .low = 0, .high = 1,
+       .note = "(a normalised reward)", METAACL_FIELD(adr.reward_threshold)},
+      {.name = "adr_queue", .type = T::kInteger, .teachers = {K::kAdr},
+       .help = "rewards on a bound before a decision (q)", .low = 1, .high = 1e9,
+       METAACL_FIELD(adr.queue_length)},
+      {.name = "adr_boundary_probability", .type = T::kReal, .teachers = {K::kAdr},
+       .help = "probability of sampling a bound (rho_b)", .low = 0, .high = 1,
+       METAACL_FIELD(adr.boundary_probability)},
+      {.name = "oracle_threshold", .type = T::kReal, .teachers = {K::kOracle},
+       .help = "mean normalised reward of the last 50 episodes that moves to the next Gaussian "
+               "(230 in [-150, 350] is 0.76)",
+       .low = 0, .high = 1, .note = "(a normalised reward)",
+       METAACL_FIELD(oracle.reward_threshold)},
+  };
+}
+
+#undef METAACL_FIELD
+#undef METAACL_ENUM_FIELD
+
+constexpr double kUnsaid = 1e9;
+
+std::string number_text(double v) { return fmt::format("{}", v); }
+
+bool within(const TeacherOption& o, double v) {
+  const bool above = o.low_open ? v > o.low : v >= o.low;
+  const bool below = o.high_open ? v < o.high : v <= o.high;
+  return std::isfinite(v) && above && below;
+}
+
+std::string bounds_text(const TeacherOption& o) {
+  if (o.low < -kUnsaid && o.high >= kUnsaid) return "finite";
+  // Integer options stop at what their field holds; that bound goes without saying.
+  if (o.high >= kUnsaid) return fmt::format("{} {}", o.low_open ? ">" : ">=", number_text(o.low));
+  return fmt::format("in {}{}, {}{}", o.low_open ? "(" : "[", number_text(o.low),
+                     number_text(o.high), o.high_open ? ")" : "]");
+}
+
+bool is_real(const nlohmann::json& v) { return v.is_number(); }
+bool is_integer(const nlohmann::json& v) { return v.is_number_integer(); }
+
+std::string type_name(OptionType type) {
+  switch (type) {
+    case T::kReal:
+      return "a number";
+    case T::kInteger:
+      return "an integer";
+    case T::kChoice:
+      return "a string";
+    case T::kReals:
+      return "a list of numbers";
+  }
+  return "?";
+}
+
+}  // namespace
+
+bool TeacherOption::taken_by(TeacherKind kind) const {
+  return std::find(teachers.begin(), teachers.end(), kind) != teachers.end();
+}
+
+std::string TeacherOption::expected() const {
+  std::string text;
+  switch (type) {
+    case T::kChoice:
+      text = choices.size() == 2 ? fmt::format("{} or {}", choices[0], choices[1])
+                                 : fmt::format("one of {}", fmt::join(choices, ", "));
+      break;
+    case T::kReals:
+      text = fmt::format("a list of {} numbers", bounds_text(*this));
+      break;
+    default:
+      text = bounds_text(*this);
+  }
+  return note.empty() ? text : text + " " + note;
+}
+
+std::optional<std::string> TeacherOption::check(const nlohmann::json& value) const {
+  auto wrong_type = [&] {
+    return OptionTypeError(
+        fmt::format("{} must be {}, not {}", name, type_name(type), describe_value(value)));
+  };
+  switch (type) {
+    case T::kReal:
+      if (!is_real(value)) throw wrong_type();
+      if (!within(*this, value.get<double>())) return expected();
+      return std::nullopt;
+    case T::kInteger:
+      if (!is_integer(value)) throw wrong_type();
+      if (value.is_number_unsigned() && value.get<unsigned long long>() > 9'000'000'000'000'000ULL)
+        return expected();
+      if (!within(*this, static_cast<double>(value.get<long long>()))) return expected();
+      return std::nullopt;
+    case T::kChoice:
+      if (!value.is_string()) throw wrong_type();
+      if (std::find(choices.begin(), choices.end(), value.get<std::string>()) == choices.end())
+        return expected();
+      return std::nullopt;
+    case T::kReals:
+      if (!value.is_array() || !std::all_of(value.begin(), value.end(), is_real))
+        throw wrong_type();
+      for (const auto& item : value) {
+        if (!within(*this, item.get<double>())) return expected();
+      }
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+void TeacherOption::set(TeacherOptions& options, const nlohmann::json& value,
+                        const std::string& where) const {
+  std::optional<std::string> problem;
+  try {
+    problem = check(value);
+  } catch (const OptionTypeError& error) {
+    throw OptionTypeError(fmt::format("{}: {}", where, error.what()));
+  }
+  if (problem) {
+    throw InvalidArgument(
+        fmt::format("{}: {} = {} must be {}", where, name, describe_value(value), *problem));
+  }
+  put(options, value);
+}
+
+nlohmann::json TeacherOption::value_from_text(const std::string& text) const {
+  auto real = [&](std::string_view item) {
+    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
+    while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
+    double v = 0;
+    const auto [next, error] = std::from_chars(item.data(), item.data() + item.size(), v);
+    if (error != std::errc() || next != item.data() + item.size() || item.empty())
+      throw OptionTypeError(fmt::format("{} must be {}, not '{}'", name, type_name(type), text));
+    return v;
+  };
+  switch (type) {
+    case T::kReal:
+      return real(text);
+    case T::kInteger:
+      if (const auto v = parse_integer<long long>(text)) return *v;
+      throw OptionTypeError(fmt::format("{} must be an integer, not '{}'", name, text));
+    case T::kChoice:
+      return text;
+    case T::kReals: {
+      std::string_view rest = text;
+      if (rest.size() >= 2 && rest.front() == '[' && rest.back() == ']')
+        rest = rest.substr(1, rest.size() - 2);
+      nlohmann::json out = nlohmann::json::array();
+      while (true) {
+        const auto comma = rest.find(',');
+        out.push_back(real(rest.substr(0, comma)));
+        if (comma == std::string_view::npos) break;
+        rest.remove_prefix(comma + 1);
+      }
+      return out;
+    }
+  }
+  return text;
+}
+
+std::string TeacherOption::flag() const {
+  std::string text = "--" + name;
+  std::replace(text.begin(), text.end(), '_', '-');
+  return text;
+}
+
+const std::vector<TeacherOption>& teacher_options() {
+  static const std::vector<TeacherOption> table = make_table();
+  return table;
+}
+
+const TeacherOption* find_teacher_option(const std::string& name) {
+  for (const auto& option : teacher_options()) {
+    if (option.name == name) return &option;
+  }
+  return nullptr;
+}
+
+std::vector<const TeacherOption*> options_of(TeacherKind kind) {
+  std::vector<const TeacherOption*> out;
+  for (const auto& option : teacher_options()) {
+    if (option.taken_by(kind)) out.push_back(&option);
+  }
+  return out;
+}
+
+std::string option_names_of(TeacherKind kind, const std::string& suffix) {
+  std::vector<std::string> names;
+  for (const TeacherOption* option : options_of(kind)) names.push_back(option->name + suffix);
+  return names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "));
+}
+
+std::string describe_value(const nlohmann::json& value) {
+  return value.is_string() ? value.get<std::string>() : value.dump();
+}
+
+}  // namespace metaacl
