@@ -8,8 +8,8 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-"$metaacl" --help | grep -q "train" || fail "--help does not list train"
-"$metaacl" train --help | grep -q -- "--teacher" || fail "train --help does not list --teacher"
+"$metaacl" --help | grep "train" > /dev/null || fail "--help does not list train"
+"$metaacl" train --help | grep -- "--teacher" > /dev/null || fail "train --help does not list --teacher"
 
 # A wrong value gets a one-line error naming the flag, and a non-zero exit.
 if "$metaacl" train --teacher nope --out "$work/x" 2> "$work/err"; then fail "unknown teacher accepted"; fi
