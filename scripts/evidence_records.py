@@ -34,16 +34,13 @@ RUN = ("test", "ALP-GMM", 0)  # the only run of each experiment
 # The paper's ALP-GMM numbers (docs/drl_evidence.md says where each comes from). The figures'
 # images are not in /work/shared/paper (only meta-acl.tex, whose \includegraphics are empty),
 # so only the numbers its text and tables state are drawn.
+PARKOUR = "paper §4.2 text (Fig. 5 right): ALP-GMM 31 % at 10.5M, mean of 64 walkers and climbers"
 PAPER = {
-    "parkour_walker": [
-        (10_500_000, 31.0, None,
-         "paper §4.2: ALP-GMM 31 % at 10.5M (mean of 64 students, walkers and climbers)")],
-    "parkour_climber": [
-        (10_500_000, 31.0, None,
-         "paper §4.2: ALP-GMM 31 % at 10.5M (mean of 64 students, walkers and climbers)")],
+    "parkour_walker": [(10_500_000, 31.0, None, PARKOUR)],
+    "parkour_climber": [(10_500_000, 31.0, None, PARKOUR)],
     "bipedal_walker": [
         (20_000_000, 38.6, 3.5,
-         "paper Table 3: ALP-GMM 38.6 ± 3.5 (std) at 20M (30 default walkers)")],
+         "paper Table 2 (results-table): ALP-GMM 38.6 ± 3.5 (std) at 20M, 30 default walkers")],
 }
 
 TAPE_MAGIC = 0x31544B434C43414D
@@ -306,7 +303,7 @@ def plot(root, out_dir, names):
             for step, score in s["curve"]:
                 w.writerow([step, score, source])
             for step, value, std, label in PAPER[name]:
-                w.writerow([step, value, label + (f" (std {std})" if std else "")])
+                w.writerow([step, value, label])
         fig, ax = plt.subplots(figsize=(6.4, 4.0))
         steps = [p[0] / 1e6 for p in s["curve"]]
         ax.plot(steps, [p[1] for p in s["curve"]], "o-", label=f"ours, 1 student ({source})")
