@@ -109,7 +109,7 @@ void run_command(const RunOptions& options) {
   if (progress) progress->finish(fmt::format("{}: done", phase));
   if (!options.quiet) {
     fmt::print(stderr, "{} runs computed, {} found finished in {}\n", outcome.runs_done,
-               outcome.runs_skipped, (options.out / "experiment.db").string());
+               outcome.runs_skipped, store::database_in(options.out).string());
   }
   std::cout << to_markdown(build_report(options.out));
   if (!options.no_plots) draw_plots(options.out, options.quiet);

@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <thread>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/experiments/folder_lock.hpp"
 #include "metaacl/experiments/single_run.hpp"
 #include "metaacl/teachers/factory.hpp"
 #include "metaacl/teachers/teacher_options.hpp"
@@ -96,6 +98,10 @@ void run_train(const TrainOptions& options) {
         options.out.string()));
   }
 
+  // One writer per folder: another train, or a run of an experiment, is refused by name. A
+  // folder made for the lock goes again when the run fails before it wrote a checkpoint.
+  const bool existed = std::filesystem::exists(options.out);
+  const FolderLock lock = FolderLock::take(options.out);
   CheckpointPolicy checkpoints;
   checkpoints.dir = options.out / "checkpoint";
   checkpoints.every = options.checkpoint_every;
@@ -103,9 +109,22 @@ void run_train(const TrainOptions& options) {
   Progress progress("train", settings.schedule.budget, !options.quiet);
   TrainingHooks hooks;
   hooks.on_episode = [&](long long steps) { progress.update(steps); };
-  const SingleRunResult result = run_single(settings, hooks, checkpoints);
+  SingleRunResult result;
+  try {
+    result = run_single(settings, hooks, checkpoints);
+  } catch (...) {  // nothing of the run is in the folder yet, unless a checkpoint
+    std::error_code ignored;
+    if (!existed && !std::filesystem::exists(checkpoints.dir, ignored))
+      std::filesystem::remove_all(options.out, ignored);
+    throw;
+  }
   write_single_run(result, options.out);
-  std::filesystem::remove_all(checkpoints.dir);
+  std::error_code removed;
+  std::filesystem::remove_all(checkpoints.dir, removed);
+  if (removed) {  // the run is written; only its checkpoints stay behind
+    std::fprintf(stderr, "warning: could not remove %s: %s\n", checkpoints.dir.string().c_str(),
+                 removed.message().c_str());
+  }
   progress.finish(
       fmt::format("final score {:.2f}% (toy {}, student type {}, {}, seed {}) in {:.2f} s -> {}",
                   result.training.final_score, to_string(result.settings.toy_variant),

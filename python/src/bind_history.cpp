@@ -280,7 +280,6 @@ std::unique_ptr<HistoryPriors> make_priors(const PyHistory& history, const std::
                                            int knn, std::optional<long long> pretest_at,
                                            std::optional<int> trajectory,
                                            std::optional<int> student_type, std::uint64_t seed) {
-  if (knn < 1) throw InvalidArgument(fmt::format("knn = {} must be >= 1", knn));
   if (pretest_at && *pretest_at < 1)
     throw InvalidArgument(fmt::format("pretest_at = {} must be >= 1 (an episode or step count)",
                                       *pretest_at));
@@ -297,32 +296,27 @@ std::unique_ptr<HistoryPriors> make_priors(const PyHistory& history, const std::
                        : fmt::format("{}", fmt::join(ids, ", "))));
     }
   }
-  HistoryPriorsOptions options;
+  PriorSourceRequest request;
+  HistoryPriorsOptions& options = request.options;
   options.selection = trajectory ? PriorSelection::kSelf : parse_prior_selection(selection);
   if (options.selection == PriorSelection::kSelf && !trajectory)
     throw InvalidArgument("selection 'self' is given as trajectory=<classroom id>");
   options.knn = knn;
   options.pretest_at = pretest_at.value_or(history.pretest_at);
   options.lp_threshold = history.lp_threshold;
-  if (options.selection == PriorSelection::kKnowledgeComponents && options.pretest_at <= 0)
-    throw InvalidArgument(fmt::format("{} does not say when its KC vectors were taken: give pretest_at",
-                                      history.source));
-  StudentDescriptor student;
   if (!history.trajectories.empty()) {
-    student.env = history.trajectories[0].descriptor.env;
-    student.variant = history.trajectories[0].descriptor.variant;
+    request.student.env = history.trajectories[0].descriptor.env;
+    request.student.variant = history.trajectories[0].descriptor.variant;
   }
   if (options.selection == PriorSelection::kGroundTruth && !student_type)
     throw InvalidArgument("ground-truth selection needs student_type=");
-  student.student_type = student_type.value_or(0);
-  // Self: search the whole H (a student's own run, even one the filter drops, falls back).
-  const History chosen_from = options.selection == PriorSelection::kSelf
-                                  ? History(history.trajectories)
-                                  : history.eligible;
-  if (chosen_from.size() == 0)
-    throw InvalidArgument(fmt::format("{} holds no usable trajectory (none passes the classroom filter)",
-                                      history.source));
-  return std::make_unique<HistoryPriors>(chosen_from, options, student, trajectory.value_or(-1), seed);
+  request.student.student_type = student_type.value_or(0);
+  request.candidates = history.eligible;
+  request.whole = History(history.trajectories);  // self: a run the filter drops falls back
+  request.student_id = trajectory.value_or(-1);
+  request.seed = seed;
+  request.source = history.source;
+  return build_history_priors(std::move(request));
 }
 
 void bind_history(py::module_& m) {

@@ -150,7 +150,7 @@ class PyTeacher {
     // IN's ALP-GMM hears every episode, not only the pre-training ones, so that its student can
     // join a history (HistoryBuilder.add); IN samples the same tasks either way.
     options.again.fit_alp_gmm_throughout = options.kind == TeacherKind::kIn;
-    teacher_ = make_teacher(options, space_, seed, priors_.get(), &alp_gmm_);
+    teacher_ = make_teacher(options, space_, seed, priors_.get());
   }
 
   Eigen::VectorXd sample() {
@@ -234,8 +234,8 @@ class PyTeacher {
   // The fits as dicts, each converted once (fits are only appended); a new list of the same
   // dicts at each access.
   py::list fits() {
-    if (alp_gmm_) {
-      const auto& fits = alp_gmm_->fits();
+    if (const AlpGmmTeacher* alp_gmm = teacher_->trajectory_alp_gmm()) {
+      const auto& fits = alp_gmm->fits();
       for (std::size_t f = py::len(fits_cache_); f < fits.size(); ++f)
         fits_cache_.append(fit_dict(fits[f]));
     }
@@ -252,7 +252,7 @@ class PyTeacher {
     return d;
   }
 
-  const AlpGmmTeacher* alp_gmm() const { return alp_gmm_; }
+  const AlpGmmTeacher* alp_gmm() const { return teacher_->trajectory_alp_gmm(); }
   // Per update, the LP of the Gaussian or niche of the task sampled last (R_raw).
   const std::vector<double>& source_lps() const { return source_lps_; }
   // The normalised rewards the teacher was given, one per update (a classroom's R_raw).
@@ -304,7 +304,6 @@ class PyTeacher {
   std::shared_ptr<PyHistory> history_;
   std::unique_ptr<HistoryPriors> priors_;
   std::unique_ptr<Teacher> teacher_;
-  const AlpGmmTeacher* alp_gmm_ = nullptr;
   std::optional<RewardRange> range_;
   // The call log.
   std::vector<std::int8_t> calls_;

@@ -12,6 +12,7 @@
 #include "metaacl/envs/box2d/box2d_env.hpp"
 #include "metaacl/experiments/config_checks.hpp"
 #include "metaacl/experiments/yaml_map_reader.hpp"
+#include "metaacl/store/file_read.hpp"
 
 namespace metaacl {
 namespace {
@@ -328,11 +329,12 @@ TaskSpace task_space_of(const ExperimentConfig& config) {
 
 ExperimentConfig load_experiment_config(const std::filesystem::path& path,
                                         const std::vector<std::string>& overrides) {
-  std::ifstream file(path);
-  if (!file) throw InvalidArgument(fmt::format("cannot read experiment file {}", path.string()));
-  std::stringstream text;
-  text << file.rdbuf();
-  ExperimentConfig config = parse_experiment_config(text.str(), path.string(), overrides);
+  // A FIFO or a device is refused by name rather than read forever; 64 MiB is far above any
+  // experiment file.
+  const std::vector<std::uint8_t> bytes =
+      store::read_regular_file(path, "an experiment file (YAML)", 64ULL << 20);
+  const std::string text(bytes.begin(), bytes.end());
+  ExperimentConfig config = parse_experiment_config(text, path.string(), overrides);
   if (config.name.empty()) config.name = path.stem().string();
   if (config.history != "classroom" && !config.online_history() &&
       std::filesystem::path(config.history).is_relative()) {

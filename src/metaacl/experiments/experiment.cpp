@@ -28,13 +28,13 @@ void check_same_config(const std::optional<std::string>& saved, const Experiment
     throw InvalidArgument(fmt::format(
         "{}: table config, row 'resolved' is not JSON; the database was changed by hand or is "
         "damaged",
-        (dir / "experiment.db").string()));
+        store::database_in(dir).string()));
   }
   if (previous == current) return;
   // A folder written by an earlier version lacks the keys added since: read its configuration
   // back (JSON is YAML), so that they take their defaults, and compare again.
   try {
-    previous = to_json(parse_experiment_config(*saved, (dir / "experiment.db").string()));
+    previous = to_json(parse_experiment_config(*saved, store::database_in(dir).string()));
   } catch (const InvalidArgument&) {
   }
   if (previous == current) return;
@@ -121,12 +121,12 @@ void run_and_commit(const ExperimentConfig& config, const std::filesystem::path&
 
 std::filesystem::path history_database(const ExperimentConfig& config) {
   const std::filesystem::path path(config.history);
-  return std::filesystem::is_directory(path) ? path / "experiment.db" : path;
+  return store::database_of(path);
 }
 
 std::string lost_log_warning(const std::filesystem::path& dir_or_db) {
   const std::filesystem::path db =
-      std::filesystem::is_directory(dir_or_db) ? dir_or_db / "experiment.db" : dir_or_db;
+      store::database_of(dir_or_db);
   if (!store::write_ahead_log_missing(db)) return "";
   std::size_t finished = 0;
   try {
@@ -172,7 +172,7 @@ OpenedExperiment open_experiment(const ExperimentConfig& config, const std::file
   // only, so a refused command leaves the folder byte for byte as it was).
   check_history_source(config);
   if (config.box2d()) require_drl_students();
-  const auto db = dir / "experiment.db";
+  const auto db = store::database_in(dir);
   if (std::filesystem::exists(db)) {
     store::ExperimentStore existing(db, store::Database::Mode::kReadOnly);
     check_same_config(existing.config_json(), config, dir);

@@ -39,14 +39,15 @@ StudentDescriptor describe_student(const RunSpec& spec) {
 std::unique_ptr<HistoryPriors> history_priors(const ExperimentConfig& config, const RunSpec& spec,
                                               const History& history) {
   const ConditionConfig& c = *spec.condition;
-  const HistoryPriorsOptions options{c.selection, config.knn, config.pretest_at,
-                                     config.lp_threshold};
-  const History chosen_from =
-      c.selection == PriorSelection::kSelf ? history : condition_history(config, c, history);
-  if (chosen_from.size() == 0 && c.selection != PriorSelection::kSelf)
-    throw InvalidArgument(fmt::format("condition {}: the history H is empty", c.name));
-  return std::make_unique<HistoryPriors>(chosen_from, options, describe_student(spec),
-                                         spec.key.student, spec.seed);
+  PriorSourceRequest request;
+  request.options = {c.selection, config.knn, config.pretest_at, config.lp_threshold};
+  if (c.selection != PriorSelection::kSelf) request.candidates = condition_history(config, c, history);
+  request.whole = history;
+  request.student = describe_student(spec);
+  request.student_id = spec.key.student;
+  request.seed = spec.seed;
+  request.source = fmt::format("condition {}: the history H", c.name);
+  return build_history_priors(std::move(request));
 }
 
 void record_choice(const PriorChoice& choice, store::RunRecord& record) {

@@ -30,7 +30,7 @@ double final_score(const Trajectory& t) {
 HistoryExport load_history_export(const std::filesystem::path& dir_or_db,
                                   const std::string& condition) {
   const std::filesystem::path db =
-      std::filesystem::is_directory(dir_or_db) ? dir_or_db / "experiment.db" : dir_or_db;
+      store::database_of(dir_or_db);
   if (!std::filesystem::exists(db)) {
     throw InvalidArgument(
         fmt::format("{} does not exist (an experiment folder or its experiment.db)", db.string()));

@@ -98,7 +98,7 @@ struct FixedProtocol {
 // `renamed`: the fixed experiment's name of an online condition, where they differ.
 FixedProtocol read_fixed_protocol(const std::filesystem::path& dir,
                                   const std::map<std::string, std::string>& renamed) {
-  store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
+  store::ExperimentStore store(store::database_in(dir), store::Database::Mode::kReadOnly);
   FixedProtocol fixed;
   for (const auto& run : store.runs("classroom")) fixed.classroom.push_back(run.final_score);
   std::map<std::string, std::string> online_name;
@@ -282,7 +282,7 @@ std::optional<std::filesystem::path> task_sampling(const std::vector<store::Samp
 std::vector<std::filesystem::path> write_experiment_plots(
     const std::filesystem::path& dir, const std::filesystem::path& beside,
     const std::map<std::string, std::string>& beside_names) {
-  const auto db = dir / "experiment.db";
+  const auto db = store::database_in(dir);
   store::ExperimentStore store(db, store::Database::Mode::kReadOnly);
   // Everything is read before the first plot is written: a damaged database leaves the plots
   // folder as it was.

@@ -36,7 +36,7 @@ std::vector<std::string> knn_warnings(const ExperimentConfig& config,
 }  // namespace
 
 ExperimentReport build_report(const std::filesystem::path& dir, const std::string& baseline) {
-  const auto db_path = dir / "experiment.db";
+  const auto db_path = store::database_in(dir);
   if (!std::filesystem::exists(db_path)) {
     throw InvalidArgument(fmt::format("{} holds no experiment (no experiment.db)", dir.string()));
   }

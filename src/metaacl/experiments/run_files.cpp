@@ -256,7 +256,7 @@ int import_record_files(const std::filesystem::path& dir) {
   const std::optional<FolderLock> lock = FolderLock::try_take(dir);
   if (!lock) return 0;
   // Checked through a reader first: a refused file leaves the database byte for byte as it was.
-  const std::filesystem::path db = dir / "experiment.db";
+  const std::filesystem::path db = store::database_in(dir);
   std::vector<store::RunRecord> records;
   {
     store::ExperimentStore reader(db, store::Database::Mode::kReadOnly);

@@ -35,9 +35,6 @@ std::unique_ptr<HistoryPriors> single_run_priors(const SingleRunSettings& settin
   if (settings.selection == PriorSelection::kSelf)
     throw InvalidArgument("selection self needs a paired classroom: use an experiment file");
   const HistoryExport loaded = load_history_export(settings.history);
-  const History history = History(loaded.trajectories).eligible(loaded.lp_threshold);
-  if (history.size() == 0)
-    throw InvalidArgument(fmt::format("{} holds no usable trajectory", loaded.db.string()));
   if (settings.selection == PriorSelection::kKnowledgeComponents) {
     if (loaded.pretest_at <= 0 || loaded.pretest_at >= settings.schedule.budget) {
       throw InvalidArgument(fmt::format(
@@ -46,11 +43,14 @@ std::unique_ptr<HistoryPriors> single_run_priors(const SingleRunSettings& settin
     }
     pretest_at = loaded.pretest_at;
   }
-  StudentDescriptor student{settings.env, to_string(settings.toy_variant), settings.student_type,
-                            1.0, teacher_seed};
-  const HistoryPriorsOptions options{settings.selection, settings.knn, loaded.pretest_at,
-                                     loaded.lp_threshold};
-  return std::make_unique<HistoryPriors>(history, options, student, -1, teacher_seed);
+  PriorSourceRequest request;
+  request.options = {settings.selection, settings.knn, loaded.pretest_at, loaded.lp_threshold};
+  request.candidates = History(loaded.trajectories).eligible(loaded.lp_threshold);
+  request.student = {settings.env, to_string(settings.toy_variant), settings.student_type, 1.0,
+                     teacher_seed};
+  request.seed = teacher_seed;
+  request.source = loaded.db.string();
+  return build_history_priors(std::move(request));
 }
 
 }  // namespace

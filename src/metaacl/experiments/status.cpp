@@ -28,7 +28,7 @@ std::string run_squeue(const std::string& job_ids) {
 }
 
 ExperimentConfig saved_config(const std::filesystem::path& dir) {
-  const std::filesystem::path db = dir / "experiment.db";
+  const std::filesystem::path db = store::database_in(dir);
   if (!std::filesystem::exists(db))
     throw InvalidArgument(fmt::format("{} holds no experiment (no experiment.db)", dir.string()));
   store::ExperimentStore store(db, store::Database::Mode::kReadOnly);
@@ -91,7 +91,7 @@ ExperimentStatus experiment_status(const std::filesystem::path& dir, const Squeu
   const ExperimentConfig config = saved_config(dir);
   const std::vector<SlurmSubmission> submissions = read_submissions(dir);  // before any write
   import_record_files(dir);
-  store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
+  store::ExperimentStore store(store::database_in(dir), store::Database::Mode::kReadOnly);
   const ExperimentPlan plan = plan_experiment(config, dir);
   std::map<store::RunKey, double> wall;
   for (const std::string phase : {"classroom", "test"}) {

@@ -6,8 +6,7 @@ StudentRun::StudentRun(Student& student, const TeacherOptions& teacher,
                        std::uint64_t teacher_seed, PriorSource* priors,
                        const CheckpointPolicy& checkpoints, const std::string& fingerprint)
     : session_(student, checkpoints, fingerprint) {
-  teacher_ = make_teacher(teacher, session_.student().task_space(), teacher_seed, priors,
-                          &alp_gmm_);
+  teacher_ = make_teacher(teacher, session_.student().task_space(), teacher_seed, priors);
 }
 
 TrainingResult StudentRun::train(long long budget, long long eval_every, long long pretest_at,

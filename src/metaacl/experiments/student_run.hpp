@@ -26,8 +26,8 @@ class StudentRun {
   // What the hooks may look at: the student as the loop sees it, and the teacher.
   Student& student() { return session_.student(); }
   const Teacher& teacher() const { return *teacher_; }
-  // The ALP-GMM the teacher runs (ALP-GMM itself, or AGAIN's and IN's), else nullptr.
-  const AlpGmmTeacher* alp_gmm() const { return alp_gmm_; }
+  // The ALP-GMM whose fits make the run's trajectory, else nullptr.
+  const AlpGmmTeacher* alp_gmm() const { return teacher_->trajectory_alp_gmm(); }
 
   // `pretest_at` is used only when the teacher awaits a pre-test. `hooks.at_episode_end` runs
   // after the checkpoint of that episode.
@@ -38,7 +38,6 @@ class StudentRun {
  private:
   CheckpointSession session_;
   std::unique_ptr<Teacher> teacher_;
-  const AlpGmmTeacher* alp_gmm_ = nullptr;
 };
 
 }  // namespace metaacl

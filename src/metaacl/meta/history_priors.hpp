@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <optional>
 #include <vector>
 
@@ -56,5 +58,21 @@ class HistoryPriors : public PriorSource {
   std::vector<int> candidates_;  // indices into history_: the chosen one, then the relay order
   std::size_t followed_ = 0;     // the candidate whose curriculum is followed now
 };
+
+// What every builder of AGAIN's and IN's prior source gives (an experiment's runs, metaacl train,
+// the Python teachers): build_history_priors() checks the rules of a selection once.
+struct PriorSourceRequest {
+  HistoryPriorsOptions options;
+  History candidates;   // H after the classroom filter (a condition's share of it)
+  History whole;        // selection self: the whole H (a student's own run even if filtered out)
+  StudentDescriptor student;  // the new student (ground truth: its type)
+  int student_id = -1;        // selection self: the id of the trajectory followed
+  std::uint64_t seed = 0;     // the teacher's
+  std::string source;         // names H in errors: "runs/x/experiment.db", "condition AGAIN-R"
+};
+
+// Throws InvalidArgument naming `source`: knn < 1, a KC selection without pretest_at, self
+// without a trajectory id, no candidate to choose from.
+std::unique_ptr<HistoryPriors> build_history_priors(PriorSourceRequest request);
 
 }  // namespace metaacl

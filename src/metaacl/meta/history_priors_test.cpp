@@ -127,3 +127,53 @@ TEST(HistoryPriors, ARelayAfterRandomSelectionVisitsEveryOtherStudentOnce) {
 
 }  // namespace
 }  // namespace metaacl
+
+namespace metaacl {
+namespace {
+
+PriorSourceRequest request_of(PriorSelection selection) {
+  PriorSourceRequest request;
+  request.options = {selection, 2, 100, 0.2};
+  request.candidates = History({student(0, 0, 0.5, {0, 0}, 1.0)});
+  request.whole = classroom();
+  request.seed = 7;
+  request.source = "runs/h/experiment.db";
+  return request;
+}
+
+void expect_refused(PriorSourceRequest request, const std::string& fragment) {
+  try {
+    build_history_priors(std::move(request));
+    FAIL() << "accepted";
+  } catch (const InvalidArgument& error) {
+    EXPECT_NE(std::string(error.what()).find("runs/h/experiment.db"), std::string::npos);
+    EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
+  }
+}
+
+TEST(BuildHistoryPriors, ChecksTheSelectionsRulesNamingTheHistory) {
+  PriorSourceRequest knn = request_of(PriorSelection::kRandom);
+  knn.options.knn = 0;
+  expect_refused(knn, "knn = 0 must be >= 1");
+  PriorSourceRequest kc = request_of(PriorSelection::kKnowledgeComponents);
+  kc.options.pretest_at = 0;
+  expect_refused(kc, "pretest_at = 0");
+  expect_refused(request_of(PriorSelection::kSelf), "selection self needs the trajectory");
+  PriorSourceRequest empty = request_of(PriorSelection::kRandom);
+  empty.candidates = History(std::vector<Trajectory>{});
+  expect_refused(empty, "holds no usable trajectory");
+}
+
+TEST(BuildHistoryPriors, SelfChoosesFromTheWholeHistoryTheOthersFromTheCandidates) {
+  PriorSourceRequest self = request_of(PriorSelection::kSelf);
+  self.student_id = 2;  // not among the candidates
+  auto own = build_history_priors(std::move(self));
+  ASSERT_TRUE(own->priors_before_training().has_value());
+  EXPECT_EQ(own->choice().selected, 2);
+  auto random = build_history_priors(request_of(PriorSelection::kRandom));
+  ASSERT_TRUE(random->priors_before_training().has_value());
+  EXPECT_EQ(random->choice().selected, 0);  // the only candidate
+}
+
+}  // namespace
+}  // namespace metaacl

@@ -17,6 +17,15 @@
 
 namespace metaacl::store {
 
+// The database of a results folder: DIR/experiment.db.
+inline std::filesystem::path database_in(const std::filesystem::path& dir) {
+  return dir / "experiment.db";
+}
+// What a user names as an experiment: its folder (the database in it) or the database itself.
+inline std::filesystem::path database_of(const std::filesystem::path& dir_or_db) {
+  return std::filesystem::is_directory(dir_or_db) ? database_in(dir_or_db) : dir_or_db;
+}
+
 struct RunKey {
   std::string phase;      // "classroom" or "test"
   std::string condition;  // the condition name ("ALP-GMM" for the classroom)

@@ -68,6 +68,7 @@ class AgainTeacher : public Teacher {
   const TaskSpace& task_space() const override { return space_; }
   std::string name() const override;
   double last_source_lp() const override { return last_source_lp_; }
+  const AlpGmmTeacher* trajectory_alp_gmm() const override { return &alp_gmm_; }
 
   bool pretraining() const { return !curriculum_.has_value(); }
   const InSchedule* curriculum() const { return curriculum_ ? &*curriculum_ : nullptr; }

@@ -44,6 +44,7 @@ class AlpGmmTeacher : public Teacher {
   void update(const Task& task, double reward) override;
   const TaskSpace& task_space() const override { return space_; }
   std::string name() const override { return "alp-gmm"; }
+  const AlpGmmTeacher* trajectory_alp_gmm() const override { return this; }
   double last_source_lp() const override { return last_source_lp_; }
 
   // Pieces AGAIN composes with.

@@ -29,10 +29,8 @@ std::unique_ptr<Teacher> make_adr(AdrOptions options, const TaskSpace& space, st
 
 // AGAIN or IN over the priors the source chooses; ALP-GMM alone when a selection made before
 // training found a run with no Gaussian kept.
-// `*alp_gmm` is set to the ALP-GMM the teacher runs (its own, or the teacher itself).
 std::unique_ptr<Teacher> make_again(const TeacherOptions& options, const TaskSpace& space,
-                                    std::uint64_t seed, PriorSource* source,
-                                    const AlpGmmTeacher*& alp_gmm) {
+                                    std::uint64_t seed, PriorSource* source) {
   if (source == nullptr) {
     throw InvalidArgument(
         fmt::format("teacher {} needs a history of earlier students (H) to take its priors from",
@@ -50,15 +48,10 @@ std::unique_ptr<Teacher> make_again(const TeacherOptions& options, const TaskSpa
                                              std::move(relay), std::move(pool));
   } else {
     std::optional<CurriculumPriors> priors = source->priors_before_training();
-    if (!priors) {
-      auto alone = std::make_unique<AlpGmmTeacher>(space, options.alp_gmm, seed);
-      alp_gmm = alone.get();
-      return alone;
-    }
+    if (!priors) return std::make_unique<AlpGmmTeacher>(space, options.alp_gmm, seed);
     teacher = std::make_unique<AgainTeacher>(space, again, std::move(*priors), seed,
                                              std::move(relay), std::move(pool));
   }
-  alp_gmm = &teacher->alp_gmm();
   return teacher;
 }
 
@@ -93,26 +86,19 @@ bool uses_history(TeacherKind kind) {
 }
 
 std::unique_ptr<Teacher> make_teacher(const TeacherOptions& options, const TaskSpace& space,
-                                      std::uint64_t seed, PriorSource* priors,
-                                      const AlpGmmTeacher** alp_gmm) {
-  const AlpGmmTeacher* ignored = nullptr;
-  const AlpGmmTeacher*& runs = alp_gmm != nullptr ? *alp_gmm : ignored;
-  runs = nullptr;
+                                      std::uint64_t seed, PriorSource* priors) {
   switch (options.kind) {
     case TeacherKind::kRandom:
       return std::make_unique<RandomTeacher>(space, seed);
-    case TeacherKind::kAlpGmm: {
-      auto teacher = std::make_unique<AlpGmmTeacher>(space, options.alp_gmm, seed);
-      runs = teacher.get();
-      return teacher;
-    }
+    case TeacherKind::kAlpGmm:
+      return std::make_unique<AlpGmmTeacher>(space, options.alp_gmm, seed);
     case TeacherKind::kAdr:
       return make_adr(options.adr, space, seed);
     case TeacherKind::kOracle:
       return std::make_unique<GaussianOracleTeacher>(space, options.oracle, seed);
     case TeacherKind::kAgain:
     case TeacherKind::kIn:
-      return make_again(options, space, seed, priors, runs);
+      return make_again(options, space, seed, priors);
   }
   METAACL_CHECK(false, "make_teacher: a TeacherKind without a case");
   return nullptr;

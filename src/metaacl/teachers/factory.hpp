@@ -37,12 +37,8 @@ struct TeacherOptions {
   AgainOptions again;  // again, in
 };
 
-// `priors` (again, in) must outlive the teacher. When `alp_gmm` is given, *alp_gmm points to
-// the ALP-GMM the teacher runs (the teacher itself, or AGAIN's and IN's own): its fits make a
-// trajectory. It is nullptr for the other teachers. Throws InvalidArgument naming what is
-// missing.
+// `priors` (again, in) must outlive the teacher. Throws InvalidArgument naming what is missing.
 std::unique_ptr<Teacher> make_teacher(const TeacherOptions& options, const TaskSpace& space,
-                                      std::uint64_t seed, PriorSource* priors = nullptr,
-                                      const AlpGmmTeacher** alp_gmm = nullptr);
+                                      std::uint64_t seed, PriorSource* priors = nullptr);
 
 }  // namespace metaacl

@@ -14,6 +14,8 @@
 
 namespace metaacl {
 
+class AlpGmmTeacher;
+
 // Where a sampled task came from (stored with the task samples of a run; values are kept).
 enum class TaskOrigin : std::int8_t {
   kRandom = 0,  // uniform (ALP-GMM's bootstrap and ρ_rnd, AGAIN's ρ_low), or the teacher's own
@@ -39,6 +41,9 @@ class Teacher {
   // The LP the teacher gave the Gaussian (ALP-GMM's) or niche (IN's) the last task was drawn
   // from; NaN for a task drawn otherwise. R_raw of a trajectory keeps the tasks above δ_LP.
   virtual double last_source_lp() const { return std::numeric_limits<double>::quiet_NaN(); }
+  // The ALP-GMM whose fits make the run's trajectory (paper §3.1: the teacher itself, or
+  // AGAIN's and IN's own); nullptr for a teacher that runs none.
+  virtual const AlpGmmTeacher* trajectory_alp_gmm() const { return nullptr; }
 
   // The origin of every task sampled so far, in order.
   const std::vector<TaskOrigin>& origins() const { return origins_; }
