@@ -24,8 +24,7 @@ CLI::Validator integer_validator(long long low, const std::string& allowed, cons
 }  // namespace
 
 const CLI::Validator kPositiveInteger = integer_validator(1, "a positive integer", "POSITIVE");
-const CLI::Validator kNonNegativeInteger =
-    integer_validator(0, "an integer >= 0", "NONNEGATIVE");
+const CLI::Validator kNonNegativeInteger = integer_validator(0, "an integer >= 0", "NONNEGATIVE");
 const CLI::Validator kSeed(
     [](std::string& text) -> std::string {
       return parse_integer<std::uint64_t>(text)
@@ -38,11 +37,13 @@ std::string unknown_subcommand(const CLI::App& app, int argc, char** argv) {
   if (argc < 2 || argv[1][0] == '-') return {};
   const std::string word = argv[1];
   const auto commands = app.get_subcommands([](const CLI::App*) { return true; });
-  const bool known = std::any_of(commands.begin(), commands.end(),
-                                 [&](const CLI::App* command) { return command->check_name(word); });
+  const bool known = std::any_of(commands.begin(), commands.end(), [&](const CLI::App* command) {
+    return command->check_name(word);
+  });
   if (known) return {};
   std::string names;
-  for (const CLI::App* command : commands) names += (names.empty() ? "" : ", ") + command->get_name();
+  for (const CLI::App* command : commands)
+    names += (names.empty() ? "" : ", ") + command->get_name();
   return "'" + word + "' is not a metaacl command (" + names + "); see metaacl --help";
 }
 

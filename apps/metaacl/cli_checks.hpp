@@ -1,6 +1,6 @@
-// Checks of the command line: validators of its values, with messages that say what is allowed: CLI11's own
-// NonNegativeNumber prints its bound as a 309-digit number, and an unsigned option silently
-// wraps -1.
+// Checks of the command line: validators of its values, with messages that say what is allowed:
+// CLI11's own NonNegativeNumber prints its bound as a 309-digit number, and an unsigned option
+// silently wraps -1.
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -111,8 +111,9 @@ void register_cluster_commands(CLI::App& app) {
 
   auto status_options = std::make_shared<StatusOptions>();
   auto* status = app.add_subcommand(
-      "status", "Finished, running, pending and failed runs per phase and condition, Slurm jobs, "
-                "remaining core-hours");
+      "status",
+      "Finished, running, pending and failed runs per phase and condition, Slurm jobs, "
+      "remaining core-hours");
   status->add_option("dir", status_options->dir, "Experiment folder")
       ->required()
       ->check(CLI::ExistingDirectory);

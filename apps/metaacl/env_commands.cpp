@@ -60,7 +60,8 @@ Task parse_task(const std::string& text, const TaskSpace& space) {
     throw InvalidArgument(
         fmt::format("--task '{}': expected {} values ({})", text, space.size(), names));
   }
-  Task task = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  Task task =
+      Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
   space.check_contains(task);
   return task;
 }
@@ -81,7 +82,8 @@ void play(box2d::Box2dEnv& env, SimplePolicy policy, int steps, Rng& rng) {
 std::string describe(const box2d::Box2dEnv& env, const Task& task) {
   const auto& dims = env.task_space().dimensions();
   std::string text = env.body().body;
-  if (env.spec().world == box2d::WorldKind::kParkour) text += fmt::format(" leg_s={:.2f}", env.body().leg_scale);
+  if (env.spec().world == box2d::WorldKind::kParkour)
+    text += fmt::format(" leg_s={:.2f}", env.body().leg_scale);
   for (int i = 0; i < task.size(); ++i) text += fmt::format("  {}={:.2f}", dims[i].name, task[i]);
   return text;
 }
@@ -131,8 +133,11 @@ nlohmann::json info_json(const box2d::Box2dEnv& env) {
   }
   nlohmann::json observation = nlohmann::json::array();
   for (const auto& entry : env.observation_layout()) {
-    auto bound = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-    observation.push_back({{"name", entry.name}, {"low", bound(entry.low)}, {"high", bound(entry.high)}});
+    auto bound = [](double v) {
+      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
+    observation.push_back(
+        {{"name", entry.name}, {"low", bound(entry.low)}, {"high", bound(entry.high)}});
   }
   return {{"env", env.name()},
           {"body", env.body().body},
@@ -165,14 +170,21 @@ nlohmann::json rollout_json(const EnvOptions& options) {
       episode_return += result.reward;
     } while (!result.done);
     total_steps += env.episode_steps();
-    const char* outcome = result.truncated ? "time-limit" : (result.reward == -100.0 ? "failure" : "success");
-    episodes.push_back({{"seed", seed}, {"return", episode_return}, {"length", env.episode_steps()},
+    const char* outcome =
+        result.truncated ? "time-limit" : (result.reward == -100.0 ? "failure" : "success");
+    episodes.push_back({{"seed", seed},
+                        {"return", episode_return},
+                        {"length", env.episode_steps()},
                         {"outcome", outcome}});
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  nlohmann::json out = {{"env", env.name()}, {"body", env.body().body},
-                        {"leg_scale", env.body().leg_scale}, {"task", {task[0], task[1]}},
-                        {"policy", options.policy}, {"episodes", episodes},
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  nlohmann::json out = {{"env", env.name()},
+                        {"body", env.body().body},
+                        {"leg_scale", env.body().leg_scale},
+                        {"task", {task[0], task[1]}},
+                        {"policy", options.policy},
+                        {"episodes", episodes},
                         {"total_steps", total_steps},
                         {"steps_per_second", seconds > 0 ? total_steps / seconds : 0.0}};
   return out;
@@ -182,7 +194,9 @@ void add_env_options(CLI::App* command, EnvOptions& options) {
   command->add_option("--env", options.env, "Environment: parkour or bipedal-walker")
       ->check(CLI::IsMember(box2d::world_names()))
       ->capture_default_str();
-  command->add_option("--body", options.body, "Body: walker, climber (parkour), short-walker (bipedal-walker)")
+  command
+      ->add_option("--body", options.body,
+                   "Body: walker, climber (parkour), short-walker (bipedal-walker)")
       ->check(CLI::IsMember(box2d::body_names()))
       ->capture_default_str();
   command->add_option("--leg-scale", options.leg_scale, "Parkour limb scale leg_s in [0.5, 1]")
@@ -190,7 +204,8 @@ void add_env_options(CLI::App* command, EnvOptions& options) {
 }
 
 void add_episode_options(CLI::App* command, EnvOptions& options) {
-  command->add_option("--task", options.task_text, "Task as comma-separated values, e.g. 5,3 (see env info)");
+  command->add_option("--task", options.task_text,
+                      "Task as comma-separated values, e.g. 5,3 (see env info)");
   command->add_option("--seed", options.seed, "Seed of the terrain noise and of the policy")
       ->check(kSeed)
       ->capture_default_str();
@@ -219,17 +234,18 @@ void register_env_commands(CLI::App& app) {
       ->check(CLI::Range(1, 10))
       ->capture_default_str();
   render_command->add_option("--out", options->out, "PNG file to write")->required();
-  render_command->callback([options, render_command] {
-    render(*options, render_command->count("--body") > 0);
-  });
+  render_command->callback(
+      [options, render_command] { render(*options, render_command->count("--body") > 0); });
 
   auto* env = app.add_subcommand("env", "Inspect the Box2D environments");
   env->require_subcommand(1);
-  auto* info = env->add_subcommand("info", "Print the env's dimensions, task space and reward range as JSON");
+  auto* info = env->add_subcommand(
+      "info", "Print the env's dimensions, task space and reward range as JSON");
   add_env_options(info, *options);
   info->callback([options] { std::cout << info_json(make_env(*options)).dump(2) << "\n"; });
 
-  auto* rollout = env->add_subcommand("rollout", "Run episodes of a simple policy; print returns and speed as JSON");
+  auto* rollout = env->add_subcommand(
+      "rollout", "Run episodes of a simple policy; print returns and speed as JSON");
   add_env_options(rollout, *options);
   add_episode_options(rollout, *options);
   rollout->add_option("--episodes", options->episodes, "Episodes to run")

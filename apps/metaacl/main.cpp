@@ -9,23 +9,24 @@
 #include "cli_checks.hpp"
 #include "cluster_commands.hpp"
 #include "env_commands.hpp"
-#include "interrupt.hpp"
-#include "metaacl/experiments/run_checkpoint.hpp"
 #include "experiment_commands.hpp"
+#include "interrupt.hpp"
 #include "metaacl/core/build_info.hpp"
 #include "metaacl/core/error.hpp"
+#include "metaacl/experiments/run_checkpoint.hpp"
 #include "train_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"metaacl: Automatic Curriculum Learning and Meta-ACL (Portelas et al., 2021)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", fmt::format("metaacl {} (commit {})", metaacl::version(),
-                                                 metaacl::build_commit()));
+                                                metaacl::build_commit()));
   metaacl::cli::register_train_command(app);
   metaacl::cli::register_experiment_commands(app);
   metaacl::cli::register_env_commands(app);
   metaacl::cli::register_cluster_commands(app);
-  if (const std::string unknown = metaacl::cli::unknown_subcommand(app, argc, argv); !unknown.empty()) {
+  if (const std::string unknown = metaacl::cli::unknown_subcommand(app, argc, argv);
+      !unknown.empty()) {
     fmt::print(stderr, "error: {}\n", unknown);
     return 2;
   }
@@ -37,8 +38,8 @@ int main(int argc, char** argv) {
   } catch (const metaacl::RunInterrupted& error) {
     std::string command;
     for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
-    fmt::print(stderr, "interrupted ({}): run the same command again to resume: {}\n",
-               error.what(), command);
+    fmt::print(stderr, "interrupted ({}): run the same command again to resume: {}\n", error.what(),
+               command);
     return metaacl::cli::kInterruptedExitCode;
   } catch (const metaacl::InvalidArgument& error) {
     fmt::print(stderr, "error: {}\n", error.what());

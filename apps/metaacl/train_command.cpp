@@ -7,13 +7,13 @@
 #include <memory>
 #include <thread>
 
+#include "cli_checks.hpp"
+#include "interrupt.hpp"
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/folder_lock.hpp"
 #include "metaacl/experiments/single_run.hpp"
 #include "metaacl/teachers/factory.hpp"
 #include "metaacl/teachers/teacher_options.hpp"
-#include "cli_checks.hpp"
-#include "interrupt.hpp"
 #include "progress.hpp"
 
 namespace metaacl::cli {
@@ -34,7 +34,7 @@ struct TrainOptions {
   std::filesystem::path out;
   bool overwrite = false;
   bool quiet = false;
-  long long checkpoint_every = 0;  // episodes; 0: off
+  long long checkpoint_every = 0;        // episodes; 0: off
   std::vector<OptionFlag> option_flags;  // one per teacher option
 };
 
@@ -47,8 +47,7 @@ void apply_option_flags(const std::vector<OptionFlag>& flags, TeacherOptions& te
     const std::string given = fmt::format("{} {}", option.flag(), f.text);
     if (!option.taken_by(teacher.kind)) {
       throw InvalidArgument(fmt::format("{}: not an option of teacher {} (its options: {})", given,
-                                        to_string(teacher.kind),
-                                        option_names_of(teacher.kind)));
+                                        to_string(teacher.kind), option_names_of(teacher.kind)));
     }
     nlohmann::json value;
     try {
@@ -69,8 +68,8 @@ void add_option_flags(CLI::App& train, TrainOptions& options) {
     f.option = &option;
     std::vector<std::string> takers;
     for (TeacherKind kind : option.teachers) takers.push_back(to_string(kind));
-    const std::string help = fmt::format("{}: {} ({})", fmt::join(takers, ", "), option.help,
-                                         option.expected());
+    const std::string help =
+        fmt::format("{}: {} ({})", fmt::join(takers, ", "), option.help, option.expected());
     static const char* const kTypeNames[] = {"REAL", "INT", "TEXT", "REAL,..."};
     f.flag = train.add_option(option.flag(), f.text, help)
                  ->type_name(kTypeNames[static_cast<int>(option.type)])
@@ -85,7 +84,8 @@ void run_train(const TrainOptions& options) {
   settings.teacher.kind = parse_teacher_kind(options.teacher);
   settings.selection = parse_prior_selection(options.selection);
   if (!settings.history.empty() && !uses_history(settings.teacher.kind))
-    throw InvalidArgument(fmt::format("--history is for teachers again and in, not {}", options.teacher));
+    throw InvalidArgument(
+        fmt::format("--history is for teachers again and in, not {}", options.teacher));
   apply_option_flags(options.option_flags, settings.teacher);
   if (settings.student_type >= ToyEnv::student_types(settings.toy_variant)) {
     throw InvalidArgument(
@@ -128,8 +128,8 @@ void run_train(const TrainOptions& options) {
   progress.finish(
       fmt::format("final score {:.2f}% (toy {}, student type {}, {}, seed {}) in {:.2f} s -> {}",
                   result.training.final_score, to_string(result.settings.toy_variant),
-                  result.settings.student_type, to_string(result.settings.teacher.kind), result.settings.seed,
-                  result.wall_time_s, options.out.string()));
+                  result.settings.student_type, to_string(result.settings.teacher.kind),
+                  result.settings.seed, result.wall_time_s, options.out.string()));
 }
 
 }  // namespace

@@ -1,10 +1,9 @@
 // metaacl._metaacl.ToyStudent and Box2dEnv: the toy environment as a student (it pickles with
 // what it learned), and the Box2D worlds with gymnasium's reset/step conventions (metaacl.envs
 // wraps them, and draws their tasks and terrain seeds).
+#include <fmt/format.h>
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
-
-#include <fmt/format.h>
 #include <stdlib.h>  // mkdtemp
 
 #include <cerrno>
@@ -72,8 +71,8 @@ class PyBox2dEnv {
       info["outcome"] =
           result.truncated ? "time-limit" : (result.reward == -100.0 ? "failure" : "success");
     }
-    return py::make_tuple(to_numpy(result.observation), result.reward, terminated,
-                          result.truncated, info);
+    return py::make_tuple(to_numpy(result.observation), result.reward, terminated, result.truncated,
+                          info);
   }
 
   // The scene after the last reset() or step(); there is none before the first reset().
@@ -177,8 +176,9 @@ void bind_envs(py::module_& m) {
            "One training episode; returns its reward in [0, 1].")
       .def("test_episode", &ToyStudent::test_episode, py::arg("task"))
       .def("score", &ToyStudent::score, "% of the 400 cells mastered (count > 75).")
-      .def("kc", [](ToyStudent& s) { return to_numpy(s.kc()); },
-           "The KC vector: the 400 cell counts.")
+      .def(
+          "kc", [](ToyStudent& s) { return to_numpy(s.kc()); },
+          "The KC vector: the 400 cell counts.")
       .def_property_readonly("episodes", &ToyStudent::steps)
       .def_property_readonly(
           "task_space", [](const ToyStudent& s) { return describe_task_space(s.task_space()); })

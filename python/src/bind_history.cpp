@@ -1,11 +1,10 @@
 // metaacl._metaacl.History and HistoryBuilder: the history H from an experiment folder or
 // database, or built from a classroom trained in Python, and the choice of an earlier student.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
-
-#include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -79,7 +78,8 @@ std::optional<TaskSpace> stored_task_space(const std::filesystem::path& db, bool
   }
   if (from_python) return std::nullopt;
   if (const auto config = experiment.config_json())
-    return task_space_of(parse_saved_config(*config, db.string() + ", table config, row 'resolved'"));
+    return task_space_of(
+        parse_saved_config(*config, db.string() + ", table config, row 'resolved'"));
   return std::nullopt;
 }
 
@@ -99,8 +99,7 @@ std::shared_ptr<PyHistory> load_history(const std::filesystem::path& path) {
 }
 
 py::dict choose(const PyHistory& history, const Eigen::VectorXd& kc, int k,
-                const std::string& method, std::optional<int> student_type,
-                std::uint64_t seed) {
+                const std::string& method, std::optional<int> student_type, std::uint64_t seed) {
   auto priors = make_priors(history, method, k, std::nullopt, std::nullopt, student_type, seed);
   if (priors->selects_at_pretest()) {
     priors->priors_for(kc);
@@ -119,7 +118,8 @@ class HistoryBuilder {
   HistoryBuilder(long long pretest_at, double lp_threshold)
       : pretest_at_(pretest_at), lp_threshold_(lp_threshold) {
     if (pretest_at < 1)
-      throw InvalidArgument(fmt::format("HistoryBuilder: pretest_at = {} must be >= 1", pretest_at));
+      throw InvalidArgument(
+          fmt::format("HistoryBuilder: pretest_at = {} must be >= 1", pretest_at));
     if (!(lp_threshold >= 0.0 && lp_threshold <= 1.0))
       throw InvalidArgument(
           fmt::format("HistoryBuilder: lp_threshold = {} must be in [0, 1]", lp_threshold));
@@ -166,8 +166,9 @@ class HistoryBuilder {
           "the students of one task space",
           where, describe_bounds(space), describe_bounds(*space_)));
     const int id = static_cast<int>(trajectories_.size());
-    Trajectory trajectory = trajectory_of(teacher, id, student_type, pretest_kc, final_kc,
-                                          std::move(scores), pretest_at_, final_step, lp_threshold_);
+    Trajectory trajectory =
+        trajectory_of(teacher, id, student_type, pretest_kc, final_kc, std::move(scores),
+                      pretest_at_, final_step, lp_threshold_);
     if (!space_) space_ = space;
     trajectories_.push_back(std::move(trajectory));
     return id;
@@ -190,8 +191,8 @@ class HistoryBuilder {
     const std::filesystem::path folder =
         path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
     if (!std::filesystem::is_directory(folder))
-      throw InvalidArgument(
-          fmt::format("{}: the folder {} of {} does not exist", where, folder.string(), path.string()));
+      throw InvalidArgument(fmt::format("{}: the folder {} of {} does not exist", where,
+                                        folder.string(), path.string()));
     const std::filesystem::path partial =
         folder / fmt::format(".{}.partial-{}", path.filename().string(), ::getpid());
     auto remove_partial = [&] {
@@ -232,8 +233,7 @@ class HistoryBuilder {
         store::RunRecord record;
         record.key = {"classroom", "ALP-GMM", trajectory.id};
         record.student_type = trajectory.descriptor.student_type;
-        record.final_score =
-            trajectory.curve_scores.empty() ? 0.0 : trajectory.curve_scores.back();
+        record.final_score = trajectory.curve_scores.empty() ? 0.0 : trajectory.curve_scores.back();
         record.trajectory = trajectory;
         store.save(record);
       }
@@ -281,19 +281,19 @@ std::unique_ptr<HistoryPriors> make_priors(const PyHistory& history, const std::
                                            std::optional<int> trajectory,
                                            std::optional<int> student_type, std::uint64_t seed) {
   if (pretest_at && *pretest_at < 1)
-    throw InvalidArgument(fmt::format("pretest_at = {} must be >= 1 (an episode or step count)",
-                                      *pretest_at));
+    throw InvalidArgument(
+        fmt::format("pretest_at = {} must be >= 1 (an episode or step count)", *pretest_at));
   if (trajectory) {
     std::vector<int> ids;
     for (const auto& t : history.trajectories) ids.push_back(t.id);
     if (std::find(ids.begin(), ids.end(), *trajectory) == ids.end()) {
       const bool contiguous =
           !ids.empty() && ids.front() == 0 && ids.back() == static_cast<int>(ids.size()) - 1;
-      throw InvalidArgument(fmt::format(
-          "trajectory = {} is not a student of {}: its ids are {}", *trajectory, history.source,
-          ids.empty() ? std::string("none")
-          : contiguous ? fmt::format("0 to {}", ids.back())
-                       : fmt::format("{}", fmt::join(ids, ", "))));
+      throw InvalidArgument(fmt::format("trajectory = {} is not a student of {}: its ids are {}",
+                                        *trajectory, history.source,
+                                        ids.empty()  ? std::string("none")
+                                        : contiguous ? fmt::format("0 to {}", ids.back())
+                                                     : fmt::format("{}", fmt::join(ids, ", "))));
     }
   }
   PriorSourceRequest request;
@@ -320,30 +320,35 @@ std::unique_ptr<HistoryPriors> make_priors(const PyHistory& history, const std::
 }
 
 void bind_history(py::module_& m) {
-  py::class_<PyHistory, std::shared_ptr<PyHistory>>(m, "History",
-                                                    "The history H: earlier students' trajectories.")
+  py::class_<PyHistory, std::shared_ptr<PyHistory>>(
+      m, "History", "The history H: earlier students' trajectories.")
       .def(py::init([]() -> std::shared_ptr<PyHistory> {
-        throw py::type_error("metaacl.History is not constructed: History.load(path) reads one, "
-                             "HistoryBuilder(...).build() makes one");
+        throw py::type_error(
+            "metaacl.History is not constructed: History.load(path) reads one, "
+            "HistoryBuilder(...).build() makes one");
       }))
       .def_static("load", &load_history, py::arg("path"),
                   "H from an experiment folder or its experiment.db (after its classroom ran).")
       .def("__len__", [](const PyHistory& h) { return h.trajectories.size(); })
-      .def_property_readonly("ids", [](const PyHistory& h) {
-        std::vector<int> ids;
-        for (const auto& t : h.trajectories) ids.push_back(t.id);
-        return ids;
-      })
-      .def_property_readonly("eligible_ids", [](const PyHistory& h) {
-        std::vector<int> ids;
-        for (std::size_t i = 0; i < h.eligible.size(); ++i) ids.push_back(h.eligible.at(i).id);
-        return ids;
-      })
+      .def_property_readonly("ids",
+                             [](const PyHistory& h) {
+                               std::vector<int> ids;
+                               for (const auto& t : h.trajectories) ids.push_back(t.id);
+                               return ids;
+                             })
+      .def_property_readonly("eligible_ids",
+                             [](const PyHistory& h) {
+                               std::vector<int> ids;
+                               for (std::size_t i = 0; i < h.eligible.size(); ++i)
+                                 ids.push_back(h.eligible.at(i).id);
+                               return ids;
+                             })
       .def_property_readonly("lp_threshold", [](const PyHistory& h) { return h.lp_threshold; })
       .def_property_readonly("pretest_at", [](const PyHistory& h) { return h.pretest_at; })
-      .def_property_readonly("path", [](const PyHistory& h) { return h.path; },
-                             "The database it was loaded from, an absolute path ('' when built "
-                             "in Python).")
+      .def_property_readonly(
+          "path", [](const PyHistory& h) { return h.path; },
+          "The database it was loaded from, an absolute path ('' when built "
+          "in Python).")
       .def_property_readonly(
           "task_space",
           [](const PyHistory& h) -> py::object {
@@ -352,11 +357,14 @@ void bind_history(py::module_& m) {
           },
           "The task space its students were trained on, {'low', 'high', 'names'} (None when "
           "the database does not record it); Again and In refuse another.")
-      .def("scores", [](const PyHistory& h) {
-        std::vector<double> js;
-        for (const auto& t : h.trajectories) js.push_back(t.score);
-        return js;
-      }, "j_s of each student, in the order of ids.")
+      .def(
+          "scores",
+          [](const PyHistory& h) {
+            std::vector<double> js;
+            for (const auto& t : h.trajectories) js.push_back(t.score);
+            return js;
+          },
+          "j_s of each student, in the order of ids.")
       .def("select", &choose, py::arg("kc"), py::arg("k") = 5, py::arg("method") = "kc",
            py::arg("student_type") = py::none(), py::arg("seed") = 0,
            "Choose an earlier student: method 'kc' (the best j_s among the k nearest KC vectors "

@@ -25,8 +25,8 @@ namespace {
 // The Python class of each kind (metaacl.teachers), for messages.
 std::string class_name(const std::string& kind) {
   static const std::map<std::string, std::string> names = {
-      {"random", "Random"}, {"alp-gmm", "AlpGmm"}, {"adr", "Adr"},
-      {"oracle", "GaussianOracle"}, {"again", "Again"}, {"in", "In"}};
+      {"random", "Random"},         {"alp-gmm", "AlpGmm"}, {"adr", "Adr"},
+      {"oracle", "GaussianOracle"}, {"again", "Again"},    {"in", "In"}};
   const auto found = names.find(kind);
   return found == names.end() ? kind : found->second;
 }
@@ -61,8 +61,8 @@ TeacherOptions teacher_options(const std::string& kind, const std::string& optio
   }
   if (options.kind == TeacherKind::kAdr) {
     if (const auto problem = adr_steps_problem(options.adr.step_sizes, space)) {
-      const std::string key = problem->index < 0 ? "adr_steps"
-                                                 : fmt::format("adr_steps[{}]", problem->index);
+      const std::string key =
+          problem->index < 0 ? "adr_steps" : fmt::format("adr_steps[{}]", problem->index);
       throw InvalidArgument(fmt::format("{}: {} {}", source, key, problem->what));
     }
   }
@@ -97,9 +97,10 @@ void check_names(const std::string& source, const std::optional<std::vector<std:
   for (std::size_t i = 0; i < names->size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if ((*names)[i] == (*names)[j])
-        throw InvalidArgument(fmt::format("{}: names = [{}] gives '{}' to dimensions {} and {}: "
-                                          "each dimension needs its own name",
-                                          source, fmt::join(*names, ", "), (*names)[i], j, i));
+        throw InvalidArgument(
+            fmt::format("{}: names = [{}] gives '{}' to dimensions {} and {}: "
+                        "each dimension needs its own name",
+                        source, fmt::join(*names, ", "), (*names)[i], j, i));
     }
   }
 }
@@ -138,11 +139,12 @@ class PyTeacher {
             "{}: relay_after = {} does not apply with trajectory= (one trajectory only)", source,
             options.again.relay_after));
       if (trajectory && options.again.end_pool > 0)
-        throw InvalidArgument(fmt::format(
-            "{}: end_pool = {} does not apply with trajectory= (one trajectory only)", source,
-            options.again.end_pool));
+        throw InvalidArgument(
+            fmt::format("{}: end_pool = {} does not apply with trajectory= (one trajectory only)",
+                        source, options.again.end_pool));
       try {
-        priors_ = make_priors(*history_, selection, knn, pretest_at, trajectory, student_type, seed);
+        priors_ =
+            make_priors(*history_, selection, knn, pretest_at, trajectory, student_type, seed);
       } catch (const InvalidArgument& error) {
         throw InvalidArgument(fmt::format("{}: {}", source, error.what()));
       }
@@ -317,9 +319,9 @@ class PyTeacher {
 
 const PyTeacher& as_teacher(const py::handle& teacher, const char* where) {
   if (!py::isinstance<PyTeacher>(teacher))
-    throw py::type_error(fmt::format(
-        "{}: teacher must be a metaacl.teachers teacher (AlpGmm, Again or In), not {}", where,
-        describe_value(teacher)));
+    throw py::type_error(
+        fmt::format("{}: teacher must be a metaacl.teachers teacher (AlpGmm, Again or In), not {}",
+                    where, describe_value(teacher)));
   return teacher.cast<const PyTeacher&>();
 }
 

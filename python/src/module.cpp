@@ -1,16 +1,15 @@
 // The extension module metaacl._metaacl; the package metaacl (python/metaacl/) wraps it.
+#include <fmt/format.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-
-#include <fmt/format.h>
 
 #include "convert.hpp"
 #include "metaacl/core/build_info.hpp"
 #include "metaacl/core/error.hpp"
 #include "metaacl/core/rng.hpp"
+#include "metaacl/envs/box2d/box2d_env.hpp"
 #include "metaacl/experiments/single_run.hpp"
 #include "metaacl/students/drl_test_sets.hpp"
-#include "metaacl/envs/box2d/box2d_env.hpp"
 
 namespace metaacl::python {
 
@@ -21,12 +20,14 @@ void bind_envs(py::module_& m);
 TaskSpace make_task_space(const std::vector<double>& low, const std::vector<double>& high,
                           const std::optional<std::vector<std::string>>& names) {
   if (low.size() != high.size() || low.empty()) {
-    throw InvalidArgument(fmt::format("low and high must be non-empty and of the same length "
-                                      "(got {} and {})", low.size(), high.size()));
+    throw InvalidArgument(
+        fmt::format("low and high must be non-empty and of the same length "
+                    "(got {} and {})",
+                    low.size(), high.size()));
   }
   if (names && names->size() != low.size()) {
-    throw InvalidArgument(fmt::format("names has {} entries for {} dimensions", names->size(),
-                                      low.size()));
+    throw InvalidArgument(
+        fmt::format("names has {} entries for {} dimensions", names->size(), low.size()));
   }
   std::vector<TaskDimension> dimensions;
   for (std::size_t d = 0; d < low.size(); ++d)
@@ -47,7 +48,8 @@ py::dict describe_task_space(const TaskSpace& space) {
 }  // namespace metaacl::python
 
 PYBIND11_MODULE(_metaacl, m) {
-  m.doc() = "metaacl's C++ core: teachers, the history H and environments (see the metaacl package).";
+  m.doc() =
+      "metaacl's C++ core: teachers, the history H and environments (see the metaacl package).";
   m.attr("__version__") = std::string(metaacl::version());
   m.attr("__commit__") = std::string(metaacl::build_commit());
   pybind11::register_exception<metaacl::InvalidArgument>(m, "InvalidArgument", PyExc_ValueError);
@@ -66,7 +68,8 @@ PYBIND11_MODULE(_metaacl, m) {
       "drl_task_sets",
       [](const std::string& world, const std::string& body) {
         // The sets the experiments' SAC students are scored and pre-tested on.
-        const metaacl::box2d::Box2dEnvSpec spec = metaacl::box2d::parse_box2d_spec(world, body, 1.0);
+        const metaacl::box2d::Box2dEnvSpec spec =
+            metaacl::box2d::parse_box2d_spec(world, body, 1.0);
         const metaacl::DrlTaskSets sets = metaacl::drl_task_sets(
             spec.world, spec.body, metaacl::box2d::Box2dEnv(spec).task_space());
         auto rows = [](const std::vector<metaacl::Task>& tasks) {

@@ -7,8 +7,8 @@
 #include <optional>
 #include <string>
 
-#include "metaacl/meta/history_priors.hpp"
 #include "metaacl/core/task_space.hpp"
+#include "metaacl/meta/history_priors.hpp"
 #include "metaacl/meta/trajectory.hpp"
 
 namespace metaacl::python {

@@ -6,11 +6,11 @@
 #include <cstdio>
 #include <cstdlib>
 
-#define METAACL_CHECK(condition, message)                                                  \
-  do {                                                                                     \
-    if (!(condition)) {                                                                    \
+#define METAACL_CHECK(condition, message)                                                    \
+  do {                                                                                       \
+    if (!(condition)) {                                                                      \
       std::fprintf(stderr, "metaacl internal error at %s:%d: %s (%s)\n", __FILE__, __LINE__, \
-                   message, #condition);                                                   \
-      std::abort();                                                                        \
-    }                                                                                      \
+                   message, #condition);                                                     \
+      std::abort();                                                                          \
+    }                                                                                        \
   } while (false)

@@ -1,8 +1,7 @@
 #include "metaacl/core/rng.hpp"
 
-#include <cstring>
-
 #include <cmath>
+#include <cstring>
 
 namespace metaacl {
 namespace {
@@ -90,8 +89,8 @@ std::uint64_t Rng::below(std::uint64_t n) {
 std::array<std::uint64_t, 7> Rng::save_state() const {
   std::uint64_t spare = 0;
   std::memcpy(&spare, &spare_normal_, sizeof(spare));
-  return {seed_, state_[0], state_[1], state_[2], state_[3], spare,
-          has_spare_normal_ ? 1ULL : 0ULL};
+  return {
+      seed_, state_[0], state_[1], state_[2], state_[3], spare, has_spare_normal_ ? 1ULL : 0ULL};
 }
 
 void Rng::restore_state(const std::array<std::uint64_t, 7>& words) {

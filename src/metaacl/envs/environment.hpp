@@ -25,8 +25,8 @@ struct StepResult {
 // Who learns in the environment: used by ground-truth prior selection (AGAIN_GT matches the
 // body and the closest limb scale).
 struct BodyDescriptor {
-  std::string body;         // "walker", "climber", "short-walker"
-  double leg_scale = 1.0;   // leg_s: scale of the legs' (or the arms') length
+  std::string body;        // "walker", "climber", "short-walker"
+  double leg_scale = 1.0;  // leg_s: scale of the legs' (or the arms') length
 };
 
 // One entry of the observation vector, with the range its values stay in. Unbounded

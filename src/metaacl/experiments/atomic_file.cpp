@@ -16,8 +16,8 @@ namespace metaacl {
 namespace {
 
 [[noreturn]] void fail(const std::string& doing, const std::filesystem::path& path, int error) {
-  throw std::runtime_error(fmt::format("cannot {} {}: {}", doing, path.string(),
-                                       std::strerror(error)));
+  throw std::runtime_error(
+      fmt::format("cannot {} {}: {}", doing, path.string(), std::strerror(error)));
 }
 
 // Writes every byte to `fd`, then fsyncs; false (errno set) on failure.

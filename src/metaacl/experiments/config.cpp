@@ -249,9 +249,11 @@ void validate_conditions(const ExperimentConfig& c, const MapReader& r) {
              fmt::format("= {} must be above pretest_at = {}", condition.budget, c.pretest_at));
     }
     if (condition.teacher.kind == TeacherKind::kAdr) {
-      if (const auto problem = adr_steps_problem(condition.teacher.adr.step_sizes, task_space_of(c))) {
-        const std::string key = problem->index < 0 ? at + ".adr_steps"
-                                                   : fmt::format("{}.adr_steps[{}]", at, problem->index);
+      if (const auto problem =
+              adr_steps_problem(condition.teacher.adr.step_sizes, task_space_of(c))) {
+        const std::string key = problem->index < 0
+                                    ? at + ".adr_steps"
+                                    : fmt::format("{}.adr_steps[{}]", at, problem->index);
         r.fail(key, problem->what);
       }
     }

@@ -76,30 +76,29 @@ nlohmann::json to_json(const ExperimentConfig& c) {
       c.leg_scale < 0 ? nlohmann::json("random") : nlohmann::json(c.leg_scale);
   nlohmann::json meta = section_json(c.shared_teacher, OptionSection::kMeta);
   meta.update({{"lp_threshold", c.lp_threshold}, {"knn", c.knn}});
-  nlohmann::json json = {
-      {"name", c.name},
-      {"seed", c.seed},
-      {"env",
-       {{"name", c.env},
-        {"variant", to_string(c.toy_variant)},
-        {"bodies", c.bodies},
-        {"leg_scale", leg_scale}}},
-      {"sac", sac_json(c.sac)},
-      {"budget", c.budget},
-      {"eval_every", c.eval_every},
-      {"pretest_at", c.pretest_at},
-      {"meta", meta},
-      {"alp_gmm", section_json(c.shared_teacher, OptionSection::kAlpGmm)},
-      {"classroom",
-       {{"students", c.classroom_students},
-        {"types", c.classroom_types},
-        {"random_ratio", c.classroom_random_ratio},
-        {"budget", c.classroom_budget},
-        {"paired", c.classroom_paired}}},
-      {"history", c.history},
-      {"test", {{"students", c.test_students}, {"types", c.test_types}}},
-      {"report", {{"baseline", c.baseline}}},
-      {"conditions", conditions}};
+  nlohmann::json json = {{"name", c.name},
+                         {"seed", c.seed},
+                         {"env",
+                          {{"name", c.env},
+                           {"variant", to_string(c.toy_variant)},
+                           {"bodies", c.bodies},
+                           {"leg_scale", leg_scale}}},
+                         {"sac", sac_json(c.sac)},
+                         {"budget", c.budget},
+                         {"eval_every", c.eval_every},
+                         {"pretest_at", c.pretest_at},
+                         {"meta", meta},
+                         {"alp_gmm", section_json(c.shared_teacher, OptionSection::kAlpGmm)},
+                         {"classroom",
+                          {{"students", c.classroom_students},
+                           {"types", c.classroom_types},
+                           {"random_ratio", c.classroom_random_ratio},
+                           {"budget", c.classroom_budget},
+                           {"paired", c.classroom_paired}}},
+                         {"history", c.history},
+                         {"test", {{"students", c.test_students}, {"types", c.test_types}}},
+                         {"report", {{"baseline", c.baseline}}},
+                         {"conditions", conditions}};
   if (c.online_history()) {  // no classroom; the wave decides which trajectories H holds
     json.erase("classroom");
     json["test"]["wave"] = c.online_wave;

@@ -9,17 +9,21 @@ namespace {
 
 TEST(ConfigTest, SetAddressesListElementsAndTakesFlowValues) {
   const std::string file =
-      "conditions:\n  - {name: A, teacher: random}\nreport: {baseline: A}\nsac: {hidden_sizes: [64, 32]}\n";
+      "conditions:\n  - {name: A, teacher: random}\nreport: {baseline: A}\nsac: {hidden_sizes: "
+      "[64, 32]}\n";
   EXPECT_EQ(parse_experiment_config(file, "f.yaml", {"sac.hidden_sizes.1=5"}).sac.hidden_sizes,
             (std::vector<int>{64, 5}));
-  EXPECT_EQ(parse_experiment_config(file, "f.yaml", {"sac.hidden_sizes=[256,256,8]"}).sac.hidden_sizes,
-            (std::vector<int>{256, 256, 8}));
+  EXPECT_EQ(
+      parse_experiment_config(file, "f.yaml", {"sac.hidden_sizes=[256,256,8]"}).sac.hidden_sizes,
+      (std::vector<int>{256, 256, 8}));
   try {
     parse_experiment_config(file, "f.yaml", {"sac.hidden_sizes.2=5"});
     FAIL();
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("--set sac.hidden_sizes.2: '2' is not an index of that list (0 to 1)"),
-              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(
+                  "--set sac.hidden_sizes.2: '2' is not an index of that list (0 to 1)"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -46,11 +46,13 @@ TEST(DrlExperimentTest, TryingAgainRunsEndToEndAndResumes) {
   EXPECT_TRUE(outcome.complete);
   EXPECT_EQ(outcome.runs_done, 2 + 4 * 2);
   for (int i = 0; i < 2; ++i) {  // the fine-tuning runs' starting networks
-    EXPECT_TRUE(std::filesystem::exists(dir / "networks" / ("classroom-" + std::to_string(i) + ".pt")));
+    EXPECT_TRUE(
+        std::filesystem::exists(dir / "networks" / ("classroom-" + std::to_string(i) + ".pt")));
   }
   store::ExperimentStore store(dir / "experiment.db", store::Database::Mode::kReadOnly);
   for (const auto& record : store.runs("test")) {
-    const long long budget = record.key.condition == "ALP-GMM" || record.key.condition == "Oracle" ? 1200 : 600;
+    const long long budget =
+        record.key.condition == "ALP-GMM" || record.key.condition == "Oracle" ? 1200 : 600;
     EXPECT_EQ(record.curve.back().first, budget) << record.key.condition;
     EXPECT_EQ(record.student_type, record.key.student % 2);  // short walker, walker
   }
@@ -91,17 +93,29 @@ TEST(DrlExperimentTest, ConfigRejectsWhatTheEnvCannotDo) {
     }
   };
   const std::string head = "budget: 1000\neval_every: 100\npretest_at: 200\n";
-  expect_error(head + "env: {name: parkour, bodies: [short-walker]}\nconditions: [{name: A, teacher: random}]\nreport: {baseline: A}\n",
+  expect_error(head +
+                   "env: {name: parkour, bodies: [short-walker]}\nconditions: [{name: A, teacher: "
+                   "random}]\nreport: {baseline: A}\n",
                "env.bodies[0]");
-  expect_error(head + "env: {name: parkour}\nconditions: [{name: O, teacher: oracle}]\nreport: {baseline: O}\n",
-               "oracle is defined for bipedal-walker");
-  expect_error(head + "env: {name: bipedal-walker}\nconditions: [{name: I, teacher: in, selection: self}]\nreport: {baseline: I}\n",
+  expect_error(
+      head +
+          "env: {name: parkour}\nconditions: [{name: O, teacher: oracle}]\nreport: {baseline: O}\n",
+      "oracle is defined for bipedal-walker");
+  expect_error(head +
+                   "env: {name: bipedal-walker}\nconditions: [{name: I, teacher: in, selection: "
+                   "self}]\nreport: {baseline: I}\n",
                "classroom.paired");
-  expect_error(head + "env: {name: bipedal-walker}\nconditions: [{name: I, teacher: random, fine_tune: true}]\nreport: {baseline: I}\n",
+  expect_error(head +
+                   "env: {name: bipedal-walker}\nconditions: [{name: I, teacher: random, "
+                   "fine_tune: true}]\nreport: {baseline: I}\n",
                "fine_tune");
-  expect_error(head + "env: {name: bipedal-walker, leg_scale: 0.7}\nconditions: [{name: A, teacher: random}]\nreport: {baseline: A}\n",
+  expect_error(head +
+                   "env: {name: bipedal-walker, leg_scale: 0.7}\nconditions: [{name: A, teacher: "
+                   "random}]\nreport: {baseline: A}\n",
                "env.leg_scale");
-  expect_error(head + "env: {name: parkour}\nsac: {batch_size: 0}\nconditions: [{name: A, teacher: random}]\nreport: {baseline: A}\n",
+  expect_error(head +
+                   "env: {name: parkour}\nsac: {batch_size: 0}\nconditions: [{name: A, teacher: "
+                   "random}]\nreport: {baseline: A}\n",
                "sac.batch_size");
 }
 
@@ -116,7 +130,8 @@ TEST(DrlExperimentTest, ScaleDividesBudgetsAndCounts) {
   EXPECT_EQ(config.conditions[4].budget, 105000);  // ALP-GMM's 10.5M
   EXPECT_EQ(config.sac.batch_size, 1000);          // SAC settings are not scaled
   const ExperimentConfig bw = load_experiment_config(
-      std::filesystem::path(METAACL_SOURCE_DIR) / "configs" / "bipedal_walker.yaml", {"scale=1000"});
+      std::filesystem::path(METAACL_SOURCE_DIR) / "configs" / "bipedal_walker.yaml",
+      {"scale=1000"});
   EXPECT_EQ(bw.test_students, 4);  // two per body at least
   EXPECT_EQ(bw.classroom_students, 4);
 }

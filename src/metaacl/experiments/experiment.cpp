@@ -125,8 +125,7 @@ std::filesystem::path history_database(const ExperimentConfig& config) {
 }
 
 std::string lost_log_warning(const std::filesystem::path& dir_or_db) {
-  const std::filesystem::path db =
-      store::database_of(dir_or_db);
+  const std::filesystem::path db = store::database_of(dir_or_db);
   if (!store::write_ahead_log_missing(db)) return "";
   std::size_t finished = 0;
   try {
@@ -296,9 +295,8 @@ void run_experiment_task(const ExperimentConfig& config, const std::filesystem::
     }
   }
   const std::uint64_t identity = experiment_identity(config);
-  run_and_commit(config, dir, *spec, history, interrupt, [&](const store::RunRecord& record) {
-    write_record_file(dir, record, identity);
-  });
+  run_and_commit(config, dir, *spec, history, interrupt,
+                 [&](const store::RunRecord& record) { write_record_file(dir, record, identity); });
 }
 
 }  // namespace metaacl

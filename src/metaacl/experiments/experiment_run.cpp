@@ -41,7 +41,8 @@ std::unique_ptr<HistoryPriors> history_priors(const ExperimentConfig& config, co
   const ConditionConfig& c = *spec.condition;
   PriorSourceRequest request;
   request.options = {c.selection, config.knn, config.pretest_at, config.lp_threshold};
-  if (c.selection != PriorSelection::kSelf) request.candidates = condition_history(config, c, history);
+  if (c.selection != PriorSelection::kSelf)
+    request.candidates = condition_history(config, c, history);
   request.whole = history;
   request.student = describe_student(spec);
   request.student_id = spec.key.student;

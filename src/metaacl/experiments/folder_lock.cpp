@@ -1,11 +1,10 @@
 #include "metaacl/experiments/folder_lock.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
-
-#include <fmt/format.h>
 
 #include <cerrno>
 #include <cstring>
@@ -37,19 +36,21 @@ int open_lock_file(const std::filesystem::path& dir) {
   const std::filesystem::path path = lock_path(dir);
   const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0644);
   if (fd < 0 && errno == ELOOP) {
-    throw InvalidArgument(fmt::format("{} is a symlink, not metaacl's lock file; metaacl does not "
-                                      "follow it (it would overwrite what it points to): remove "
-                                      "it, then run again",
-                                      path.string()));
+    throw InvalidArgument(
+        fmt::format("{} is a symlink, not metaacl's lock file; metaacl does not "
+                    "follow it (it would overwrite what it points to): remove "
+                    "it, then run again",
+                    path.string()));
   }
   if (fd < 0)
     throw InvalidArgument(fmt::format("cannot open {}: {}", path.string(), std::strerror(errno)));
   struct stat info {};
   if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
     ::close(fd);
-    throw InvalidArgument(fmt::format("{} is not a regular file (metaacl's lock file): remove it, "
-                                      "then run again",
-                                      path.string()));
+    throw InvalidArgument(
+        fmt::format("{} is not a regular file (metaacl's lock file): remove it, "
+                    "then run again",
+                    path.string()));
   }
   return fd;
 }

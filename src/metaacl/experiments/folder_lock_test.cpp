@@ -47,8 +47,7 @@ TEST(FolderLock, ASecondTakerIsToldWhoHoldsIt) {
     FAIL() << "taken twice";
   } catch (const InvalidArgument& e) {
     const std::string holder = "is being written by process " + std::to_string(::getpid());
-    EXPECT_NE(std::string(e.what()).find(holder), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find(holder), std::string::npos) << e.what();
   }
   std::filesystem::remove_all(dir);
 }

@@ -19,7 +19,8 @@ std::vector<std::string> knn_warnings(const ExperimentConfig& config,
   for (const auto& record : runs) {
     const std::size_t considered = record.neighbours.size();
     if (considered == 0 || considered >= static_cast<std::size_t>(config.knn)) continue;
-    auto& [count, fewest] = short_runs.try_emplace(record.key.condition, 0, considered).first->second;
+    auto& [count, fewest] =
+        short_runs.try_emplace(record.key.condition, 0, considered).first->second;
     ++count;
     fewest = std::min(fewest, considered);
   }
@@ -50,8 +51,8 @@ ExperimentReport build_report(const std::filesystem::path& dir, const std::strin
   std::vector<std::string> groups = {""};
   if (config.bodies.size() > 1 && config.test_types == "each") groups = config.bodies;
   const long long students = config.test_students;
-  report.expected_runs_per_condition =
-      (students + static_cast<long long>(groups.size()) - 1) / static_cast<long long>(groups.size());
+  report.expected_runs_per_condition = (students + static_cast<long long>(groups.size()) - 1) /
+                                       static_cast<long long>(groups.size());
   std::map<std::pair<std::string, std::string>, std::vector<double>> scores;
   const std::vector<store::RunRecord> runs = store.runs("test");
   report.warnings = knn_warnings(config, runs);
@@ -109,7 +110,8 @@ std::string to_markdown(const ExperimentReport& report) {
     const std::string n = c.n < report.expected_runs_per_condition
                               ? fmt::format("{} of {}", c.n, report.expected_runs_per_condition)
                               : fmt::format("{}", c.n);
-    const std::string score = c.n == 0 ? "— (no run yet)" : fmt::format("{:.1f} ± {:.1f}", c.mean, c.std);
+    const std::string score =
+        c.n == 0 ? "— (no run yet)" : fmt::format("{:.1f} ± {:.1f}", c.mean, c.std);
     out += fmt::format("| {} | {} | {} | {} |\n", c.name, score, n, p);
   }
   if (!report.warnings.empty()) out += "\n";

@@ -32,8 +32,9 @@ struct ExperimentReport {
 };
 
 // Reads DIR/experiment.db. An experiment whose test students cycle through several bodies
-// (test.types: each) is reported per body, each body with its own baseline row; `baseline` empty: the config's. Throws InvalidArgument when the
-// folder holds no experiment or the baseline is not a condition.
+// (test.types: each) is reported per body, each body with its own baseline row; `baseline` empty:
+// the config's. Throws InvalidArgument when the folder holds no experiment or the baseline is not a
+// condition.
 ExperimentReport build_report(const std::filesystem::path& dir, const std::string& baseline = "");
 
 std::string to_markdown(const ExperimentReport& report);

@@ -85,9 +85,9 @@ void RunCheckpoint::save(const Student& student, const StudentTape& tape,
     std::filesystem::remove_all(temporary);
     std::filesystem::create_directories(temporary);
     student.save(temporary / "student");
-    write_file_atomically(temporary / "tape.bin",
-                          encode_tape_file({fingerprint_, tape, tape.steps(), wall_time_s},
-                                           temporary / "student"));
+    write_file_atomically(
+        temporary / "tape.bin",
+        encode_tape_file({fingerprint_, tape, tape.steps(), wall_time_s}, temporary / "student"));
     sync_tree(temporary);
     std::filesystem::remove_all(final_dir);  // a checkpoint at the same step (after a resume)
     std::filesystem::rename(temporary, final_dir);

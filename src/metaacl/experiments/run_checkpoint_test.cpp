@@ -124,9 +124,9 @@ TEST_F(CheckpointTest, ToyRunsResumeBitForBitForEveryTeacher) {
     int restarts = 0;
     // Crashes before any checkpoint, just before and after K_pre = 8000 (AGAIN/IN select
     // their priors there), late in the run; an interrupt in between.
-    const store::RunRecord resumed =
-        run_with_crashes(config, *spec, history, dir_ / "ck" / spec->key.phase / spec->key.condition, 1500,
-                         {700, 7999, 8001, 23990}, 15001, &restarts);
+    const store::RunRecord resumed = run_with_crashes(
+        config, *spec, history, dir_ / "ck" / spec->key.phase / spec->key.condition, 1500,
+        {700, 7999, 8001, 23990}, 15001, &restarts);
     EXPECT_EQ(restarts, 5);
     EXPECT_EQ(bytes_of(whole), bytes_of(resumed));
     EXPECT_EQ(whole.curve, resumed.curve);
@@ -146,8 +146,8 @@ TEST_F(CheckpointTest, Box2dRunsResumeBitForBit) {
     const store::RunRecord whole = execute_run(config, *spec, History());
     int restarts = 0;
     const store::RunRecord resumed = run_with_crashes(
-        config, *spec, History(), dir_ / "ck" / spec->key.phase / spec->key.condition, 150, {90, 610, 1100}, 400,
-        &restarts);
+        config, *spec, History(), dir_ / "ck" / spec->key.phase / spec->key.condition, 150,
+        {90, 610, 1100}, 400, &restarts);
     EXPECT_EQ(restarts, 4);
     EXPECT_EQ(bytes_of(whole), bytes_of(resumed));
     if (spec->record_trajectory) {

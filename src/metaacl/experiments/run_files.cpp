@@ -83,17 +83,18 @@ store::RunRecord read_record_file(const std::filesystem::path& path, std::uint64
 
 RecordFile read_record_file_unchecked(const std::filesystem::path& path) {
   try {
-    store::Unsealed unsealed = store::unseal(store::SealedKind::kRunRecord,
-                                             read_file_bytes(path, "a run record"));
+    store::Unsealed unsealed =
+        store::unseal(store::SealedKind::kRunRecord, read_file_bytes(path, "a run record"));
     RecordFile file{unsealed.legacy, unsealed.identity, store::decode_run_record(unsealed.payload)};
     const double wall = file.record.wall_time_s;
     if (!std::isfinite(wall) || wall < 0)
       throw store::StoreError(fmt::format("its wall time {} s is not a time >= 0", wall));
     return file;
   } catch (const store::StoreError& e) {
-    throw InvalidArgument(fmt::format("{}: not a whole run record ({}); remove it to compute "
-                                      "the run again",
-                                      path.string(), e.what()));
+    throw InvalidArgument(
+        fmt::format("{}: not a whole run record ({}); remove it to compute "
+                    "the run again",
+                    path.string(), e.what()));
   }
 }
 
@@ -130,8 +131,9 @@ store::RunRecord checked_record(const std::filesystem::path& dir, const std::fil
     throw InvalidArgument(fmt::format(
         "{} is the record of another experiment ({}): remove it (run or collect computes or "
         "imports the run again)",
-        path.string(), spec ? fmt::format("seed {}, this run's is {}", record.seed, spec->seed)
-                            : "a run this experiment does not have"));
+        path.string(),
+        spec ? fmt::format("seed {}, this run's is {}", record.seed, spec->seed)
+             : "a run this experiment does not have"));
   }
   return record;
 }

@@ -107,12 +107,14 @@ TEST_F(RunFilesTest, ARecordWithANanOrNegativeWallTimeIsRefused) {
 }
 
 TEST_F(RunFilesTest, TheHistorySnapshotMustExistBeSealedAndBeThisExperiments) {
-  EXPECT_NE(error_of([&] { read_history_files(dir_, config_); })
-                .find("history.bin does not exist: --executor slurm writes it"),
+  EXPECT_NE(error_of([&] {
+              read_history_files(dir_, config_);
+            }).find("history.bin does not exist: --executor slurm writes it"),
             std::string::npos);
   write_history_snapshot(dir_, {}, experiment_identity(other_));
-  EXPECT_NE(error_of([&] { read_history_files(dir_, config_); })
-                .find("the snapshot of another experiment"),
+  EXPECT_NE(error_of([&] {
+              read_history_files(dir_, config_);
+            }).find("the snapshot of another experiment"),
             std::string::npos);
   store::Writer legacy;
   legacy.put<std::uint64_t>(0x3148545343414d4dULL);

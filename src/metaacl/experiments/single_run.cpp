@@ -28,18 +28,19 @@ std::unique_ptr<HistoryPriors> single_run_priors(const SingleRunSettings& settin
                                                  long long& pretest_at) {
   if (!uses_history(settings.teacher.kind)) return nullptr;
   if (settings.history.empty()) {
-    throw InvalidArgument(fmt::format("teacher {} needs --history (an experiment folder or its "
-                                      "experiment.db with a classroom)",
-                                      to_string(settings.teacher.kind)));
+    throw InvalidArgument(
+        fmt::format("teacher {} needs --history (an experiment folder or its "
+                    "experiment.db with a classroom)",
+                    to_string(settings.teacher.kind)));
   }
   if (settings.selection == PriorSelection::kSelf)
     throw InvalidArgument("selection self needs a paired classroom: use an experiment file");
   const HistoryExport loaded = load_history_export(settings.history);
   if (settings.selection == PriorSelection::kKnowledgeComponents) {
     if (loaded.pretest_at <= 0 || loaded.pretest_at >= settings.schedule.budget) {
-      throw InvalidArgument(fmt::format(
-          "{}: its pretest_at ({}) must be within the run's {} episodes", loaded.db.string(),
-          loaded.pretest_at, settings.schedule.budget));
+      throw InvalidArgument(
+          fmt::format("{}: its pretest_at ({}) must be within the run's {} episodes",
+                      loaded.db.string(), loaded.pretest_at, settings.schedule.budget));
     }
     pretest_at = loaded.pretest_at;
   }
@@ -60,7 +61,8 @@ SingleRunResult run_single(SingleRunSettings settings, const TrainingHooks& hook
   if (settings.env != "toy") {
     throw InvalidArgument(
         fmt::format("environment '{}' is not available to train; known: toy (Box2D students "
-                    "run from experiment files)", settings.env));
+                    "run from experiment files)",
+                    settings.env));
   }
   if (settings.student_type < 0)
     settings.student_type = draw_student_type(settings.toy_variant, settings.seed);
@@ -69,9 +71,11 @@ SingleRunResult run_single(SingleRunSettings settings, const TrainingHooks& hook
   const std::uint64_t teacher_seed = Rng(settings.seed).split("teacher").seed();
   long long pretest_at = 0;
   const auto priors = single_run_priors(settings, teacher_seed, pretest_at);
-  StudentRun run(toy, settings.teacher, teacher_seed, priors.get(), checkpoints, fingerprint.dump());
+  StudentRun run(toy, settings.teacher, teacher_seed, priors.get(), checkpoints,
+                 fingerprint.dump());
   SingleRunResult result;
-  result.training = run.train(settings.schedule.budget, settings.schedule.eval_every, pretest_at, hooks);
+  result.training =
+      run.train(settings.schedule.budget, settings.schedule.eval_every, pretest_at, hooks);
   if (run.alp_gmm()) result.gmm_fits = static_cast<int>(run.alp_gmm()->fits().size());
   if (priors) result.selected = priors->choice().selected;
   result.wall_time_s = run.wall_time_s();
@@ -113,8 +117,7 @@ void write_single_run(const SingleRunResult& result, const std::filesystem::path
   const nlohmann::json summary = {
       {"settings", to_json(result.settings)}, {"final_score", result.training.final_score},
       {"episodes", result.training.episodes}, {"gmm_fits", result.gmm_fits},
-      {"selected", result.selected},
-      {"wall_time_s", result.wall_time_s},
+      {"selected", result.selected},          {"wall_time_s", result.wall_time_s},
   };
   write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
 }

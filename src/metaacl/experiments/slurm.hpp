@@ -25,20 +25,20 @@
 namespace metaacl {
 
 struct SlurmOptions {
-  std::string partition;      // --partition (empty: the cluster's default)
-  std::string time;           // --time, e.g. 08:00:00 (empty: the partition's default)
-  int cpus_per_task = 1;      // --cpus-per-task
-  std::string mem;            // --mem, e.g. 4G (empty: the default)
-  std::string account;        // --account (empty: none)
+  std::string partition;                // --partition (empty: the cluster's default)
+  std::string time;                     // --time, e.g. 08:00:00 (empty: the partition's default)
+  int cpus_per_task = 1;                // --cpus-per-task
+  std::string mem;                      // --mem, e.g. 4G (empty: the default)
+  std::string account;                  // --account (empty: none)
   std::vector<std::string> extra_args;  // more sbatch options, each as given ("--qos=long")
-  int signal_seconds = 120;   // SIGTERM this long before the time limit
-  bool dry_run = false;       // write the scripts and print the sbatch lines, submit nothing
+  int signal_seconds = 120;             // SIGTERM this long before the time limit
+  bool dry_run = false;           // write the scripts and print the sbatch lines, submit nothing
   std::filesystem::path metaacl;  // the binary the tasks run (absolute)
   std::string sbatch = "sbatch";
 };
 
 struct SlurmJob {
-  std::string phase;  // classroom, test or collect
+  std::string phase;   // classroom, test or collect
   std::string job_id;  // empty in a dry run
   int tasks = 0;       // array size (collect: 1)
   std::filesystem::path script;

@@ -37,7 +37,10 @@ std::vector<std::string> sbatch_words(const std::string& line) {
     } else if (c == '\\') {
       escaped = true;
     } else if (quote) {
-      if (c == quote) quote = 0; else word += c;
+      if (c == quote)
+        quote = 0;
+      else
+        word += c;
     } else if (c == '"' || c == '\'') {
       quote = c, in_word = true;
     } else if (c == '#') {

@@ -30,7 +30,7 @@ struct ExperimentStatus {
   std::vector<ConditionStatus> conditions;
   std::vector<SlurmJobStatus> jobs;  // the latest submission's jobs
   bool slurm_answered = false;
-  std::string slurm_error;  // why squeue gave no answer (when it was asked and did not)
+  std::string slurm_error;            // why squeue gave no answer (when it was asked and did not)
   double remaining_core_hours = 0.0;  // over the conditions whose cost is known
   bool remaining_complete = true;     // false when a condition's cost is unknown
   // An online history (history: online): its waves, and how many of the first ones are whole.

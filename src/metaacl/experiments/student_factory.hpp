@@ -17,8 +17,8 @@
 namespace metaacl {
 
 // Student `index` of `phase` ("classroom" or "test"); `types` is "random" or "each".
-StudentDescriptor draw_student(const ExperimentConfig& config, const std::string& phase,
-                               int index, const std::string& types);
+StudentDescriptor draw_student(const ExperimentConfig& config, const std::string& phase, int index,
+                               const std::string& types);
 
 std::unique_ptr<Student> make_student(const ExperimentConfig& config,
                                       const StudentDescriptor& student, std::uint64_t seed,

@@ -2,9 +2,9 @@
 
 namespace metaacl {
 
-StudentRun::StudentRun(Student& student, const TeacherOptions& teacher,
-                       std::uint64_t teacher_seed, PriorSource* priors,
-                       const CheckpointPolicy& checkpoints, const std::string& fingerprint)
+StudentRun::StudentRun(Student& student, const TeacherOptions& teacher, std::uint64_t teacher_seed,
+                       PriorSource* priors, const CheckpointPolicy& checkpoints,
+                       const std::string& fingerprint)
     : session_(student, checkpoints, fingerprint) {
   teacher_ = make_teacher(teacher, session_.student().task_space(), teacher_seed, priors);
 }

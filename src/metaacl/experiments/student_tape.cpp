@@ -11,9 +11,12 @@ namespace {
 
 const char* call_name(StudentTape::Call call) {
   switch (call) {
-    case StudentTape::Call::kTrain: return "a training episode";
-    case StudentTape::Call::kScore: return "a score";
-    case StudentTape::Call::kKc: return "a KC vector";
+    case StudentTape::Call::kTrain:
+      return "a training episode";
+    case StudentTape::Call::kScore:
+      return "a score";
+    case StudentTape::Call::kKc:
+      return "a KC vector";
   }
   return "?";
 }

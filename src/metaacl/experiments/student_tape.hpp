@@ -25,10 +25,10 @@ struct StudentTape {
   enum class Call : std::uint8_t { kTrain = 1, kScore = 2, kKc = 3 };
   struct Entry {
     Call call = Call::kTrain;
-    Task task;              // kTrain: the task trained on
-    double value = 0.0;     // kTrain: the episodic return; kScore: the score
-    long long steps = 0;    // kTrain: the student's steps() after the episode
-    KcVector kc;    // kKc
+    Task task;            // kTrain: the task trained on
+    double value = 0.0;   // kTrain: the episodic return; kScore: the score
+    long long steps = 0;  // kTrain: the student's steps() after the episode
+    KcVector kc;          // kKc
   };
   std::vector<Entry> entries;
 
@@ -65,7 +65,7 @@ class TapedStudent : public Student {
   Student& inner_;
   StudentTape tape_;
   bool record_;
-  std::size_t next_ = 0;        // the next entry to replay
+  std::size_t next_ = 0;          // the next entry to replay
   long long replayed_steps_ = 0;  // steps() of the replayed episodes
 };
 

@@ -27,8 +27,8 @@ FileList list_files(const std::filesystem::path& root) {
     if (entry.is_directory() && !entry.is_symlink()) continue;
     const std::string name = entry.path().lexically_relative(root).generic_string();
     if (entry.is_symlink() || !entry.is_regular_file()) {
-      throw store::StoreError(fmt::format("student/{} is {}, not a file the checkpoint wrote",
-                                          name, entry.is_symlink() ? "a symlink" : "no file"));
+      throw store::StoreError(fmt::format("student/{} is {}, not a file the checkpoint wrote", name,
+                                          entry.is_symlink() ? "a symlink" : "no file"));
     }
     const auto bytes = store::read_regular_file(entry.path(), "a checkpoint's student file");
     files[name] = {bytes.size(), store::checksum64(bytes)};
@@ -46,8 +46,12 @@ void put_entries(store::Writer& w, const StudentTape& tape) {
         w.put(e.value);
         w.put<std::int64_t>(e.steps);
         break;
-      case StudentTape::Call::kScore: w.put(e.value); break;
-      case StudentTape::Call::kKc: w.put_vector(e.kc); break;
+      case StudentTape::Call::kScore:
+        w.put(e.value);
+        break;
+      case StudentTape::Call::kKc:
+        w.put_vector(e.kc);
+        break;
     }
   }
 }
@@ -64,9 +68,14 @@ StudentTape get_entries(store::Reader& r) {
         e.value = r.get<double>();
         e.steps = r.get<std::int64_t>();
         break;
-      case StudentTape::Call::kScore: e.value = r.get<double>(); break;
-      case StudentTape::Call::kKc: e.kc = r.get_vector(); break;
-      default: throw store::StoreError(fmt::format("unknown tape entry at {}", i));
+      case StudentTape::Call::kScore:
+        e.value = r.get<double>();
+        break;
+      case StudentTape::Call::kKc:
+        e.kc = r.get_vector();
+        break;
+      default:
+        throw store::StoreError(fmt::format("unknown tape entry at {}", i));
     }
     tape.entries.push_back(std::move(e));
   }
@@ -110,8 +119,8 @@ std::vector<std::uint8_t> encode_tape_file(const TapeFile& tape,
 
 TapeFile read_tape_file(const std::filesystem::path& path,
                         const std::filesystem::path& student_dir) {
-  const store::Unsealed unsealed = store::unseal(
-      store::SealedKind::kTape, store::read_regular_file(path, "a checkpoint tape"));
+  const store::Unsealed unsealed =
+      store::unseal(store::SealedKind::kTape, store::read_regular_file(path, "a checkpoint tape"));
   store::Reader r(unsealed.payload);
   if (r.get<std::uint64_t>() != kMagic) throw store::StoreError("not a metaacl checkpoint");
   const auto version = r.get<std::uint32_t>();

@@ -24,9 +24,7 @@ class ScriptedStudent : public Student {
   double test_episode(const Task& task) override { return reward_(task); }
   long long steps() const override { return steps_; }
   double score() override { return static_cast<double>(steps_); }
-  KcVector kc() override {
-    return KcVector::Constant(2, static_cast<double>(steps_));
-  }
+  KcVector kc() override { return KcVector::Constant(2, static_cast<double>(steps_)); }
   const TaskSpace& task_space() const override { return space_; }
   RewardRange reward_range() const override { return {-150.0, 350.0}; }
   std::string describe() const override { return "scripted"; }

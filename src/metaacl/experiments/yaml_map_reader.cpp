@@ -1,11 +1,11 @@
 #include "metaacl/experiments/yaml_map_reader.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <optional>
 #include <sstream>
 #include <vector>
-
-#include <yaml-cpp/eventhandler.h>
 
 #include "metaacl/core/parse_integer.hpp"
 
@@ -42,7 +42,11 @@ bool MapReader::valid_utf8(const std::string& text) {
   std::size_t i = 0;
   while (i < text.size()) {
     const auto byte = static_cast<unsigned char>(text[i]);
-    const int length = byte < 0x80 ? 1 : (byte >> 5) == 0x6 ? 2 : (byte >> 4) == 0xe ? 3 : (byte >> 3) == 0x1e ? 4 : 0;
+    const int length = byte < 0x80           ? 1
+                       : (byte >> 5) == 0x6  ? 2
+                       : (byte >> 4) == 0xe  ? 3
+                       : (byte >> 3) == 0x1e ? 4
+                                             : 0;
     if (length == 0 || i + length > text.size()) return false;
     std::uint32_t code = length == 1 ? byte : byte & (0x7f >> length);
     for (int k = 1; k < length; ++k) {
@@ -51,7 +55,8 @@ bool MapReader::valid_utf8(const std::string& text) {
       code = (code << 6) | (next & 0x3f);
     }
     const std::uint32_t smallest[5] = {0, 0, 0x80, 0x800, 0x10000};
-    if (code < smallest[length] || code > 0x10ffff || (code >= 0xd800 && code <= 0xdfff)) return false;
+    if (code < smallest[length] || code > 0x10ffff || (code >= 0xd800 && code <= 0xdfff))
+      return false;
     i += length;
   }
   return true;
@@ -74,7 +79,8 @@ void MapReader::fail_value(const std::string& key, const YAML::Node& value,
 
 std::string describe(const YAML::Exception& error) {
   if (error.mark.is_null()) return error.msg;
-  return fmt::format("line {}, column {}: {}", error.mark.line + 1, error.mark.column + 1, error.msg);
+  return fmt::format("line {}, column {}: {}", error.mark.line + 1, error.mark.column + 1,
+                     error.msg);
 }
 
 namespace {
@@ -83,7 +89,8 @@ thread_local const OverriddenValues* current_overrides = nullptr;
 
 OverriddenValues::OverriddenValues(std::vector<YAML::Node> values,
                                    std::vector<std::string> assignments)
-    : values_(std::move(values)), assignments_(std::move(assignments)),
+    : values_(std::move(values)),
+      assignments_(std::move(assignments)),
       previous_(current_overrides) {
   current_overrides = this;
 }
@@ -115,7 +122,7 @@ std::optional<std::size_t> list_index(const YAML::Node& node, const std::string&
 }
 
 YAML::Node set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
-              const YAML::Node& value, const std::string& key, const std::string& source) {
+                    const YAML::Node& value, const std::string& key, const std::string& source) {
   if (const auto index = list_index(node, parts[i], key)) {
     if (i + 1 == parts.size()) {
       node[*index] = value;
@@ -134,8 +141,9 @@ YAML::Node set_path(YAML::Node node, const std::vector<std::string>& parts, std:
       if (condition.IsMap() && condition["name"] && condition["name"].IsScalar() &&
           condition["name"].Scalar() == parts[i + 1]) {
         if (i + 2 >= parts.size()) {
-          throw InvalidArgument(fmt::format(
-              "--set {}: name a key of the condition (conditions.{}.KEY=VALUE)", key, parts[i + 1]));
+          throw InvalidArgument(
+              fmt::format("--set {}: name a key of the condition (conditions.{}.KEY=VALUE)", key,
+                          parts[i + 1]));
         }
         return set_path(conditions[c], parts, i + 2, value, key, source);
       }
@@ -145,13 +153,11 @@ YAML::Node set_path(YAML::Node node, const std::vector<std::string>& parts, std:
   }
   if (!node[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
   if (!node[parts[i]].IsMap() && !node[parts[i]].IsSequence()) {
-    throw InvalidArgument(fmt::format("--set {}: '{}' holds the value '{}', which has no keys",
-                                      key, parts[i], YAML::Dump(node[parts[i]])));
+    throw InvalidArgument(fmt::format("--set {}: '{}' holds the value '{}', which has no keys", key,
+                                      parts[i], YAML::Dump(node[parts[i]])));
   }
   return set_path(node[parts[i]], parts, i + 1, value, key, source);
 }
-
-
 
 // Counts the documents of a YAML stream without building them. yaml-cpp 0.7's LoadAll loops
 // forever on a stream such as "," (its parser keeps reporting an empty document: yaml-cpp issue
@@ -163,7 +169,8 @@ class DocumentCounter : public YAML::EventHandler {
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
   void OnAlias(const YAML::Mark&, YAML::anchor_t) override { empty_ = false; }
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {
     empty_ = false;
   }
   void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
@@ -216,8 +223,10 @@ YAML::Node load_yaml_document(const std::string& yaml_text, const std::string& s
     // Only a line starting with --- or ... can begin another one: count them then.
     const int documents = starts_a_document(yaml_text) ? count_documents(yaml_text) : 1;
     if (documents > 1) {
-      throw InvalidArgument(fmt::format("{}: holds {} YAML documents (separated by ---); an "
-                                        "experiment file is one", source, documents));
+      throw InvalidArgument(
+          fmt::format("{}: holds {} YAML documents (separated by ---); an "
+                      "experiment file is one",
+                      source, documents));
     }
     if ((!root || root.IsNull()) && has_content(yaml_text))
       throw InvalidArgument(fmt::format("{}: not valid YAML (no document in it)", source));
@@ -238,8 +247,8 @@ YAML::Node apply_override(YAML::Node root, const std::string& assignment,
   try {
     value = YAML::Load(assignment.substr(equals + 1));
   } catch (const YAML::Exception& error) {
-    throw InvalidArgument(fmt::format("--set {}: the value is not valid YAML ({})", assignment,
-                                      error.msg));
+    throw InvalidArgument(
+        fmt::format("--set {}: the value is not valid YAML ({})", assignment, error.msg));
   }
   std::vector<std::string> parts;
   std::stringstream stream(key);

@@ -9,11 +9,11 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <set>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
-#include <set>
-#include <string>
 
 #include "metaacl/core/error.hpp"
 

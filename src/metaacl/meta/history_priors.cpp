@@ -24,16 +24,16 @@ std::unique_ptr<HistoryPriors> build_history_priors(PriorSourceRequest request) 
   const std::string& source = request.source;
   if (o.knn < 1) throw InvalidArgument(fmt::format("{}: knn = {} must be >= 1", source, o.knn));
   if (o.selection == PriorSelection::kKnowledgeComponents && o.pretest_at <= 0) {
-    throw InvalidArgument(fmt::format(
-        "{}: a KC selection needs the step of the KC vectors (pretest_at = {})", source,
-        o.pretest_at));
+    throw InvalidArgument(
+        fmt::format("{}: a KC selection needs the step of the KC vectors (pretest_at = {})", source,
+                    o.pretest_at));
   }
   const bool self = o.selection == PriorSelection::kSelf;
   if (self && request.student_id < 0)
     throw InvalidArgument(fmt::format("{}: selection self needs the trajectory followed", source));
   if (!self && request.candidates.size() == 0) {
-    throw InvalidArgument(fmt::format(
-        "{} holds no usable trajectory (none passes the classroom filter)", source));
+    throw InvalidArgument(
+        fmt::format("{} holds no usable trajectory (none passes the classroom filter)", source));
   }
   History chosen_from = self ? std::move(request.whole) : std::move(request.candidates);
   return std::make_unique<HistoryPriors>(std::move(chosen_from), o, std::move(request.student),

@@ -5,8 +5,8 @@
 
 #include <cstdint>
 #include <memory>
-#include <string>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "metaacl/meta/history.hpp"
@@ -63,8 +63,8 @@ class HistoryPriors : public PriorSource {
 // the Python teachers): build_history_priors() checks the rules of a selection once.
 struct PriorSourceRequest {
   HistoryPriorsOptions options;
-  History candidates;   // H after the classroom filter (a condition's share of it)
-  History whole;        // selection self: the whole H (a student's own run even if filtered out)
+  History candidates;  // H after the classroom filter (a condition's share of it)
+  History whole;       // selection self: the whole H (a student's own run even if filtered out)
   StudentDescriptor student;  // the new student (ground truth: its type)
   int student_id = -1;        // selection self: the id of the trajectory followed
   std::uint64_t seed = 0;     // the teacher's

@@ -151,9 +151,8 @@ std::vector<std::uint8_t> Figure::png() const {
   const cairo_status_t status = cairo_surface_write_to_png_stream(surface, append_bytes, &bytes);
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS) {
-    throw std::runtime_error(
-        fmt::format("cannot encode the figure '{}' as PNG: {}", title_,
-                    cairo_status_to_string(status)));
+    throw std::runtime_error(fmt::format("cannot encode the figure '{}' as PNG: {}", title_,
+                                         cairo_status_to_string(status)));
   }
   return bytes;
 }

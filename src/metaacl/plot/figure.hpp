@@ -45,7 +45,7 @@ class Figure {
   // std::runtime_error when cairo cannot encode it.
   std::vector<std::uint8_t> png() const;
 
- // What a figure holds: plot/figure_drawing.hpp, internal to the plot module.
+  // What a figure holds: plot/figure_drawing.hpp, internal to the plot module.
   struct Series;
 
  private:

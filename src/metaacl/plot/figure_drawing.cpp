@@ -130,7 +130,8 @@ void draw_grid(cairo_t* cr, const Plane& plane, const std::vector<std::string>& 
       cairo_save(cr);
       cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
       cairo_text_extents(cr, categories[i].c_str(), &extents);
-      cairo_move_to(cr, plane.px(static_cast<double>(i)) + 4, plane.top + plane.height + 10 + extents.width * 0.7);
+      cairo_move_to(cr, plane.px(static_cast<double>(i)) + 4,
+                    plane.top + plane.height + 10 + extents.width * 0.7);
       cairo_rotate(cr, -M_PI / 4);
       cairo_show_text(cr, categories[i].c_str());
       cairo_restore(cr);
@@ -146,7 +147,8 @@ void draw_series(cairo_t* cr, const Plane& plane, const Figure::Series& s) {
     case Figure::Series::Kind::kBand:
       for (std::size_t i = 0; i < s.x.size(); ++i)
         (i == 0 ? cairo_move_to : cairo_line_to)(cr, plane.px(s.x[i]), plane.py(s.y2[i]));
-      for (std::size_t i = s.x.size(); i-- > 0;) cairo_line_to(cr, plane.px(s.x[i]), plane.py(s.y[i]));
+      for (std::size_t i = s.x.size(); i-- > 0;)
+        cairo_line_to(cr, plane.px(s.x[i]), plane.py(s.y[i]));
       cairo_close_path(cr);
       cairo_fill(cr);
       break;

@@ -1,5 +1,4 @@
 #include "metaacl/plot/figure.hpp"
-#include "metaacl/testing/scratch_path.hpp"
 
 #include <cairo.h>
 #include <gtest/gtest.h>
@@ -9,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <vector>
+
+#include "metaacl/testing/scratch_path.hpp"
 
 namespace metaacl::plot {
 namespace {

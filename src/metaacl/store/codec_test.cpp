@@ -14,7 +14,8 @@ Trajectory sample_trajectory() {
   Trajectory t;
   t.id = 17;
   t.descriptor = {"parkour", "climber", 1, 0.73, 123456789012345ULL};
-  std::vector<Eigen::VectorXd> means = {Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(0.5, 0.4, 0.05)};
+  std::vector<Eigen::VectorXd> means = {Eigen::Vector3d(0.1, 0.2, 0.3),
+                                        Eigen::Vector3d(0.5, 0.4, 0.05)};
   std::vector<Eigen::MatrixXd> covariances = {Eigen::MatrixXd::Identity(3, 3) * 0.02,
                                               Eigen::MatrixXd::Identity(3, 3) * 0.5};
   covariances[1](0, 1) = covariances[1](1, 0) = 0.1;
@@ -63,7 +64,8 @@ TEST(Codec, CorruptedTrajectoriesAreRefused) {
   bad_version[4] += 1;  // the version follows the 4-byte magic
   EXPECT_THROW(decode_trajectory(bad_version), StoreError);
   for (std::size_t cut : {std::size_t{3}, good.size() / 2, good.size() - 1}) {
-    EXPECT_THROW(decode_trajectory({good.begin(), good.begin() + static_cast<long>(cut)}), StoreError)
+    EXPECT_THROW(decode_trajectory({good.begin(), good.begin() + static_cast<long>(cut)}),
+                 StoreError)
         << cut;
   }
   auto trailing = good;
@@ -117,7 +119,8 @@ TEST(Codec, ATrajectoryWithADamagedGmmIsRefused) {
   const Eigen::VectorXd mean = Eigen::Vector3d(0.1, 0.2, 0.3);
   const std::vector<Eigen::VectorXd> kcs = {Eigen::VectorXd::Zero(4)};
   EXPECT_NO_THROW(decode_trajectory(raw_trajectory({1.0}, {mean}, {identity}, kcs)));
-  const auto expect_refused = [](const std::vector<std::uint8_t>& blob, const std::string& fragment) {
+  const auto expect_refused = [](const std::vector<std::uint8_t>& blob,
+                                 const std::string& fragment) {
     try {
       decode_trajectory(blob);
       ADD_FAILURE() << "accepted";
@@ -130,13 +133,15 @@ TEST(Codec, ATrajectoryWithADamagedGmmIsRefused) {
   expect_refused(raw_trajectory({1.0}, {mean}, {indefinite}, kcs), "fit 0");
   expect_refused(raw_trajectory({1.0}, {mean}, {Eigen::MatrixXd::Identity(2, 2)}, kcs), "fit 0");
   expect_refused(raw_trajectory({1.0, 1.0}, {mean, Eigen::Vector2d(0.1, 0.2)},
-                                {identity, Eigen::MatrixXd::Identity(2, 2)}, kcs), "fit 0");
+                                {identity, Eigen::MatrixXd::Identity(2, 2)}, kcs),
+                 "fit 0");
   expect_refused(raw_trajectory({std::nan("")}, {mean}, {identity}, kcs), "Gaussian 0");
   expect_refused(raw_trajectory({0.0}, {mean}, {identity}, kcs), "Gaussian 0");
   Eigen::VectorXd infinite = mean;
   infinite[1] = std::numeric_limits<double>::infinity();
   expect_refused(raw_trajectory({1.0}, {infinite}, {identity}, kcs), "Gaussian 0");
-  expect_refused(raw_trajectory({1.0}, {mean}, {identity}, {Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(5)}),
+  expect_refused(raw_trajectory({1.0}, {mean}, {identity},
+                                {Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(5)}),
                  "KC vectors");
   // An empty matrix of 4e9 columns held the fuzzer 15 s in a loop over its columns.
   Writer w;

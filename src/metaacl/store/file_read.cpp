@@ -1,10 +1,9 @@
 #include "metaacl/store/file_read.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/stat.h>
 #include <unistd.h>
-
-#include <fmt/format.h>
 
 #include <cerrno>
 #include <cstring>
@@ -56,8 +55,8 @@ std::vector<std::uint8_t> read_regular_file(const std::filesystem::path& path,
   if (file.fd < 0) {
     const int error = errno;
     if (error == ENOENT) refuse(path, "missing", what);
-    throw InvalidArgument(fmt::format("cannot read {} ({}): {}", path.string(), what,
-                                      std::strerror(error)));
+    throw InvalidArgument(
+        fmt::format("cannot read {} ({}): {}", path.string(), what, std::strerror(error)));
   }
   struct stat info {};
   if (::fstat(file.fd, &info) != 0) {

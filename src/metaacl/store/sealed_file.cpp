@@ -22,9 +22,12 @@ std::uint64_t mix(std::uint64_t h, std::uint64_t word) {
 
 const char* kind_name(SealedKind kind) {
   switch (kind) {
-    case SealedKind::kTape: return "a checkpoint tape";
-    case SealedKind::kRunRecord: return "a run record";
-    case SealedKind::kHistorySnapshot: return "a history snapshot";
+    case SealedKind::kTape:
+      return "a checkpoint tape";
+    case SealedKind::kRunRecord:
+      return "a run record";
+    case SealedKind::kHistorySnapshot:
+      return "a history snapshot";
   }
   return "an unknown kind";
 }
@@ -70,8 +73,8 @@ Unsealed unseal(SealedKind kind, std::vector<std::uint8_t> bytes) {
     return result;
   }
   if (bytes.size() < kHeader + kTrailer)
-    throw StoreError(fmt::format("truncated: {} bytes, less than a sealed file's header",
-                                 bytes.size()));
+    throw StoreError(
+        fmt::format("truncated: {} bytes, less than a sealed file's header", bytes.size()));
   const std::vector<std::uint8_t> header(bytes.begin() + sizeof kMagic, bytes.begin() + kHeader);
   Reader r(header);
   const auto version = r.get<std::uint32_t>();
@@ -82,22 +85,23 @@ Unsealed unseal(SealedKind kind, std::vector<std::uint8_t> bytes) {
     throw StoreError(fmt::format("sealed by a newer metaacl (seal version {}, this one reads {})",
                                  version, kVersion));
   if (written_kind != static_cast<std::uint32_t>(kind)) {
-    throw StoreError(fmt::format("it holds {}, not {}",
-                                 kind_name(static_cast<SealedKind>(written_kind)),
-                                 kind_name(kind)));
+    throw StoreError(fmt::format(
+        "it holds {}, not {}", kind_name(static_cast<SealedKind>(written_kind)), kind_name(kind)));
   }
   if (size != bytes.size() - kHeader - kTrailer) {
-    throw StoreError(fmt::format("truncated or extended: its header promises {} bytes of data, "
-                                 "the file holds {}",
-                                 size, bytes.size() - kHeader - kTrailer));
+    throw StoreError(
+        fmt::format("truncated or extended: its header promises {} bytes of data, "
+                    "the file holds {}",
+                    size, bytes.size() - kHeader - kTrailer));
   }
   std::uint64_t stored = 0;
   std::memcpy(&stored, bytes.data() + kHeader + size, sizeof stored);
   const std::uint64_t computed = checksum64(std::span(bytes.data(), kHeader + size));
   if (stored != computed) {
-    throw StoreError(fmt::format("checksum mismatch (stored {:016x}, computed {:016x}): the file "
-                                 "was changed after it was written",
-                                 stored, computed));
+    throw StoreError(
+        fmt::format("checksum mismatch (stored {:016x}, computed {:016x}): the file "
+                    "was changed after it was written",
+                    stored, computed));
   }
   result.payload.assign(bytes.begin() + kHeader, bytes.begin() + kHeader + size);
   return result;

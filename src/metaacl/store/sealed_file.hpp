@@ -36,8 +36,8 @@ std::vector<std::uint8_t> seal(SealedKind kind, std::uint64_t identity,
                                const std::vector<std::uint8_t>& payload);
 
 struct Unsealed {
-  bool legacy = false;        // no seal: the whole file is the payload, unchecked
-  std::uint64_t identity = 0; // when sealed
+  bool legacy = false;         // no seal: the whole file is the payload, unchecked
+  std::uint64_t identity = 0;  // when sealed
   std::vector<std::uint8_t> payload;
 };
 

@@ -49,7 +49,7 @@ TEST(SealedFile, SeesEveryChangedByte) {
 TEST(SealedFile, SeesTwoSignFlipsThatAPlainMultiplyHashWouldNot) {
   std::vector<std::uint8_t> data(64, 0);
   const std::uint64_t before = checksum64(data);
-  data[7] ^= 0x80;   // the sign bits of two doubles
+  data[7] ^= 0x80;  // the sign bits of two doubles
   data[15] ^= 0x80;
   EXPECT_NE(checksum64(data), before);
 }

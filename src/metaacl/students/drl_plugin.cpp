@@ -2,10 +2,11 @@
 // reference's test sets (docs/reference.md): Parkour walkers on the 10 × 10 low-gate grid,
 // climbers on the 15 × 15 grid, BipedalWalkers on the fixed 100-task set; KC vectors are
 // normalised returns on the 15 × 15 grid (Parkour) or on the 100-task set (BipedalWalker).
+#include "metaacl/students/drl_plugin.hpp"
+
 #include <utility>
 
 #include "metaacl/envs/box2d/box2d_env.hpp"
-#include "metaacl/students/drl_plugin.hpp"
 #include "metaacl/students/drl_student.hpp"
 #include "metaacl/students/drl_test_sets.hpp"
 
@@ -20,7 +21,8 @@ extern "C" metaacl::Student* metaacl_make_drl_student(const metaacl::DrlStudentR
   auto train_env = std::make_unique<Box2dEnv>(spec);
   DrlStudentConfig drl;
   drl.sac = request->sac;
-  if (request->fine_tuned) drl.sac.start_steps = 0;  // the reference's -expw: the loaded policy acts at once
+  if (request->fine_tuned)
+    drl.sac.start_steps = 0;  // the reference's -expw: the loaded policy acts at once
   DrlTaskSets sets = drl_task_sets(spec.world, spec.body, train_env->task_space());
   drl.test_tasks = std::move(sets.test);
   drl.pretest_tasks = std::move(sets.pretest);

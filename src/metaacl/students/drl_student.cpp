@@ -113,7 +113,8 @@ void DrlStudent::save(const std::filesystem::path& dir) const {
   counters << steps_ << " " << episodes_ << " " << test_episodes_;
   for (const std::uint64_t word : action_rng_.save_state()) counters << " " << word;
   counters << "\n";
-  if (!counters) throw InvalidArgument(fmt::format("cannot write {}", (dir / "counters.txt").string()));
+  if (!counters)
+    throw InvalidArgument(fmt::format("cannot write {}", (dir / "counters.txt").string()));
 }
 
 void DrlStudent::save_networks(const std::filesystem::path& path) const {
@@ -123,7 +124,8 @@ void DrlStudent::save_networks(const std::filesystem::path& path) const {
 
 void DrlStudent::load_networks(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) {
-    throw InvalidArgument(fmt::format("{} does not exist (the networks to fine-tune)", path.string()));
+    throw InvalidArgument(
+        fmt::format("{} does not exist (the networks to fine-tune)", path.string()));
   }
   agent_.load(path);
 }

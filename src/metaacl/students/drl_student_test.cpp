@@ -16,7 +16,8 @@ namespace {
 using box2d::Box2dEnv;
 
 DrlStudent small_student(std::uint64_t seed) {
-  const box2d::Box2dEnvSpec spec{box2d::WorldKind::kBipedalWalker, box2d::BodyChoice::kShortWalker, 1.0};
+  const box2d::Box2dEnvSpec spec{box2d::WorldKind::kBipedalWalker, box2d::BodyChoice::kShortWalker,
+                                 1.0};
   DrlStudentConfig config;
   config.sac.hidden_sizes = {16};
   config.sac.batch_size = 32;
@@ -24,7 +25,8 @@ DrlStudent small_student(std::uint64_t seed) {
   config.sac.replay_capacity = 20000;
   config.test_tasks = {Task{{0.0, 6.0}}, Task{{3.0, 0.0}}};
   config.pretest_tasks = {Task{{0.5, 3.0}}, Task{{1.0, 1.0}}, Task{{2.0, 2.0}}};
-  return DrlStudent(std::make_unique<Box2dEnv>(spec), std::make_unique<Box2dEnv>(spec), config, seed);
+  return DrlStudent(std::make_unique<Box2dEnv>(spec), std::make_unique<Box2dEnv>(spec), config,
+                    seed);
 }
 
 TEST(DrlStudent, TrainsCountsStepsAndUpdatesAtTheEndOfEachEpisode) {
@@ -124,7 +126,8 @@ TEST(DrlStudent, ScoreCountsTestReturnsAboveTheMasteryThreshold) {
   ASSERT_NE(first, second);
   // Thresholds between and around the two returns of the test set.
   const auto score_with = [](double threshold) {
-    const box2d::Box2dEnvSpec spec{box2d::WorldKind::kBipedalWalker, box2d::BodyChoice::kShortWalker, 1.0};
+    const box2d::Box2dEnvSpec spec{box2d::WorldKind::kBipedalWalker,
+                                   box2d::BodyChoice::kShortWalker, 1.0};
     DrlStudentConfig config;
     config.sac.hidden_sizes = {16};
     config.test_tasks = {Task{{0.0, 6.0}}, Task{{3.0, 0.0}}};

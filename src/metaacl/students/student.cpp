@@ -19,8 +19,10 @@ void Student::save_networks(const std::filesystem::path& /*path*/) const {
 }
 
 void Student::load_networks(const std::filesystem::path& /*path*/) {
-  throw InvalidArgument(fmt::format("student ({}) has no networks to load (fine-tuning needs a "
-                                    "DRL student)", describe()));
+  throw InvalidArgument(
+      fmt::format("student ({}) has no networks to load (fine-tuning needs a "
+                  "DRL student)",
+                  describe()));
 }
 
 }  // namespace metaacl

@@ -50,7 +50,8 @@ void ToyStudent::load(const std::filesystem::path& dir) {
   }
   if (!in || std::memcmp(magic, kMagic, sizeof kMagic) != 0 || episodes < 0 ||
       in.peek() != std::char_traits<char>::eof()) {
-    throw InvalidArgument(fmt::format("{}: missing or not a toy student checkpoint", path.string()));
+    throw InvalidArgument(
+        fmt::format("{}: missing or not a toy student checkpoint", path.string()));
   }
   env_.restore_counts(counts);
   episodes_ = episodes;

@@ -31,7 +31,8 @@ AdrTeacher::AdrTeacher(TaskSpace space, AdrOptions options, std::uint64_t seed)
   // The box starts inside the task space (the published Parkour code could start outside it).
   space_.check_contains(options_.initial_task);
   if (const auto problem = adr_steps_problem(options_.step_sizes, space_)) {
-    const std::string key = problem->index < 0 ? "adr_steps" : fmt::format("adr_steps[{}]", problem->index);
+    const std::string key =
+        problem->index < 0 ? "adr_steps" : fmt::format("adr_steps[{}]", problem->index);
     throw InvalidArgument(fmt::format("ADR: {} {}", key, problem->what));
   }
   if (options_.queue_length < 1)

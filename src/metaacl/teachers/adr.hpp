@@ -23,7 +23,7 @@ namespace metaacl {
 enum class AdrStart { kCorner, kUniformRounded };
 
 struct AdrOptions {
-  Task initial_task;                  // empty: drawn by `start`
+  Task initial_task;  // empty: drawn by `start`
   AdrStart start = AdrStart::kCorner;
   std::vector<double> step_sizes = {0.05, 0.1};  // Δ per dimension (toy; Parkour: [0.1, 0.1])
   double reward_threshold = 1.0;      // in normalised reward units (toy 1; Parkour 230 → 0.76)

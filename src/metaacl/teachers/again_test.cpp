@@ -91,10 +91,9 @@ TEST(AgainTest, RejectsBadOptionsWhicheverTheSelection) {
   AgainOptions options;
   options.random_ratio_low = -0.1;
   EXPECT_THROW(AgainTeacher(unit_square(), options, three_steps(), 1), InvalidArgument);
-  EXPECT_THROW(
-      AgainTeacher(
-          unit_square(), options, [](const KcVector&) { return three_steps(); }, 1),
-      InvalidArgument);
+  EXPECT_THROW(AgainTeacher(
+                   unit_square(), options, [](const KcVector&) { return three_steps(); }, 1),
+               InvalidArgument);
   options.random_ratio_low = 0.02;
   EXPECT_THROW(AgainTeacher(unit_square(), options, PriorsProvider{}, 1), InvalidArgument);
 }

@@ -123,7 +123,8 @@ TEST(RandomTeacherTest, EveryTenthOfEachDimensionGetsATenth) {
     }
   }
   for (int d = 0; d < space.size(); ++d)
-    for (int b = 0; b < 10; ++b) EXPECT_NEAR(bins[d][b] / static_cast<double>(n), 0.1, 0.006) << d << " " << b;
+    for (int b = 0; b < 10; ++b)
+      EXPECT_NEAR(bins[d][b] / static_cast<double>(n), 0.1, 0.006) << d << " " << b;
 }
 
 }  // namespace

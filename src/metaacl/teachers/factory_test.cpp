@@ -12,7 +12,8 @@ TaskSpace unit_square() { return TaskSpace({{"x", 0.0, 1.0}, {"y", 0.0, 1.0}}); 
 // Priors with one niche at (0.8, 0.8), chosen before training or at the pre-test.
 class FixedPriors : public PriorSource {
  public:
-  explicit FixedPriors(bool at_pretest, bool empty = false) : at_pretest_(at_pretest), empty_(empty) {}
+  explicit FixedPriors(bool at_pretest, bool empty = false)
+      : at_pretest_(at_pretest), empty_(empty) {}
   bool selects_at_pretest() const override { return at_pretest_; }
   std::optional<CurriculumPriors> priors_before_training() override {
     if (empty_) return std::nullopt;
@@ -40,7 +41,8 @@ TEST(TeacherFactory, EveryNameParsesToItsKindAndBack) {
     parse_teacher_kind("alpgmm");
     FAIL();
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("known teachers: random, alp-gmm, adr"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("known teachers: random, alp-gmm, adr"),
+              std::string::npos);
   }
   EXPECT_TRUE(uses_history(TeacherKind::kAgain));
   EXPECT_TRUE(uses_history(TeacherKind::kIn));

@@ -1,5 +1,5 @@
-// The Gaussian Oracle of the BipedalWalker experiments (docs/reference.md §4.2): 50 Gaussians along a
-// line from the easiest task (stump height 0, spacing 6) to the hardest (3, 0), each with
+// The Gaussian Oracle of the BipedalWalker experiments (docs/reference.md §4.2): 50 Gaussians along
+// a line from the easiest task (stump height 0, spacing 6) to the hardest (3, 0), each with
 // covariance 0.05·I (0.05 is a variance); the next one is used once the mean reward of the
 // last 50 episodes reaches the threshold. Samples are clipped to the task space.
 #pragma once

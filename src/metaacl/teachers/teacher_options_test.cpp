@@ -20,7 +20,7 @@ json other_value(const TeacherOption& option) {
       return option.default_value().get<long long>() + 1;
     case OptionType::kChoice:
       return option.choices.back() == option.default_value() ? option.choices.front()
-                                                              : option.choices.back();
+                                                             : option.choices.back();
     case OptionType::kReals:
       return json::array({0.125, 0.375});
   }
@@ -86,8 +86,7 @@ TEST(TeacherOptions, ChecksRefuseNonFiniteOutOfBoundsAndWrongTypes) {
 TEST(TeacherOptions, TextFromACommandLineIsParsedByType) {
   EXPECT_EQ(find_teacher_option("random_ratio")->value_from_text("0.25"), json(0.25));
   EXPECT_EQ(find_teacher_option("fit_rate")->value_from_text("120"), json(120));
-  EXPECT_EQ(find_teacher_option("adr_steps")->value_from_text("0.1, 0.2"),
-            json::array({0.1, 0.2}));
+  EXPECT_EQ(find_teacher_option("adr_steps")->value_from_text("0.1, 0.2"), json::array({0.1, 0.2}));
   EXPECT_EQ(find_teacher_option("adr_steps")->value_from_text("[0.1,0.2]"),
             json::array({0.1, 0.2}));
   EXPECT_THROW(find_teacher_option("fit_rate")->value_from_text("12.5"), OptionTypeError);

@@ -24,12 +24,12 @@ enum class BodyKind { kWalker, kClimber };
 
 struct AgentBody {
   BodyKind kind = BodyKind::kWalker;
-  b2Body* head = nullptr;          // the hull (walker) or the head (climber): lidar origin
-  std::vector<b2Body*> parts;      // every solid part, in drawing order
-  std::vector<b2Body*> sensors;    // the climber's hand sensors (one grasp action each)
+  b2Body* head = nullptr;        // the hull (walker) or the head (climber): lidar origin
+  std::vector<b2Body*> parts;    // every solid part, in drawing order
+  std::vector<b2Body*> sensors;  // the climber's hand sensors (one grasp action each)
   std::vector<Motor> motors;
   double motors_torque = 80.0;
-  double torque_penalty = 0.00035;  // per unit of |a|, times the original torque 80
+  double torque_penalty = 0.00035;   // per unit of |a|, times the original torque 80
   bool head_angle_in_reward = true;  // the climber drops −5·|angle| from the shaping
 
   int action_size() const { return static_cast<int>(motors.size() + sensors.size()); }
@@ -47,7 +47,7 @@ b2FixtureDef agent_fixture(const b2Shape* shape, float density, unsigned short m
 // The classic bipedal walker (docs/reference.md §5.3 "old_classic_bipedal"; §5.8 for the
 // BipedalWalker): hull polygon, two legs of two boxes, 4 motors.
 struct WalkerShape {
-  double leg_height = 34.0 / 30.0;  // LEG_H: 34/30 · leg_s (Parkour), 17/30 short walker
+  double leg_height = 34.0 / 30.0;    // LEG_H: 34/30 · leg_s (Parkour), 17/30 short walker
   unsigned short mask_bits = 0x000F;  // Parkour 0x0F, BipedalWalker 0x01
   bool hull_critical = false;         // BipedalWalker: any hull contact is a fall
 };

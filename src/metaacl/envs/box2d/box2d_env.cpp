@@ -22,9 +22,12 @@ std::string to_string(WorldKind world) {
 
 std::string to_string(BodyChoice body) {
   switch (body) {
-    case BodyChoice::kWalker: return "walker";
-    case BodyChoice::kClimber: return "climber";
-    case BodyChoice::kShortWalker: return "short-walker";
+    case BodyChoice::kWalker:
+      return "walker";
+    case BodyChoice::kClimber:
+      return "climber";
+    case BodyChoice::kShortWalker:
+      return "short-walker";
   }
   return "?";
 }
@@ -57,8 +60,9 @@ Box2dEnvSpec parse_box2d_spec(const std::string& world, const std::string& body,
   spec.world = parse_world(world);
   spec.body = parse_body(body);
   if (spec.world == WorldKind::kParkour && spec.body == BodyChoice::kShortWalker) {
-    throw InvalidArgument("body 'short-walker' belongs to bipedal-walker; in parkour use "
-                          "walker with a leg scale below 1 (leg_scale)");
+    throw InvalidArgument(
+        "body 'short-walker' belongs to bipedal-walker; in parkour use "
+        "walker with a leg scale below 1 (leg_scale)");
   }
   if (spec.world == WorldKind::kBipedalWalker && spec.body == BodyChoice::kClimber) {
     throw InvalidArgument("body 'climber' needs the parkour env (bipedal-walker has no ceiling)");

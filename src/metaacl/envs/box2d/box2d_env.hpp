@@ -1,5 +1,6 @@
 // Box2dEnv: the paper's two procedurally generated Box2D worlds as an Environment.
-//   parkour        (docs/reference.md §5): task [gate_y ∈ [2.5, 7.5], wall_spacing ∈ [0, 6]]; bodies
+//   parkour        (docs/reference.md §5): task [gate_y ∈ [2.5, 7.5], wall_spacing ∈ [0, 6]];
+//   bodies
 //                  walker (obs 26, act 4) and climber (obs 34, act 8: 6 motors, 2 grasps);
 //                  leg_scale ∈ [0.5, 1] scales the legs' or arms' length.
 //   bipedal-walker (docs/reference.md §5.8): task [stump_height ∈ [0, 3], stump_spacing ∈ [0, 6]];

@@ -1,5 +1,4 @@
 #include "metaacl/envs/box2d/box2d_env.hpp"
-#include "metaacl/envs/box2d/box2d_simulation.hpp"
 
 #include <cairo.h>
 #include <gtest/gtest.h>
@@ -10,6 +9,7 @@
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/envs/box2d/agent_body.hpp"
+#include "metaacl/envs/box2d/box2d_simulation.hpp"
 #include "metaacl/envs/box2d/constants.hpp"
 #include "metaacl/envs/box2d/render.hpp"
 #include "metaacl/envs/simple_policy.hpp"
@@ -61,9 +61,10 @@ TEST(Box2dEnv, DimensionsPerBody) {
 }
 
 TEST(Box2dEnv, ObservationsStayFiniteAndInTheirDocumentedRanges) {
-  for (const Box2dEnvSpec spec : {Box2dEnvSpec{WorldKind::kParkour, BodyChoice::kWalker, 0.6},
-                                  Box2dEnvSpec{WorldKind::kParkour, BodyChoice::kClimber, 1.0},
-                                  Box2dEnvSpec{WorldKind::kBipedalWalker, BodyChoice::kWalker, 1.0}}) {
+  for (const Box2dEnvSpec spec :
+       {Box2dEnvSpec{WorldKind::kParkour, BodyChoice::kWalker, 0.6},
+        Box2dEnvSpec{WorldKind::kParkour, BodyChoice::kClimber, 1.0},
+        Box2dEnvSpec{WorldKind::kBipedalWalker, BodyChoice::kWalker, 1.0}}) {
     Box2dEnv env(spec);
     Rng rng(7);
     std::vector<float> action(env.action_size());
@@ -74,7 +75,8 @@ TEST(Box2dEnv, ObservationsStayFiniteAndInTheirDocumentedRanges) {
         for (std::size_t i = 0; i < observation.size(); ++i) {
           ASSERT_TRUE(std::isfinite(observation[i])) << layout[i].name;
           ASSERT_GE(observation[i], layout[i].low) << layout[i].name << " " << to_string(spec.body);
-          ASSERT_LE(observation[i], layout[i].high) << layout[i].name << " " << to_string(spec.body);
+          ASSERT_LE(observation[i], layout[i].high)
+              << layout[i].name << " " << to_string(spec.body);
         }
         fill_action(SimplePolicy::kRandom, rng, action);
         const StepResult result = env.step(action);
@@ -97,29 +99,39 @@ TEST(Box2dEnv, ParkourWallsAndGatesFollowTheTask) {
   EXPECT_GE(first_wall, 8.0);  // walls start after the start pad
   EXPECT_LT(first_wall, 8.0 + kTerrainStep);
   // Spacing 6 m: a wall every ⌈6 / step⌉ = 13 terrain steps.
-  EXPECT_NEAR(env.TEST_simulation().track().obstacles[1].x - env.TEST_simulation().track().obstacles[0].x, 13 * kTerrainStep, 1e-9);
+  EXPECT_NEAR(
+      env.TEST_simulation().track().obstacles[1].x - env.TEST_simulation().track().obstacles[0].x,
+      13 * kTerrainStep, 1e-9);
 
   // gate_y 5: ground stumps of mean 2.5 (std 0.05), roof stumps of mean 2.5 (std 0.2).
   env.reset(task(5.0, 1.0), 4);
-  EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::ground_height), 2.5, 0.05);
+  EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::ground_height), 2.5,
+              0.05);
   EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::roof_height), 2.5, 0.15);
   // gate_y 7: the gate moves up by 2 m.
   env.reset(task(7.0, 1.0), 4);
-  EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::ground_height), 4.5, 0.05);
+  EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::ground_height), 4.5,
+              0.05);
   EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::roof_height), 0.55, 0.15);
-  for (const Obstacle& wall : env.TEST_simulation().track().obstacles) EXPECT_GE(wall.roof_height, 0.05);
+  for (const Obstacle& wall : env.TEST_simulation().track().obstacles)
+    EXPECT_GE(wall.roof_height, 0.05);
 }
 
 TEST(Box2dEnv, StumpsFollowTheTask) {
   Box2dEnv env = bipedal(BodyChoice::kWalker);
   env.reset(task(1.0, 0.0), 3);
   const std::size_t dense = env.TEST_simulation().track().obstacles.size();
-  EXPECT_NEAR(env.TEST_simulation().track().obstacles.front().x, kTerrainStartpad * kTerrainStep, 1e-9);
-  EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::ground_height), 1.0 * kTerrainStep, 0.02);
+  EXPECT_NEAR(env.TEST_simulation().track().obstacles.front().x, kTerrainStartpad * kTerrainStep,
+              1e-9);
+  EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::ground_height),
+              1.0 * kTerrainStep, 0.02);
   env.reset(task(3.0, 6.0), 3);
   EXPECT_GT(dense, 5 * env.TEST_simulation().track().obstacles.size());
-  EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::ground_height), 3.0 * kTerrainStep, 0.1);
-  EXPECT_NEAR(env.TEST_simulation().track().obstacles[1].x - env.TEST_simulation().track().obstacles[0].x, kTerrainStep + 6.0, 1e-9);
+  EXPECT_NEAR(mean_of(env.TEST_simulation().track().obstacles, &Obstacle::ground_height),
+              3.0 * kTerrainStep, 0.1);
+  EXPECT_NEAR(
+      env.TEST_simulation().track().obstacles[1].x - env.TEST_simulation().track().obstacles[0].x,
+      kTerrainStep + 6.0, 1e-9);
 }
 
 TEST(Box2dEnv, ClimberGraspsWhileAskedAndReleasesOtherwise) {
@@ -203,14 +215,16 @@ TEST(Box2dEnv, BipedalWalkerHullContactIsAFall) {
 TEST(Box2dEnv, PushedWalkerEarnsForwardRewardAndPaysForTorque) {
   Box2dEnv env = parkour(BodyChoice::kWalker);
   env.reset(task(3.0, 6.0), 9);
-  for (b2Body* part : env.TEST_simulation().agent().parts) part->SetLinearVelocity(b2Vec2(3.0f, 0.0f));
+  for (b2Body* part : env.TEST_simulation().agent().parts)
+    part->SetLinearVelocity(b2Vec2(3.0f, 0.0f));
   const b2Body* hull = env.TEST_simulation().agent().head;
   const std::vector<float> action = {0.5f, -1.0f, 2.0f, 0.0f};  // 2.0 is charged as 1
   double shaping_before = 130.0 * hull->GetPosition().x / kScale - 5.0 * std::abs(hull->GetAngle());
   double forward = 0.0;
   for (int i = 0; i < 10; ++i) {
     const StepResult result = env.step(action);
-    const double shaping = 130.0 * hull->GetPosition().x / kScale - 5.0 * std::abs(hull->GetAngle());
+    const double shaping =
+        130.0 * hull->GetPosition().x / kScale - 5.0 * std::abs(hull->GetAngle());
     EXPECT_NEAR(result.reward, shaping - shaping_before - 0.00035 * 80 * 2.5, 1e-4);
     forward += shaping - shaping_before;
     shaping_before = shaping;
@@ -254,7 +268,8 @@ TEST(Box2dEnv, EpisodeEndsAtTheEndOfTheTrack) {
   for (const BodyChoice body : {BodyChoice::kWalker, BodyChoice::kShortWalker}) {
     Box2dEnv env = body == BodyChoice::kWalker ? parkour(body) : bipedal(body);
     env.reset(task(env.spec().world == WorldKind::kParkour ? 3.0 : 0.0, 6.0), 1);
-    const float shift = static_cast<float>(kSuccessX + 0.5) - env.TEST_simulation().agent().head->GetPosition().x;
+    const float shift =
+        static_cast<float>(kSuccessX + 0.5) - env.TEST_simulation().agent().head->GetPosition().x;
     for (b2Body* part : env.TEST_simulation().agent().parts) {
       part->SetTransform(part->GetPosition() + b2Vec2(shift, 0.0f), part->GetAngle());
     }
@@ -289,7 +304,8 @@ TEST(Box2dEnv, SameSeedGivesBitIdenticalEpisodes) {
   env.reset(task(5.0, 1.0), 1);
   const double height = env.TEST_simulation().track().obstacles[3].ground_height;
   env.reset(task(5.0, 1.0), 2);
-  EXPECT_NE(env.TEST_simulation().track().obstacles[3].ground_height, height);  // noise comes from the seed
+  EXPECT_NE(env.TEST_simulation().track().obstacles[3].ground_height,
+            height);  // noise comes from the seed
   env.reset(task(5.0, 1.0), 1);
   EXPECT_EQ(env.TEST_simulation().track().obstacles[3].ground_height, height);
 }
@@ -328,8 +344,10 @@ TEST(Box2dRender, WritesPngsOfTheViewportSize) {
     const b2Vec2 hull = env.TEST_simulation().agent().head->GetPosition();
     const int x = static_cast<int>((hull.x - scene.scroll) * kScale);
     const int y = static_cast<int>((scene.height - hull.y) * kScale);
-    const auto* pixel = reinterpret_cast<const std::uint32_t*>(
-        cairo_image_surface_get_data(image) + y * cairo_image_surface_get_stride(image)) + x;
+    const auto* pixel =
+        reinterpret_cast<const std::uint32_t*>(cairo_image_surface_get_data(image) +
+                                               y * cairo_image_surface_get_stride(image)) +
+        x;
     EXPECT_EQ(*pixel & 0xFFFFFF, (128u << 16) | (102u << 8) | 230u);
     cairo_surface_destroy(image);
     std::filesystem::remove(path);

@@ -22,8 +22,8 @@ constexpr double kJointLimitSlack = 0.5;
 constexpr int kHangSteps = 5;  // NB_FIRST_STEPS_HANG, then one more step in reset()
 constexpr double kClimberLegDown = 12.0 / kScale;  // LEG_DOWN: in the climber's spawn height
 
-void add_joint_entries(std::vector<ObservationEntry>& layout, const std::string& joint,
-                       double low, double high, bool contact) {
+void add_joint_entries(std::vector<ObservationEntry>& layout, const std::string& joint, double low,
+                       double high, bool contact) {
   layout.push_back({joint + "_angle", low - kJointLimitSlack, high + kJointLimitSlack});
   layout.push_back({joint + "_speed", -kInf, kInf});
   if (contact) layout.push_back({joint + "_contact", 0.0, 1.0});
@@ -96,7 +96,8 @@ void Box2dSimulation::build_world(const Task& task, std::uint64_t seed) {
     return;
   }
   WalkerShape shape;
-  shape.leg_height = (spec_.body == BodyChoice::kShortWalker ? 17.0 : 34.0 * spec_.leg_scale) / kScale;
+  shape.leg_height =
+      (spec_.body == BodyChoice::kShortWalker ? 17.0 : 34.0 * spec_.leg_scale) / kScale;
   shape.mask_bits = parkour() ? 0x000F : 0x0001;
   shape.hull_critical = !parkour();
   const auto spawn_y = static_cast<float>(track_.ground_y + 2 * shape.leg_height);

@@ -75,8 +75,8 @@ b2Body* add_head_and_torso(b2World& world, TagStore& tags, AgentBody& agent, b2V
   torso_fixture.friction = 0.1f;
   b2Body* torso = add_part(world, tags, spawn, torso_fixture, torso_tag);
   agent.parts.push_back(torso);
-  add_revolute(world, head, torso, b2Vec2(x, y + kBodyHeight / 2), -0.1f * kPi, 0.1f * kPi,
-               false, 0.0f);
+  add_revolute(world, head, torso, b2Vec2(x, y + kBodyHeight / 2), -0.1f * kPi, 0.1f * kPi, false,
+               0.0f);
   return torso;
 }
 
@@ -92,9 +92,9 @@ PartTag* add_hand(b2World& world, TagStore& tags, AgentBody& agent, b2Body* lowe
   b2Body* hand = world.CreateBody(&hand_def);
   add_tagged_fixture(hand, climber_fixture(&hand_shape, 1.0f), hand_tag);
   agent.parts.push_back(hand);
-  agent.motors.push_back({add_revolute(world, lower, hand, b2Vec2(x, wrist_y), -0.5f * kPi,
-                                       0.5f * kPi, true, torque),
-                          kWristSpeed, 0.0f, hand_tag});
+  agent.motors.push_back(
+      {add_revolute(world, lower, hand, b2Vec2(x, wrist_y), -0.5f * kPi, 0.5f * kPi, true, torque),
+       kWristSpeed, 0.0f, hand_tag});
 
   b2CircleShape sensor_shape;
   sensor_shape.m_radius = kSensorRadius;
@@ -120,9 +120,9 @@ void add_arm(b2World& world, TagStore& tags, AgentBody& agent, b2Body* torso, fl
   b2Body* upper = add_part(world, tags, b2Vec2(x, y + limb_height / 2 + kArmUp),
                            climber_fixture(&upper_shape, 1.0f), arm_tag);
   agent.parts.push_back(upper);
-  agent.motors.push_back({add_revolute(world, torso, upper, b2Vec2(x, y + kArmUp), -1.5f * kPi,
-                                       0.0f, true, torque),
-                          kShoulderSpeed, 0.0f, nullptr});
+  agent.motors.push_back(
+      {add_revolute(world, torso, upper, b2Vec2(x, y + kArmUp), -1.5f * kPi, 0.0f, true, torque),
+       kShoulderSpeed, 0.0f, nullptr});
 
   b2Body* lower = add_part(world, tags, b2Vec2(x, y + limb_height * 3 / 2 + kArmUp),
                            climber_fixture(&lower_shape, 1.0f), arm_tag);

@@ -1,4 +1,5 @@
-// Constants shared by the Box2D worlds (docs/reference.md §5.1, §5.8; the gym BipedalWalker family).
+// Constants shared by the Box2D worlds (docs/reference.md §5.1, §5.8; the gym BipedalWalker
+// family).
 #pragma once
 
 namespace metaacl::box2d {
@@ -7,9 +8,9 @@ inline constexpr double kFps = 50.0;
 inline constexpr double kScale = 30.0;  // pixels per metre
 inline constexpr double kViewportWidth = 600.0;
 inline constexpr double kTerrainStep = 14.0 / kScale;  // 0.4667 m
-inline constexpr int kTerrainLength = 200;              // in terrain steps
-inline constexpr int kTerrainGrass = 10;                // the last steps: success beyond them
-inline constexpr int kTerrainStartpad = 20;             // in terrain steps
+inline constexpr int kTerrainLength = 200;             // in terrain steps
+inline constexpr int kTerrainGrass = 10;               // the last steps: success beyond them
+inline constexpr int kTerrainStartpad = 20;            // in terrain steps
 inline constexpr double kFriction = 2.5;
 inline constexpr int kLidarCount = 10;
 inline constexpr double kLidarRange = 160.0 / kScale;

@@ -25,14 +25,14 @@ struct SceneCircle {
 };
 
 struct Scene {
-  double width = 20, height = 14.33;  // the viewport, in metres
-  double scroll = 0;                  // left edge of the viewport, in metres
-  std::vector<std::vector<ScenePoint>> clouds;  // drawn with half-speed parallax
-  std::vector<ScenePolygon> backdrop;           // filled ground and rock, no outline
-  std::vector<ScenePolygon> polygons;           // terrain pieces then body parts
-  std::vector<SceneCircle> circles;             // hand sensors
+  double width = 20, height = 14.33;                     // the viewport, in metres
+  double scroll = 0;                                     // left edge of the viewport, in metres
+  std::vector<std::vector<ScenePoint>> clouds;           // drawn with half-speed parallax
+  std::vector<ScenePolygon> backdrop;                    // filled ground and rock, no outline
+  std::vector<ScenePolygon> polygons;                    // terrain pieces then body parts
+  std::vector<SceneCircle> circles;                      // hand sensors
   std::vector<std::pair<ScenePoint, ScenePoint>> lidar;  // empty unless asked for
-  double flag_x = 0, flag_y = 0;                // the start flag's foot
+  double flag_x = 0, flag_y = 0;                         // the start flag's foot
 };
 
 }  // namespace metaacl::box2d

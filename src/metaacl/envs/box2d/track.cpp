@@ -17,8 +17,7 @@ constexpr Rgb kCreeperColor{0.391, 0.613, 0.398};
 
 b2Vec2 point(double x, double y) { return b2Vec2(static_cast<float>(x), static_cast<float>(y)); }
 
-b2Body* add_static(b2World& world, TagStore& tags, const b2Shape& shape, PartTag tag,
-                   bool sensor) {
+b2Body* add_static(b2World& world, TagStore& tags, const b2Shape& shape, PartTag tag, bool sensor) {
   b2BodyDef def;
   b2Body* body = world.CreateBody(&def);
   b2FixtureDef fixture;
@@ -61,10 +60,10 @@ std::vector<std::vector<b2Vec2>> make_clouds(double viewport_height, Rng& rng) {
     const double x = rng.uniform(0, kTerrainLength) * kTerrainStep;
     std::vector<b2Vec2> cloud;
     for (int a = 0; a < 5; ++a) {
-      const double px = x + 15 * kTerrainStep * std::sin(3.14 * 2 * a / 5) +
-                        rng.uniform(0, 5 * kTerrainStep);
-      const double py = y + 5 * kTerrainStep * std::cos(3.14 * 2 * a / 5) +
-                        rng.uniform(0, 5 * kTerrainStep);
+      const double px =
+          x + 15 * kTerrainStep * std::sin(3.14 * 2 * a / 5) + rng.uniform(0, 5 * kTerrainStep);
+      const double py =
+          y + 5 * kTerrainStep * std::cos(3.14 * 2 * a / 5) + rng.uniform(0, 5 * kTerrainStep);
       cloud.push_back(point(px, py));
     }
     clouds.push_back(std::move(cloud));
@@ -75,8 +74,10 @@ std::vector<std::vector<b2Vec2>> make_clouds(double viewport_height, Rng& rng) {
 void add_ground_edge(b2World& world, TagStore& tags, Track& track, std::vector<b2Body*>& order,
                      double x0, double x1, double y, int index) {
   const Rgb edge_color{0.3, index % 2 == 0 ? 1.0 : 0.8, 0.3};
-  order.push_back(add_edge(world, tags, point(x0, y), point(x1, y), PartKind::kTerrain, edge_color));
-  track.backdrop.push_back({{point(x0, y), point(x1, y), point(x1, 0), point(x0, 0)}, {0.4, 0.6, 0.3}});
+  order.push_back(
+      add_edge(world, tags, point(x0, y), point(x1, y), PartKind::kTerrain, edge_color));
+  track.backdrop.push_back(
+      {{point(x0, y), point(x1, y), point(x1, 0), point(x0, 0)}, {0.4, 0.6, 0.3}});
 }
 
 }  // namespace
@@ -110,10 +111,10 @@ Track build_parkour_track(b2World& world, TagStore& tags, double gate_y, double 
       roof_stumps.push_back(add_box(world, tags, xs[i], top - roof_height,
                                     xs[i] + kParkourWallWidth, top, PartKind::kGripTerrain,
                                     kStumpFill, kStumpOutline, false));
-      roof_sensors.push_back(add_box(
-          world, tags, xs[i] - kParkourWallWidth, top - roof_height - kParkourWallWidth,
-          xs[i] + 2 * kParkourWallWidth, top, PartKind::kSensorGripTerrain, kCreeperColor,
-          kCreeperColor, true));
+      roof_sensors.push_back(
+          add_box(world, tags, xs[i] - kParkourWallWidth, top - roof_height - kParkourWallWidth,
+                  xs[i] + 2 * kParkourWallWidth, top, PartKind::kSensorGripTerrain, kCreeperColor,
+                  kCreeperColor, true));
       track.obstacles.push_back({xs[i], ground_height, roof_height});
       since_last_wall = xs[i] - xs[i - 1];
     } else {

@@ -70,9 +70,9 @@ AgentBody build_walker(b2World& world, TagStore& tags, const WalkerShape& shape,
   lower_shape.SetAsBox(0.8f * kLegWidth / 2, leg_height / 2);
   for (const int side : {-1, +1}) {
     const double shade = side / 10.0;
-    const PartTag leg_tag = make_tag(PartKind::kBodyPart, true, false,
-                                     {0.6 - shade, 0.3 - shade, 0.5 - shade},
-                                     {0.4 - shade, 0.2 - shade, 0.3 - shade});
+    const PartTag leg_tag =
+        make_tag(PartKind::kBodyPart, true, false, {0.6 - shade, 0.3 - shade, 0.5 - shade},
+                 {0.4 - shade, 0.2 - shade, 0.3 - shade});
 
     b2BodyDef leg_def;
     leg_def.type = b2_dynamicBody;
@@ -82,9 +82,9 @@ AgentBody build_walker(b2World& world, TagStore& tags, const WalkerShape& shape,
     add_tagged_fixture(upper, agent_fixture(&upper_shape, 1.0f, shape.mask_bits),
                        tags.add(leg_tag));
     agent.parts.push_back(upper);
-    b2RevoluteJoint* hip = add_motor_joint(world, hull, upper, b2Vec2(0, kLegDown),
-                                           b2Vec2(0, leg_height / 2), -0.8f, 1.1f,
-                                           static_cast<float>(side), torque);
+    b2RevoluteJoint* hip =
+        add_motor_joint(world, hull, upper, b2Vec2(0, kLegDown), b2Vec2(0, leg_height / 2), -0.8f,
+                        1.1f, static_cast<float>(side), torque);
     agent.motors.push_back({hip, kHipSpeed, 0.0f, nullptr});
 
     leg_def.position = b2Vec2(spawn.x, spawn.y - leg_height * 3 / 2 - kLegDown);
@@ -93,8 +93,7 @@ AgentBody build_walker(b2World& world, TagStore& tags, const WalkerShape& shape,
     add_tagged_fixture(lower, agent_fixture(&lower_shape, 1.0f, shape.mask_bits), lower_tag);
     agent.parts.push_back(lower);
     b2RevoluteJoint* knee = add_motor_joint(world, upper, lower, b2Vec2(0, -leg_height / 2),
-                                            b2Vec2(0, leg_height / 2), -1.6f, -0.1f, 1.0f,
-                                            torque);
+                                            b2Vec2(0, leg_height / 2), -1.6f, -0.1f, 1.0f, torque);
     agent.motors.push_back({knee, kKneeSpeed, 1.0f, lower_tag});
   }
   return agent;

@@ -23,8 +23,10 @@ struct Header {
 ReplayBuffer::ReplayBuffer(int observation_size, int action_size, long long capacity)
     : observation_size_(observation_size), action_size_(action_size), capacity_(capacity) {
   if (observation_size <= 0 || action_size <= 0 || capacity <= 0) {
-    throw InvalidArgument(fmt::format("replay buffer: sizes must be positive (obs {}, act {}, "
-                                      "capacity {})", observation_size, action_size, capacity));
+    throw InvalidArgument(
+        fmt::format("replay buffer: sizes must be positive (obs {}, act {}, "
+                    "capacity {})",
+                    observation_size, action_size, capacity));
   }
   rows_.reserve(static_cast<std::size_t>(std::min<long long>(capacity, 1 << 16)) * row_size());
 }
@@ -96,11 +98,12 @@ void ReplayBuffer::load(const std::filesystem::path& path) {
   }
   // Until the buffer is full, rows are appended: the next row is the one after the last.
   const bool full = header.size == capacity_;
-  if (header.size < 0 || header.size > capacity_ || header.next < 0 ||
-      header.next >= capacity_ || (!full && header.next != header.size)) {
-    throw InvalidArgument(fmt::format("{}: damaged replay buffer header (size {}, next row {}, "
-                                      "capacity {})",
-                                      path.string(), header.size, header.next, capacity_));
+  if (header.size < 0 || header.size > capacity_ || header.next < 0 || header.next >= capacity_ ||
+      (!full && header.next != header.size)) {
+    throw InvalidArgument(
+        fmt::format("{}: damaged replay buffer header (size {}, next row {}, "
+                    "capacity {})",
+                    path.string(), header.size, header.next, capacity_));
   }
   std::vector<float> rows(static_cast<std::size_t>(header.size) * row_size());
   if (!in.read(reinterpret_cast<char*>(rows.data()),
