@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build test test-sanitize run bench clean
+.PHONY: all deps build test check test-sanitize run bench clean
 
 all: build
 
@@ -17,6 +17,12 @@ build: deps
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+# Formatting and size of the C++ files of src/, apps/, python/src/ (a few seconds): clang-format
+# clean, no line over 100 columns, no function over 80 lines, no file over 400 (scripts/check).
+check:
+	scripts/install-deps
+	scripts/check
 
 # Every test under AddressSanitizer and UndefinedBehaviorSanitizer, in its own build folder
 # (a first build takes about 15 minutes on 2 cores). Any report fails the test that made it.
