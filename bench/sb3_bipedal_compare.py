@@ -83,6 +83,9 @@ def train(args):
         model = SAC("MlpPolicy", env, seed=args.seed, policy_kwargs=ZOO_POLICY, verbose=0,
                     **ZOO_SAC)
     wall0 = float(rows[-1]["wall_s"]) if rows else 0.0
+    # Monitor counts this process's episodes; the curve's column counts from the start. (Before
+    # 2026-12-20 it added them to the last row's count, which overcounted after a resume.)
+    episodes0 = int(rows[-1]["episodes"]) if rows else 0
     start = time.time()
 
     class Evaluate(BaseCallback):
@@ -90,7 +93,7 @@ def train(args):
             if self.num_timesteps % args.eval_every:
                 return True
             mean, std = evaluate(self.model, eval_env)
-            episodes = len(env.get_episode_rewards()) + (int(rows[-1]["episodes"]) if rows else 0)
+            episodes = episodes0 + len(env.get_episode_rewards())
             rows.append(dict(steps=self.num_timesteps, mean_return="%.2f" % mean,
                              std_return="%.2f" % std, episodes=episodes,
                              wall_s="%.1f" % (wall0 + time.time() - start)))
