@@ -226,7 +226,8 @@ def print_status(root, names):
         print(f"{name}: {s['status']}")
         print(f"  env steps: {s['steps'] or 0:,}{budget}"
               + (" (at the latest checkpoint)" if s["status"] == "in progress" else ""))
-        print(f"  steps/s: {rate:.0f} (over the run's own wall time, {s['wall_time_s'] / 3600:.2f} h,"
+        hours = s["wall_time_s"] / 3600
+        print(f"  steps/s: {rate:.0f} (over the run's own wall time, {hours:.2f} h,"
               " evaluations included)" if rate else "  steps/s: —")
         time_limit = logs["interruptions"] - s["stop_signals"]
         print(f"  requeues: {logs['interruptions']} interruptions with a checkpoint"
