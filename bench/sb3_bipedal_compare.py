@@ -6,8 +6,9 @@ Stable-Baselines3's SAC with rl-baselines3-zoo's tuned BipedalWalker-v3 hyperpar
 gamma 0.98, tau 0.02, train_freq 64, gradient_steps 64, learning_starts 10k, gSDE with
 log_std_init -3, net_arch [400, 300], use_expln) trains on one of:
   --env gym      gymnasium's own BipedalWalker-v3 (Box2D from PyPI)
-  --env metaacl  metaacl/BipedalWalker-v0, the paper's parametric walker, on flat tracks (task
-                 [stump_height 0, stump_spacing 3]: no stumps)
+  --env metaacl  metaacl/BipedalWalker-v0, the paper's parametric walker, with task
+                 [stump_height 0, stump_spacing 3]: flat ground, and still small stumps every
+                 3.47 m (height max(0.05, N(0, 0.1)) terrain steps, as the paper's code draws)
 Every --eval-every steps, 5 deterministic episodes on a separate env (seeds 1000..1004) give a row
 `steps,mean_return,std_return,episodes,wall_s` of DIR/curve.csv. DIR also holds the model and its
 replay buffer after each evaluation, so that a killed run goes on from its last evaluation with
@@ -38,7 +39,7 @@ def make_env(kind):
     import metaacl.envs  # noqa: F401  (registers the ids)
 
     class FlatTrack(gym.Wrapper):
-        """Every episode on a flat track: stump height 0 (no stumps, whatever the spacing)."""
+        """Every episode on the easiest track: stump height 0 (small stumps remain)."""
 
         def reset(self, *, seed=None, options=None):
             return self.env.reset(seed=seed, options={"task": [0.0, 3.0]})
