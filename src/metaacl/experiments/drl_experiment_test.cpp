@@ -27,7 +27,8 @@ test: {students: 2, types: each}
 sac: {hidden_sizes: [8], batch_size: 16, start_steps: 100, replay_capacity: 5000}
 conditions:
   - {name: AGAIN-R, teacher: again, curriculum: reward, selection: self, budget: 600}
-  - {name: IN-P(fine-tune), teacher: in, curriculum: pool, selection: self, budget: 600, fine_tune: true}
+  - {name: IN-P(fine-tune), teacher: in, curriculum: pool, selection: self, budget: 600,
+     fine_tune: true}
   - {name: ALP-GMM, teacher: alp-gmm}
   - {name: Oracle, teacher: oracle}
 )yaml";

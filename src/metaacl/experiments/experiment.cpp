@@ -117,6 +117,24 @@ void run_and_commit(const ExperimentConfig& config, const std::filesystem::path&
   std::filesystem::remove(error_file(dir, spec.key));
 }
 
+// Tells options.on_resume, if set, the checkpoint the run of `key` resumes from, if any
+// (under `mutex`, which serialises the callbacks).
+void report_resume(const ExperimentOptions& options, const std::filesystem::path& dir,
+                   const store::RunKey& key, std::mutex& mutex) {
+  if (!options.on_resume) return;
+  if (const auto step = latest_checkpoint_steps(checkpoint_dir(dir, key))) {
+    std::lock_guard lock(mutex);
+    options.on_resume(key, *step);
+  }
+}
+
+// Every run of `plan`'s phase `phase`.
+std::vector<const RunSpec*> whole_phase(const ExperimentPlan& plan, const std::string& phase) {
+  std::vector<const RunSpec*> specs;
+  for (const RunSpec& spec : plan.phase(phase)) specs.push_back(&spec);
+  return specs;
+}
+
 }  // namespace
 
 std::filesystem::path history_database(const ExperimentConfig& config) {
@@ -217,12 +235,7 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
     executor.run(
         todo.size(),
         [&](std::size_t i) {
-          if (options.on_resume) {
-            if (const auto step = latest_checkpoint_steps(checkpoint_dir(dir, todo[i]->key))) {
-              std::lock_guard lock(progress_mutex);
-              options.on_resume(todo[i]->key, *step);
-            }
-          }
+          report_resume(options, dir, todo[i]->key, progress_mutex);
           run_and_commit(
               config, dir, *todo[i], history_of(*todo[i]), options.interrupt,
               [&](const store::RunRecord& record) {
@@ -237,17 +250,12 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
         },
         &stop);
   };
-  auto whole_phase = [&](const std::string& phase) {
-    std::vector<const RunSpec*> specs;
-    for (const RunSpec& spec : plan.phase(phase)) specs.push_back(&spec);
-    return specs;
-  };
 
   if (!plan.classroom_runs.empty()) {
     const History none;
     std::atomic<long long> done{0};
     run_specs(
-        "classroom", whole_phase("classroom"),
+        "classroom", whole_phase(plan, "classroom"),
         [&](const RunSpec&) -> const History& { return none; }, done);
     if (stop) return outcome;
   }
@@ -265,8 +273,8 @@ ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::file
   } else {
     const History history = test_history(config, history_trajectories(config, store));
     run_specs(
-        "test", whole_phase("test"), [&](const RunSpec&) -> const History& { return history; },
-        done);
+        "test", whole_phase(plan, "test"),
+        [&](const RunSpec&) -> const History& { return history; }, done);
   }
   outcome.complete = !stop;
   return outcome;

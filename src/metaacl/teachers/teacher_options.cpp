@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <iterator>
 #include <string_view>
 #include <thread>
 
@@ -47,7 +48,8 @@ void put_threads(TeacherOptions& t, const nlohmann::json& v) {
 const std::vector<K> kAlpGmmFamily = {K::kAlpGmm, K::kAgain, K::kIn};
 const std::vector<K> kHistory = {K::kAgain, K::kIn};
 
-std::vector<TeacherOption> make_table() {
+// ALP-GMM's options, which AGAIN and IN take too.
+std::vector<TeacherOption> alp_gmm_options() {
   return {
       {.name = "random_ratio",
        .type = T::kReal,
@@ -100,6 +102,12 @@ std::vector<TeacherOption> make_table() {
        .high = 1e9,
        .get = [](const TeacherOptions& t) { return nlohmann::json(t.alp_gmm.selection.threads); },
        .put = &put_threads},
+  };
+}
+
+// The options of the teachers that read a history: AGAIN and IN.
+std::vector<TeacherOption> history_options() {
+  return {
       {.name = "curriculum",
        .type = T::kChoice,
        .teachers = kHistory,
@@ -149,6 +157,12 @@ std::vector<TeacherOption> make_table() {
        .note = "(candidates; 0: no end pool)",
        .saved_always = false,
        METAACL_FIELD(again.end_pool)},
+  };
+}
+
+// ADR's options.
+std::vector<TeacherOption> adr_options() {
+  return {
       {.name = "adr_steps",
        .type = T::kReals,
        .teachers = {K::kAdr},
@@ -176,6 +190,12 @@ std::vector<TeacherOption> make_table() {
        .low = 0,
        .high = 1,
        METAACL_FIELD(adr.boundary_probability)},
+  };
+}
+
+// The Gaussian Oracle's options.
+std::vector<TeacherOption> oracle_options() {
+  return {
       {.name = "oracle_threshold",
        .type = T::kReal,
        .teachers = {K::kOracle},
@@ -186,6 +206,17 @@ std::vector<TeacherOption> make_table() {
        .note = "(a normalised reward)",
        METAACL_FIELD(oracle.reward_threshold)},
   };
+}
+
+// Every option, in the order written above (the order every list made from the table keeps).
+std::vector<TeacherOption> make_table() {
+  std::vector<TeacherOption> table;
+  for (auto group : {&alp_gmm_options, &history_options, &adr_options, &oracle_options}) {
+    std::vector<TeacherOption> options = group();
+    table.insert(table.end(), std::make_move_iterator(options.begin()),
+                 std::make_move_iterator(options.end()));
+  }
+  return table;
 }
 
 #undef METAACL_FIELD
