@@ -29,7 +29,7 @@ std::string read_text(const fs::path& path) {
 
 std::vector<fs::path> experiment_files() {
   std::vector<fs::path> files;
-  for (const fs::path dir : {kSource / "configs", kSource / "tests/golden/configs"}) {
+  for (const fs::path& dir : {kSource / "configs", kSource / "tests/golden/configs"}) {
     for (const auto& entry : fs::directory_iterator(dir)) {
       if (entry.path().extension() == ".yaml") files.push_back(entry.path());
     }

@@ -50,7 +50,9 @@ TEST(TeacherOptions, EveryDefaultPassesItsOwnCheckAndEveryValueIsStoredWhereItIs
     EXPECT_NE(option.get(options), option.default_value());
     // No other option moved.
     for (const auto& other : teacher_options()) {
-      if (&other != &option) EXPECT_EQ(other.get(options), other.default_value()) << other.name;
+      if (&other != &option) {
+        EXPECT_EQ(other.get(options), other.default_value()) << other.name;
+      }
     }
   }
 }
