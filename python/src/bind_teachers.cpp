@@ -55,6 +55,7 @@ Trajectory trajectory_of(const py::object& teacher, int id, int student_type,
                          const std::vector<double>& scores, long long pretest_at,
                          long long final_step, double lp_threshold) {
   const PyTeacher& t = as_teacher(teacher, "HistoryBuilder.add");
+  const PyTeacher::Hold hold = t.lock();  // another thread may be teaching with it
   // The fits of an ALP-GMM that heard every episode make C_raw: ALP-GMM's own, AGAIN's or IN's.
   if (!t.alp_gmm() || t.alp_gmm()->updates() != static_cast<long long>(t.rewards().size()))
     throw InvalidArgument(

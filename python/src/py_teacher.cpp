@@ -130,6 +130,11 @@ PyTeacher::PyTeacher(const std::string& kind, const std::vector<double>& low,
 }
 
 void PyTeacher::update(const Eigen::VectorXd& task, double reward) {
+  const Hold hold = lock();
+  // reward_range clips, which would turn an infinite return into the best or worst reward.
+  if (!std::isfinite(reward))
+    throw InvalidArgument(
+        fmt::format("reward {} is not finite: give the episode's return", reward));
   const double normalised = range_ ? range_->normalise(reward) : reward;
   if (!range_ && !(reward >= 0.0 && reward <= 1.0)) {
     throw InvalidArgument(fmt::format(
@@ -141,6 +146,7 @@ void PyTeacher::update(const Eigen::VectorXd& task, double reward) {
 }
 
 py::tuple PyTeacher::log() const {
+  const Hold hold = lock();
   py::array_t<std::int8_t> calls(static_cast<py::ssize_t>(calls_.size()));
   std::copy(calls_.begin(), calls_.end(), calls.mutable_data());
   py::list kcs;
@@ -151,6 +157,7 @@ py::tuple PyTeacher::log() const {
 void PyTeacher::replay(const std::vector<std::int8_t>& calls, const std::vector<double>& tasks,
                        const std::vector<double>& rewards,
                        const std::vector<Eigen::VectorXd>& kcs) {
+  const Hold hold = lock();
   if (!calls_.empty()) throw InvalidArgument("replay() needs a teacher that has not been used");
   const std::size_t dims = static_cast<std::size_t>(space_.size());
   std::size_t u = 0, k = 0;
@@ -171,6 +178,7 @@ void PyTeacher::replay(const std::vector<std::int8_t>& calls, const std::vector<
 }
 
 py::array PyTeacher::origins() {
+  const Hold hold = lock();
   const auto& origins = teacher_->origins();
   const auto size = static_cast<py::ssize_t>(origins.size());
   if (size > origins_cached_) {
@@ -192,6 +200,7 @@ py::array PyTeacher::origins() {
 }
 
 py::list PyTeacher::fits() {
+  const Hold hold = lock();
   if (const AlpGmmTeacher* alp_gmm = teacher_->trajectory_alp_gmm()) {
     const auto& fits = alp_gmm->fits();
     for (std::size_t f = py::len(fits_cache_); f < fits.size(); ++f)
@@ -202,6 +211,7 @@ py::list PyTeacher::fits() {
 }
 
 py::object PyTeacher::choice() const {
+  const Hold hold = lock();
   if (!priors_) return py::none();
   py::dict d;
   d["selected"] = priors_->choice().selected;
@@ -211,6 +221,7 @@ py::object PyTeacher::choice() const {
 }
 
 std::vector<double> PyTeacher::rewards() const {
+  const Hold hold = lock();
   std::vector<double> normalised;
   for (double reward : update_rewards_)
     normalised.push_back(range_ ? range_->normalise(reward) : reward);

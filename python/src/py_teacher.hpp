@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
@@ -36,12 +37,19 @@ class PyTeacher {
             const std::string& selection, int knn, std::optional<long long> pretest_at,
             std::optional<int> trajectory, std::optional<int> student_type);
 
+  // One lock per teacher: Python threads may share it (the calls release the GIL), and each
+  // call runs whole, one at a time. Recursive, as replay() calls the others.
+  using Hold = std::lock_guard<std::recursive_mutex>;
+  Hold lock() const { return Hold(mutex_); }
+
   Eigen::VectorXd sample() {
+    const Hold hold = lock();
     calls_.push_back(kSample);
     return teacher_->sample();
   }
   void update(const Eigen::VectorXd& task, double reward);
   void observe_kc(const Eigen::VectorXd& kc) {
+    const Hold hold = lock();
     calls_.push_back(kObserveKc);
     kcs_.push_back(kc);
     teacher_->observe_kc(kc);
@@ -52,7 +60,10 @@ class PyTeacher {
   py::tuple log() const;
   void replay(const std::vector<std::int8_t>& calls, const std::vector<double>& tasks,
               const std::vector<double>& rewards, const std::vector<Eigen::VectorXd>& kcs);
-  bool awaits_pretest() const { return teacher_->awaits_pretest(); }
+  bool awaits_pretest() const {
+    const Hold hold = lock();
+    return teacher_->awaits_pretest();
+  }
   std::string name() const { return teacher_->name(); }
   const TaskSpace& space() const { return space_; }
 
@@ -87,6 +98,7 @@ class PyTeacher {
   // Logs an update the teacher accepted.
   void record_update(const Eigen::VectorXd& task, double reward);
 
+  mutable std::recursive_mutex mutex_;
   TaskSpace space_;
   std::shared_ptr<PyHistory> history_;
   std::unique_ptr<HistoryPriors> priors_;

@@ -368,3 +368,41 @@ def test_toy_does_not_count_a_refused_episode():
     with pytest.raises(ValueError, match="outside"):
         student.train_episode([5.0, 5.0])
     assert student.episodes == 0
+
+
+def test_a_teacher_shared_by_two_threads_serialises_their_calls():
+    # The calls release the GIL; each takes the teacher's own lock, so two threads that sample
+    # and update one ALP-GMM see a consistent teacher (this aborted on an internal check).
+    import threading
+    teacher = teachers.AlpGmm([0, 0], [1, 1], seed=3, fit_rate=20, bootstrap=20)
+    errors = []
+
+    def work():
+        try:
+            for _ in range(1500):
+                teacher.update(teacher.sample(), 0.5)
+                _ = teacher.origins[-1], teacher.fits[-1:] if teacher.fits else None
+        except Exception as error:  # noqa: BLE001  (reported below)
+            errors.append(error)
+
+    threads = [threading.Thread(target=work) for _ in range(2)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert errors == []
+    assert len(teacher.origins) == 3000
+    # The fit schedule counts updates: as many fits as one thread's 3000 updates give.
+    alone = teachers.AlpGmm([0, 0], [1, 1], seed=3, fit_rate=20, bootstrap=20)
+    for _ in range(3000):
+        alone.update(alone.sample(), 0.5)
+    assert len(teacher.fits) == len(alone.fits) > 100
+
+
+def test_infinite_returns_and_overflowing_bounds_are_refused():
+    teacher = teachers.AlpGmm([0, 0], [1, 1], reward_range=(-150, 350))
+    for reward in (math.inf, -math.inf):
+        with pytest.raises(ValueError, match="reward -?inf is not finite"):
+            teacher.update(teacher.sample(), reward)
+    with pytest.raises(ValueError, match="width overflows a double"):
+        teachers.Random([-1e308, 0], [1e308, 1])

@@ -19,6 +19,12 @@ TaskSpace::TaskSpace(std::vector<TaskDimension> dimensions) : dimensions_(std::m
           fmt::format("task space: dimension '{}' has bounds [{}, {}]; need low < high", dim.name,
                       dim.low, dim.high));
     }
+    if (!std::isfinite(dim.high - dim.low)) {  // ±1e308: every draw would overflow to inf
+      throw InvalidArgument(
+          fmt::format("task space: dimension '{}' has bounds [{}, {}]: its width overflows a "
+                      "double",
+                      dim.name, dim.low, dim.high));
+    }
     lows_[d] = dim.low;
     highs_[d] = dim.high;
   }
