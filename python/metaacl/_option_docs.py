@@ -11,8 +11,10 @@ import sys
 
 from . import teachers
 
-CLASSES = [teachers.Random, teachers.AlpGmm, teachers.Adr, teachers.GaussianOracle,
-           teachers.Again, teachers.In]
+# Every teacher class the package exports, in the order of its __all__.
+CLASSES = [getattr(teachers, name) for name in teachers.__all__
+           if isinstance(getattr(teachers, name), type)
+           and issubclass(getattr(teachers, name), teachers._TeacherClass)]
 
 # The types of the classes' own parameters (not teacher options).
 _PARAMETER_TYPES = {
