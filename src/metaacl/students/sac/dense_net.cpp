@@ -2,8 +2,9 @@
 
 #include <Eigen/Core>
 #include <algorithm>
-#include <cassert>
 #include <cstdint>
+
+#include "metaacl/core/check.hpp"
 
 namespace metaacl {
 namespace {
@@ -62,7 +63,7 @@ void add_transposed(const float* in, int rows, int cols, float* out, WeightGrads
 
 DenseNet::DenseNet(std::vector<DenseLayer> layers, bool activate_last, ElementType compute)
     : layers_(std::move(layers)), activate_last_(activate_last), compute_(compute) {
-  assert(!layers_.empty());
+  METAACL_CHECK(!layers_.empty(), "a network has layers");
   if (compute_ == ElementType::kBF16) {
     bf16_weights_.resize(layers_.size());
     refresh_weights();
@@ -114,7 +115,8 @@ TypedRows DenseNet::forward(TypedRows input, int rows, Pass& pass) {
   if (input.type == compute_) {
     pass.input = input.data;
   } else {
-    assert(input.type == ElementType::kF32 && compute_ == ElementType::kBF16);
+    METAACL_CHECK(input.type == ElementType::kF32 && compute_ == ElementType::kBF16,
+                  "only a bf16 network converts fp32 input");
     const std::size_t count = static_cast<std::size_t>(rows) * input_size();
     const float* x = static_cast<const float*>(input.data);
     pass.input = std::transform(x, x + count, grown(pass.input_copy, count), to_bf16) - count;
@@ -184,7 +186,8 @@ void DenseNet::backward(const Pass& pass, const float* output_grad, WeightGrads 
   const float* grad = output_grad;  // ∂L/∂y_l
   for (std::size_t l = layers_.size(); l-- > 0;) {
     const DenseLayer& layer = layers_[l];
-    assert(weights == WeightGrads::kNone || (layer.weight_grad && layer.bias_grad));
+    METAACL_CHECK(weights == WeightGrads::kNone || (layer.weight_grad && layer.bias_grad),
+                  "a layer whose weight gradients are asked for has gradient buffers");
     if (narrow(l)) {  // the last layer: `grad` is the caller's, not grad_
       float* previous =
           l == 0 ? input_grad

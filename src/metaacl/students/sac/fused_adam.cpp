@@ -1,7 +1,8 @@
 #include "metaacl/students/sac/fused_adam.hpp"
 
-#include <cassert>
 #include <cmath>
+
+#include "metaacl/core/check.hpp"
 
 namespace metaacl {
 namespace {
@@ -29,7 +30,8 @@ void fused_adam_step(torch::optim::Adam& optimizer) {
   torch::NoGradGuard no_grad;
   for (auto& group : optimizer.param_groups()) {
     const auto& options = static_cast<const AdamOptions&>(group.options());
-    assert(options.weight_decay() == 0 && !options.amsgrad());
+    METAACL_CHECK(options.weight_decay() == 0 && !options.amsgrad(),
+                  "fused Adam covers Adam without weight decay or AMSGrad only");
     const auto [beta1, beta2] = options.betas();
     for (auto& p : group.params()) {
       if (!p.grad().defined()) continue;

@@ -1,8 +1,9 @@
 #include "metaacl/students/sac/matmul.hpp"
 
-#include <cassert>
 #include <oneapi/dnnl/dnnl.hpp>
 #include <unordered_map>
+
+#include "metaacl/core/check.hpp"
 
 namespace metaacl {
 namespace {
@@ -35,7 +36,8 @@ struct Matmul::Impl {
 };
 
 Matmul::Matmul(const MatmulShape& s) : shape_(s), impl_(std::make_unique<Impl>()) {
-  assert(!s.accumulate || s.output == ElementType::kF32);
+  METAACL_CHECK(!s.accumulate || s.output == ElementType::kF32,
+                "an accumulating product writes fp32");
   const auto& engine = cpu_engine();
   const memory::desc a = matrix(s.m, s.k, s.inputs, s.transpose_a);
   const memory::desc b = matrix(s.k, s.n, s.inputs, s.transpose_b);

@@ -1,15 +1,15 @@
 #include "metaacl/students/sac/sac_gradients.hpp"
 
 #include <algorithm>
-#include <cassert>
 
+#include "metaacl/core/check.hpp"
 #include "metaacl/students/sac/squashed_gaussian.hpp"
 
 namespace metaacl {
 namespace {
 
 const float* fp32(TypedRows rows) {
-  assert(rows.type == ElementType::kF32);
+  METAACL_CHECK(rows.type == ElementType::kF32, "the rows are fp32");
   return static_cast<const float*>(rows.data);
 }
 
