@@ -47,17 +47,20 @@ def make_env(kind):
     return FlatTrack(gym.make("metaacl/BipedalWalker-v0"))
 
 
+def episode_return(model, env, seed, options=None):
+    """The return of one deterministic episode of `model` on `env`."""
+    obs, _ = env.reset(seed=seed, options=options)
+    done, total = False, 0.0
+    while not done:
+        action, _ = model.predict(obs, deterministic=True)
+        obs, reward, terminated, truncated, _ = env.step(action)
+        total += float(reward)
+        done = terminated or truncated
+    return total
+
+
 def evaluate(model, env, episodes=5):
-    returns = []
-    for k in range(episodes):
-        obs, _ = env.reset(seed=1000 + k)
-        done, total = False, 0.0
-        while not done:
-            action, _ = model.predict(obs, deterministic=True)
-            obs, reward, terminated, truncated, _ = env.step(action)
-            total += float(reward)
-            done = terminated or truncated
-        returns.append(total)
+    returns = [episode_return(model, env, 1000 + k) for k in range(episodes)]
     return float(np.mean(returns)), float(np.std(returns))
 
 

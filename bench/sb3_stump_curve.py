@@ -27,7 +27,7 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sb3_bipedal_compare import ZOO_POLICY, ZOO_SAC  # noqa: E402  (one place for the settings)
+from sb3_bipedal_compare import ZOO_POLICY, ZOO_SAC, episode_return  # noqa: E402  (one place)
 
 FIELDS = ["steps", "mastered_percent", "mean_return", "episodes", "gmm_fits", "wall_s"]
 MASTERED = 230.0  # the paper's threshold on a test track's return
@@ -44,17 +44,8 @@ def make_slot():
 
 def test_curve_point(model, env, tasks):
     """% of `tasks` whose deterministic return exceeds 230, and the mean return."""
-    returns = []
-    for k, task in enumerate(tasks):
-        obs, _ = env.reset(seed=2000 + k, options={"task": list(task)})
-        done, total = False, 0.0
-        while not done:
-            action, _ = model.predict(obs, deterministic=True)
-            obs, reward, terminated, truncated, _ = env.step(action)
-            total += float(reward)
-            done = terminated or truncated
-        returns.append(total)
-    returns = np.array(returns)
+    returns = np.array([episode_return(model, env, 2000 + k, {"task": list(task)})
+                        for k, task in enumerate(tasks)])
     return 100.0 * float(np.mean(returns > MASTERED)), float(np.mean(returns))
 
 
