@@ -13,6 +13,7 @@
 #include "metaacl/teachers/plr.hpp"
 #include "metaacl/teachers/random_teacher.hpp"
 #include "metaacl/teachers/riac.hpp"
+#include "metaacl/teachers/spdl.hpp"
 #include "metaacl/teachers/teacher_type.hpp"
 
 namespace metaacl {
@@ -23,7 +24,7 @@ std::vector<const TeacherType*> all_types() {
       &random_teacher_type(),  //
       &alp_gmm_teacher_type(), &adr_teacher_type(), &oracle_teacher_type(),
       &again_teacher_type(),   &in_teacher_type(),  &covar_gmm_teacher_type(),
-      &riac_teacher_type(),    &plr_teacher_type(),
+      &riac_teacher_type(),    &plr_teacher_type(), &spdl_teacher_type(),
   };
 }
 
