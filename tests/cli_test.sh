@@ -218,6 +218,14 @@ grep -q "#SBATCH --qos=long" "$work/sl/slurm/test-1.sh" || fail "--slurm-arg mis
 grep -q "#SBATCH --signal=B:TERM@120" "$work/sl/slurm/test-1.sh" || fail "no pre-timeout signal"
 [ "$(wc -l < "$work/sl/slurm/classroom-1.tasks")" -eq 24 ] || fail "classroom task list"
 [ ! -e "$work/sl/slurm/submissions.json" ] || fail "a dry run recorded a submission"
+# run-task reads the configuration the folder saved (slurm/config.bin), not config.resolved.yaml,
+# which is for people: a broken copy changes nothing, and the record is the folder's.
+cp -r "$work/sl" "$work/sl_edited"
+echo 'budget: [not yaml' > "$work/sl_edited/config.resolved.yaml"
+"$metaacl" run-task "$work/sl_edited" --tasks "$work/sl_edited/slurm/classroom-1.tasks" --index 0 \
+  2> "$work/err" || fail "run-task read config.resolved.yaml: $(cat "$work/err")"
+"$metaacl" status "$work/sl_edited" | grep -q "| classroom | ALP-GMM | 1 of 24 |" ||
+  fail "the record run-task wrote is not the folder's: $("$metaacl" status "$work/sl_edited" 2>&1)"
 if "$metaacl" run "$repo/configs/quickstart.yaml" --out "$work/sl" --executor slurm --dry-run \
   --slurm-time soon 2> "$work/err"; then fail "--slurm-time soon accepted"; fi
 grep -q -- "--slurm-time" "$work/err" || fail "error does not name --slurm-time: $(cat "$work/err")"

@@ -130,9 +130,8 @@ def special_file_cases(metaacl, work, cfg):
         ("experiment.db", "experiment.db", lambda d: ["status", d], "experiment.db", KINDS[:4]),
         ("slurm/submissions.json", "slurm/submissions.json", lambda d: ["status", d],
          "submissions.json", KINDS[:6]),
-        ("config.resolved.yaml", "config.resolved.yaml",
-         lambda d: ["run-task", d, "--tasks", tasks(d), "--index", "0"], "config.resolved.yaml",
-         KINDS[:4]),
+        ("slurm/config.bin", "slurm/config.bin",
+         lambda d: ["run-task", d, "--tasks", tasks(d), "--index", "0"], "config.bin", KINDS),
         ("an error file", "errors/test/AGAIN-R/0.txt", lambda d: ["status", d], "0.txt",
          KINDS[:4]),
     ]

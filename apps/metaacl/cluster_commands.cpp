@@ -8,6 +8,7 @@
 #include "cli_checks.hpp"
 #include "interrupt.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
+#include "metaacl/experiments/config_snapshot.hpp"
 #include "metaacl/experiments/experiment.hpp"
 #include "metaacl/experiments/plots.hpp"
 #include "metaacl/experiments/report.hpp"
@@ -36,9 +37,7 @@ struct StatusOptions {
 
 void run_task_command(const TaskOptions& options) {
   const store::RunKey key = read_task(options.tasks, options.index);
-  const std::filesystem::path resolved = options.dir / "config.resolved.yaml";
-  store::require_regular_file(resolved, "the configuration metaacl run wrote");
-  ExperimentConfig config = load_experiment_config(resolved);
+  ExperimentConfig config = read_config_snapshot(options.dir);
   if (options.checkpoint_every >= 0) config.checkpoint_every = options.checkpoint_every;
   const std::filesystem::path record = record_file(options.dir, key);
   std::error_code ignored;

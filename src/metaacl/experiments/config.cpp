@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/core/fingerprint.hpp"
 #include "metaacl/experiments/config_checks.hpp"
 #include "metaacl/experiments/env_family.hpp"
 #include "metaacl/experiments/yaml_map_reader.hpp"
@@ -342,7 +343,9 @@ ExperimentConfig load_experiment_config(const std::filesystem::path& path,
 
 ExperimentConfig parse_saved_config(const std::string& json_text, const std::string& source) {
   // JSON is YAML. The saved file lists every condition option, used or not.
-  return parse_config(json_text, source, {}, false);
+  ExperimentConfig config = parse_config(json_text, source, {}, false);
+  config.identity = fingerprint_hash(json_text);
+  return config;
 }
 
 }  // namespace metaacl

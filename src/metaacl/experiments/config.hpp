@@ -77,6 +77,11 @@ struct ExperimentConfig {
   // results, so it is not part of the saved configuration. Default: the env family's
   // (EnvFamily::default_checkpoint_every: Box2D 250,000 env steps, toy off).
   long long checkpoint_every = -1;
+  // Whom the folder's files are written for (experiment_identity): the hash of the configuration
+  // text saved in experiment.db when the folder was made, set by parse_saved_config and
+  // open_experiment; 0 for a configuration not read from a folder. Never recomputed from today's
+  // serialiser, so an upgrade keeps every record, snapshot and checkpoint (docs/decisions.md).
+  std::uint64_t identity = 0;
 
   bool classroom_history() const { return history == "classroom"; }
   bool online_history() const { return history == "online"; }

@@ -13,19 +13,20 @@
 namespace metaacl {
 namespace {
 
-// The options of `section` in `t`: every one, or, for one added after experiments were saved,
-// only a value that is not its default (so that those experiments' text stays the same).
+// The options of `section` in `t`: every shared one (alp_gmm:, meta:), a condition's teacher's
+// own. An experiment saved before an option existed keeps its text (and so its identity,
+// ExperimentConfig::identity); reading it back gives the option its default.
 nlohmann::json section_json(const TeacherOptions& t, OptionSection section) {
   nlohmann::json json = nlohmann::json::object();
   for (const auto& option : teacher_options()) {
     if (option.section != section) continue;
-    const nlohmann::json& value = t.value(option.name);
-    if (option.saved_always || value != option.default_value()) json[option.name] = value;
+    if (section == OptionSection::kCondition && !t.takes(option.name)) continue;
+    json[option.name] = t.value(option.name);
   }
   return json;
 }
 
-// Every condition option, used by the condition's teacher or not.
+// A condition: its teacher's options and its own keys.
 nlohmann::json condition_json(const ConditionConfig& d) {
   nlohmann::json json = section_json(d.teacher, OptionSection::kCondition);
   json.update({{"name", d.name},
@@ -47,10 +48,8 @@ nlohmann::json sac_json(const SacConfig& s) {
                          {"replay_capacity", s.replay_capacity},
                          {"start_steps", s.start_steps},
                          {"train_frequency", s.train_frequency},
-                         {"threads", s.threads}};
-  // Only when not the default, so that the configuration (and the fingerprint of every run's
-  // checkpoint) of an experiment from before the key existed stays the same.
-  if (s.precision != "fp32") json["precision"] = s.precision;
+                         {"threads", s.threads},
+                         {"precision", s.precision}};
   return json;
 }
 
@@ -114,7 +113,8 @@ ExperimentConfig read_saved_config(store::ExperimentStore& store, const std::fil
 
 std::string to_yaml(const ExperimentConfig& config) {
   // JSON is YAML: parse it, then emit maps and lists of maps as blocks. Each condition shows the
-  // options its teacher uses (the saved JSON keeps them all), so the file runs as it is.
+  // keys its teacher uses (the saved JSON keeps selection and history_portion for every one), so
+  // the file runs as it is.
   nlohmann::json json = to_json(config);
   for (std::size_t i = 0; i < config.conditions.size(); ++i) {
     const TeacherType& type = config.conditions[i].teacher.type();

@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/core/fingerprint.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/experiments/env_family.hpp"
 #include "metaacl/experiments/executor.hpp"
@@ -31,10 +32,11 @@ void check_same_config(const std::optional<std::string>& saved, const Experiment
         store::database_in(dir).string()));
   }
   if (previous == current) return;
-  // A folder written by an earlier version lacks the keys added since: read its configuration
-  // back (JSON is YAML), so that they take their defaults, and compare again.
+  // A folder written by an earlier version saved another text (keys added since are missing,
+  // a condition lists every teacher's options): read it back as saved configurations are read,
+  // so that missing keys take their defaults, and compare again.
   try {
-    previous = to_json(parse_experiment_config(*saved, store::database_in(dir).string()));
+    previous = to_json(parse_saved_config(*saved, store::database_in(dir).string()));
   } catch (const InvalidArgument&) {
   }
   if (previous == current) return;
@@ -198,15 +200,19 @@ OpenedExperiment open_experiment(const ExperimentConfig& config, const std::file
   auto store = std::make_unique<store::ExperimentStore>(db);
   const auto saved = store->config_json();  // again, now that this process is the only writer
   check_same_config(saved, config, dir);
-  if (!saved) store->save_config_json(to_json(config).dump());
-  write_file_atomically(dir / "config.resolved.yaml", to_yaml(config));
-  import_record_files(dir, *store, config);
-  return {std::move(lock), std::move(store)};
+  ExperimentConfig bound = config;
+  const std::string text = saved ? *saved : to_json(config).dump();
+  if (!saved) store->save_config_json(text);
+  bound.identity = fingerprint_hash(text);
+  write_file_atomically(dir / "config.resolved.yaml", to_yaml(bound));
+  import_record_files(dir, *store, bound);
+  return {std::move(lock), std::move(store), std::move(bound)};
 }
 
-ExperimentOutcome run_experiment(const ExperimentConfig& config, const std::filesystem::path& dir,
+ExperimentOutcome run_experiment(const ExperimentConfig& given, const std::filesystem::path& dir,
                                  const ExperimentOptions& options) {
-  const OpenedExperiment opened = open_experiment(config, dir);
+  const OpenedExperiment opened = open_experiment(given, dir);
+  const ExperimentConfig& config = opened.config;
   store::ExperimentStore& store = *opened.store;
   const ExperimentPlan plan = plan_experiment(config, dir);
   const std::set<store::RunKey> finished = store.finished();

@@ -44,6 +44,7 @@ struct ExperimentOutcome {
 struct OpenedExperiment {
   FolderLock lock;
   std::unique_ptr<store::ExperimentStore> store;
+  ExperimentConfig config;  // the one given, bound to the folder (its identity set)
 };
 
 // Opens (or creates) DIR/experiment.db for `config` as the folder's one writer: refuses a

@@ -8,6 +8,7 @@
 #include "metaacl/core/check.hpp"
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/env_family.hpp"
+#include "metaacl/experiments/run_files.hpp"
 #include "metaacl/experiments/student_factory.hpp"
 #include "metaacl/experiments/student_run.hpp"
 #include "metaacl/experiments/training_loop.hpp"
@@ -82,10 +83,11 @@ TeacherOptions run_teacher(const ExperimentConfig& config, const RunSpec& spec,
   return teacher;
 }
 
-// What a checkpoint must have been written for: this run of this configuration.
+// What a checkpoint must have been written for: this run (key and seed) of this experiment (its
+// identity, fixed when the folder was made: an upgrade of metaacl keeps the checkpoints).
 std::string run_fingerprint(const ExperimentConfig& config, const RunSpec& spec) {
   return fmt::format("{}/{}/{} seed {} config {:016x}", spec.key.phase, spec.key.condition,
-                     spec.key.student, spec.seed, fingerprint_hash(to_json(config).dump()));
+                     spec.key.student, spec.seed, experiment_identity(config));
 }
 
 // The hooks that fill the record while the student trains: the classroom's KC vectors and

@@ -38,12 +38,6 @@ std::vector<std::pair<long long, std::filesystem::path>> complete_checkpoints(
 
 }  // namespace
 
-std::uint64_t fingerprint_hash(const std::string& text) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (const unsigned char c : text) hash = (hash ^ c) * 0x100000001b3ULL;
-  return hash;
-}
-
 RunCheckpoint::RunCheckpoint(std::filesystem::path dir, std::string fingerprint)
     : dir_(std::move(dir)), fingerprint_(std::move(fingerprint)) {}
 

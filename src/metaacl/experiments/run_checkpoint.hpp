@@ -20,6 +20,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "metaacl/core/fingerprint.hpp"
 #include "metaacl/experiments/folder_lock.hpp"
 #include "metaacl/experiments/student_tape.hpp"
 
@@ -53,9 +54,6 @@ class RunCheckpoint {
 
 // The step count of the latest complete checkpoint in `dir` (from the folder names only).
 std::optional<long long> latest_checkpoint_steps(const std::filesystem::path& dir);
-
-// 64-bit FNV-1a of a text: a stable fingerprint of a configuration across builds.
-std::uint64_t fingerprint_hash(const std::string& text);
 
 // When and where one run takes checkpoints. every == 0: none.
 struct CheckpointPolicy {

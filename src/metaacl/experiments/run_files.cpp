@@ -60,7 +60,7 @@ std::filesystem::path error_file(const std::filesystem::path& dir, const store::
 }
 
 std::uint64_t experiment_identity(const ExperimentConfig& config) {
-  return fingerprint_hash(to_json(config).dump());
+  return config.identity != 0 ? config.identity : fingerprint_hash(to_json(config).dump());
 }
 
 void write_record_file(const std::filesystem::path& dir, const store::RunRecord& record,

@@ -23,8 +23,9 @@
 
 namespace metaacl {
 
-// Whom a record file or a history snapshot is written for: a hash of the experiment's resolved
-// configuration (as the checkpoints' fingerprints use it).
+// Whom a record file, a snapshot or a checkpoint is written for: config.identity, the hash of
+// the configuration text the folder saved when it was made; for a configuration not read from a
+// folder, the hash of the text a new folder would save (to_json), which is the same number.
 std::uint64_t experiment_identity(const ExperimentConfig& config);
 
 std::filesystem::path checkpoint_dir(const std::filesystem::path& dir, const store::RunKey& key);

@@ -8,7 +8,10 @@
 #include <fstream>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/core/fingerprint.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
+#include "metaacl/experiments/config_snapshot.hpp"
+#include "metaacl/experiments/experiment.hpp"
 #include "metaacl/experiments/experiment_plan.hpp"
 #include "metaacl/store/codec.hpp"
 #include "metaacl/store/record_codec.hpp"
@@ -124,6 +127,44 @@ TEST_F(RunFilesTest, TheHistorySnapshotMustExistBeSealedAndBeThisExperiments) {
             std::string::npos);
   write_history_snapshot(dir_, {}, experiment_identity(config_));
   EXPECT_TRUE(read_history_files(dir_, config_).empty());
+}
+
+// What an earlier metaacl saved: the same configuration in another text (here, as before
+// December 2026, a condition listing an option its teacher does not take).
+std::string earlier_text(const ExperimentConfig& config) {
+  nlohmann::json json = to_json(config);
+  json["conditions"][1]["adr_queue"] = 10;
+  return json.dump();
+}
+
+TEST_F(RunFilesTest, AFolderKeepsTheIdentityOfTheTextItSavedWhateverTodaysSerialiserWrites) {
+  const std::string text = earlier_text(config_);
+  ASSERT_NE(text, to_json(config_).dump());
+  {
+    store::ExperimentStore store(dir_ / "experiment.db");
+    store.save_config_json(text);
+  }
+  // A record the earlier build wrote is this folder's, and so is what a run writes today.
+  write_record_file(dir_, record_of(config_), fingerprint_hash(text));
+  EXPECT_EQ(import_record_files(dir_), 1);
+  const OpenedExperiment opened = open_experiment(config_, dir_);
+  EXPECT_EQ(opened.config.identity, fingerprint_hash(text));
+  EXPECT_EQ(experiment_identity(opened.config), fingerprint_hash(text));
+}
+
+TEST_F(RunFilesTest, TheConfigSnapshotIsTheSavedTextSealedAndADamagedOneIsRefused) {
+  EXPECT_NE(error_of([&] { read_config_snapshot(dir_); }).find("config.bin does not exist"),
+            std::string::npos);
+  const std::string text = earlier_text(config_);
+  write_config_snapshot(dir_, text);
+  const ExperimentConfig read = read_config_snapshot(dir_);
+  EXPECT_EQ(read.identity, fingerprint_hash(text));
+  EXPECT_EQ(to_json(read), to_json(config_));
+  std::vector<std::uint8_t> bytes = read_file_bytes(config_snapshot(dir_), "a snapshot");
+  bytes[40] ^= 1;  // a byte of the text
+  write_file_atomically(config_snapshot(dir_), bytes);
+  const std::string message = error_of([&] { read_config_snapshot(dir_); });
+  EXPECT_NE(message.find("config.bin: checksum mismatch"), std::string::npos) << message;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "metaacl/core/error.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
+#include "metaacl/experiments/config_snapshot.hpp"
 #include "metaacl/experiments/experiment.hpp"
 #include "metaacl/experiments/experiment_plan.hpp"
 #include "metaacl/experiments/run_files.hpp"
@@ -274,21 +275,23 @@ store::RunKey read_task(const std::filesystem::path& task_list, int index) {
   throw InvalidArgument(fmt::format("{} has no task {} (index from 0)", task_list.string(), index));
 }
 
-SlurmSubmission submit_to_slurm(const ExperimentConfig& config, const std::filesystem::path& dir,
+SlurmSubmission submit_to_slurm(const ExperimentConfig& given, const std::filesystem::path& dir,
                                 const SlurmOptions& options) {
-  check_options(options, config, dir);
-  if (config.online_history()) {
+  check_options(options, given, dir);
+  if (given.online_history()) {
     throw InvalidArgument(
         "history: online runs its waves one after another, each reading the trajectories of the "
         "ones before: run it with metaacl run (the local executor); --executor slurm does not "
         "chain waves yet");
   }
-  const OpenedExperiment opened = open_experiment(config, dir);  // no local run writes meanwhile
+  const OpenedExperiment opened = open_experiment(given, dir);  // no local run writes meanwhile
+  const ExperimentConfig& config = opened.config;
   const std::unique_ptr<store::ExperimentStore>& store = opened.store;
   const std::filesystem::path root = std::filesystem::absolute(dir);
   const ExperimentPlan plan = plan_experiment(config, root);
   const std::set<store::RunKey> finished = store->finished();
   std::filesystem::create_directories(root / "slurm" / "logs");
+  write_config_snapshot(root, *store->config_json());  // what run-task reads
 
   SlurmSubmission submission;
   submission.number = next_submission_number(root);

@@ -28,6 +28,8 @@ const char* kind_name(SealedKind kind) {
       return "a run record";
     case SealedKind::kHistorySnapshot:
       return "a history snapshot";
+    case SealedKind::kConfigSnapshot:
+      return "a configuration snapshot";
   }
   return "an unknown kind";
 }

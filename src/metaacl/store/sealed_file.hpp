@@ -23,7 +23,12 @@
 
 namespace metaacl::store {
 
-enum class SealedKind : std::uint32_t { kTape = 1, kRunRecord = 2, kHistorySnapshot = 3 };
+enum class SealedKind : std::uint32_t {
+  kTape = 1,
+  kRunRecord = 2,
+  kHistorySnapshot = 3,
+  kConfigSnapshot = 4,
+};
 
 // A 64-bit checksum over 8-byte words: per word h = ((h ^ w) * P) ^ (shift); every step is a
 // bijection of h and of w, so a change of any one word always changes the result, and high

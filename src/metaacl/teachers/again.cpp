@@ -209,8 +209,7 @@ std::vector<OptionField<AgainOptions>> history_fields(bool again) {
                                        "curriculum (0: off; curriculum reward only)",
                                .low = 0,
                                .high = 9e15,
-                               .note = "(episodes; 0: no relay)",
-                               .saved_always = false},
+                               .note = "(episodes; 0: no relay)"},
                     METAACL_FIELD(t.relay_after)});
   fields.push_back({.option = {.name = "end_pool",
                                .type = T::kInteger,
@@ -218,8 +217,7 @@ std::vector<OptionField<AgainOptions>> history_fields(bool again) {
                                        "candidates' last niches",
                                .low = 0,
                                .high = 1e9,
-                               .note = "(candidates; 0: no end pool)",
-                               .saved_always = false},
+                               .note = "(candidates; 0: no end pool)"},
                     METAACL_FIELD(t.end_pool)});
   return fields;
 }

@@ -42,9 +42,6 @@ struct TeacherOption {
   bool low_open = false, high_open = false;
   std::string note;                  // said after the bounds in errors: "(a GMM needs points)"
   std::vector<std::string> choices;  // kChoice
-  // false: written into a saved configuration only when not the default (options added after
-  // experiments were saved, so that their configuration and checkpoints stay the same).
-  bool saved_always = true;
   // Filled by the registry (teacher_types.cpp): the default of the teacher's options struct,
   // and the names of the teachers that take the option, in registry order.
   nlohmann::json default_json;

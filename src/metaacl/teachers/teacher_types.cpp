@@ -33,8 +33,7 @@ std::vector<const TeacherType*> all_types() {
 bool same_option(const TeacherOption& a, const TeacherOption& b) {
   return a.type == b.type && a.section == b.section && a.help == b.help && a.low == b.low &&
          a.high == b.high && a.low_open == b.low_open && a.high_open == b.high_open &&
-         a.note == b.note && a.choices == b.choices && a.saved_always == b.saved_always &&
-         a.default_json == b.default_json;
+         a.note == b.note && a.choices == b.choices && a.default_json == b.default_json;
 }
 
 // The options of every teacher, each name once, in the order the teachers give them.
