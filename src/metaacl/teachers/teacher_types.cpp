@@ -9,6 +9,7 @@
 #include "metaacl/teachers/again.hpp"
 #include "metaacl/teachers/alp_gmm.hpp"
 #include "metaacl/teachers/covar_gmm.hpp"
+#include "metaacl/teachers/currot.hpp"
 #include "metaacl/teachers/gaussian_oracle.hpp"
 #include "metaacl/teachers/plr.hpp"
 #include "metaacl/teachers/random_teacher.hpp"
@@ -25,6 +26,7 @@ std::vector<const TeacherType*> all_types() {
       &alp_gmm_teacher_type(), &adr_teacher_type(), &oracle_teacher_type(),
       &again_teacher_type(),   &in_teacher_type(),  &covar_gmm_teacher_type(),
       &riac_teacher_type(),    &plr_teacher_type(), &spdl_teacher_type(),
+      &currot_teacher_type(),
   };
 }
 
