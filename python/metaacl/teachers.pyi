@@ -8,7 +8,7 @@ from . import _metaacl
 from ._metaacl import History
 
 __all__ = ["Teacher", "Random", "AlpGmm", "Adr", "GaussianOracle", "Again", "In", "CovarGmm",
-           "Riac", "Plr", "ORIGIN_UNIFORM", "ORIGIN_ALP_GMM", "ORIGIN_NICHE"]
+           "Riac", "Plr", "Spdl", "ORIGIN_UNIFORM", "ORIGIN_ALP_GMM", "ORIGIN_NICHE"]
 
 ORIGIN_UNIFORM: int
 ORIGIN_ALP_GMM: int
@@ -100,3 +100,11 @@ class Plr(_TeacherClass):
                  plr_prioritization: Literal["rank", "power"] = "rank",
                  plr_score: Literal["learnability", "return-change"] = "learnability",
                  plr_robust: Literal["no", "yes"] = "no") -> None: ...
+
+class Spdl(_TeacherClass):
+    def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None, *,
+                 seed: int = 0, reward_range: _Range = None, spdl_episodes_per_update: int = 50,
+                 spdl_max_kl: float = 0.1, spdl_perf_lb: float = 0.8,
+                 spdl_std_lower_bound: float = 0.0, spdl_kl_threshold: float = 8000.0,
+                 spdl_target: Literal["uniform", "gaussian"] = "uniform",
+                 spdl_init: Literal["centre", "random"] = "centre") -> None: ...
