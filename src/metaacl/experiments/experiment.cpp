@@ -163,12 +163,11 @@ std::string lost_log_warning(const std::filesystem::path& dir_or_db) {
 
 void check_history_source(const ExperimentConfig& config) {
   if (!needs_history(config) || config.classroom_history() || config.online_history()) return;
-  const std::filesystem::path db = history_database(config);
-  if (!std::filesystem::exists(db)) {
-    throw InvalidArgument(
-        fmt::format("history: {} does not exist (an experiment folder or its "
-                    "experiment.db)",
-                    db.string()));
+  std::filesystem::path db;
+  try {
+    db = store::existing_database(config.history);
+  } catch (const InvalidArgument& error) {
+    throw InvalidArgument(fmt::format("history: {}", error.what()));
   }
   try {
     store::ExperimentStore other(db, store::Database::Mode::kReadOnly);

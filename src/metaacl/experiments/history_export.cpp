@@ -29,11 +29,7 @@ double final_score(const Trajectory& t) {
 
 HistoryExport load_history_export(const std::filesystem::path& dir_or_db,
                                   const std::string& condition) {
-  const std::filesystem::path db = store::database_of(dir_or_db);
-  if (!std::filesystem::exists(db)) {
-    throw InvalidArgument(
-        fmt::format("{} does not exist (an experiment folder or its experiment.db)", db.string()));
-  }
+  const std::filesystem::path db = store::existing_database(dir_or_db);
   store::ExperimentStore store(db, store::Database::Mode::kReadOnly);
   HistoryExport history{
       db, 0.2, 0, condition.empty() ? store.trajectories() : store.test_trajectories(condition)};

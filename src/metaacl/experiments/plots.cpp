@@ -284,7 +284,7 @@ std::optional<std::filesystem::path> task_sampling(const std::vector<store::Samp
 std::vector<std::filesystem::path> write_experiment_plots(
     const std::filesystem::path& dir, const std::filesystem::path& beside,
     const std::map<std::string, std::string>& beside_names) {
-  const auto db = store::database_in(dir);
+  const auto db = store::existing_database(dir);
   store::ExperimentStore store(db, store::Database::Mode::kReadOnly);
   // Everything is read before the first plot is written: a damaged database leaves the plots
   // folder as it was.

@@ -37,10 +37,7 @@ std::vector<std::string> knn_warnings(const ExperimentConfig& config,
 }  // namespace
 
 ExperimentReport build_report(const std::filesystem::path& dir, const std::string& baseline) {
-  const auto db_path = store::database_in(dir);
-  if (!std::filesystem::exists(db_path)) {
-    throw InvalidArgument(fmt::format("{} holds no experiment (no experiment.db)", dir.string()));
-  }
+  const auto db_path = store::existing_database(dir);
   store::ExperimentStore store(db_path, store::Database::Mode::kReadOnly);
   const ExperimentConfig config = read_saved_config(store, db_path);
 

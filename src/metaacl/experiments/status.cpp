@@ -28,9 +28,7 @@ std::string run_squeue(const std::string& job_ids) {
 }
 
 ExperimentConfig saved_config(const std::filesystem::path& dir) {
-  const std::filesystem::path db = store::database_in(dir);
-  if (!std::filesystem::exists(db))
-    throw InvalidArgument(fmt::format("{} holds no experiment (no experiment.db)", dir.string()));
+  const std::filesystem::path db = store::existing_database(dir);
   store::ExperimentStore store(db, store::Database::Mode::kReadOnly);
   return read_saved_config(store, db);
 }

@@ -7,11 +7,23 @@
 #include <cstring>
 #include <string_view>
 
+#include "metaacl/core/error.hpp"
 #include "metaacl/core/parse_integer.hpp"
 #include "metaacl/store/codec.hpp"
 #include "metaacl/store/record_codec.hpp"
 
 namespace metaacl::store {
+
+std::filesystem::path existing_database(const std::filesystem::path& dir_or_db) {
+  const std::filesystem::path db = database_of(dir_or_db);
+  std::error_code ignored;
+  if (std::filesystem::exists(std::filesystem::symlink_status(db, ignored))) return db;
+  if (db != dir_or_db)
+    throw InvalidArgument(fmt::format("{} holds no experiment (no experiment.db)",
+                                      dir_or_db.string()));
+  throw InvalidArgument(fmt::format(
+      "{} does not exist (an experiment folder or its experiment.db)", dir_or_db.string()));
+}
 namespace {
 
 std::string join_ints(const std::vector<int>& values) {

@@ -26,6 +26,10 @@ inline std::filesystem::path database_in(const std::filesystem::path& dir) {
 inline std::filesystem::path database_of(const std::filesystem::path& dir_or_db) {
   return std::filesystem::is_directory(dir_or_db) ? database_in(dir_or_db) : dir_or_db;
 }
+// database_of(dir_or_db), which must exist: else InvalidArgument "<folder> holds no experiment
+// (no experiment.db)" or "<path> does not exist (an experiment folder or its experiment.db)".
+// What every command that reads a results folder resolves it with.
+std::filesystem::path existing_database(const std::filesystem::path& dir_or_db);
 
 struct RunKey {
   Phase phase = Phase::kClassroom;

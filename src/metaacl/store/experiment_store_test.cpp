@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "metaacl/core/error.hpp"
 #include "metaacl/testing/scratch_path.hpp"
 
 namespace metaacl::store {
@@ -250,6 +251,28 @@ TEST(ExperimentStore, RefusesAWallTimeThatIsNotATimeAndAFileThatIsNotAFile) {
               std::string::npos);
   }
   EXPECT_THROW(ExperimentStore("/dev/zero", Database::Mode::kReadOnly), StoreError);
+  std::filesystem::remove_all(dir);
+}
+
+// One resolver for what a user names as an experiment (report, status, plots, history, History).
+TEST(ExperimentStore, AFolderOrItsDatabaseResolvesToTheDatabaseAndAMissingOneIsNamed) {
+  const auto dir = testing::scratch_path("store_resolve");
+  std::filesystem::create_directories(dir);
+  auto message = [](const std::filesystem::path& path) -> std::string {
+    try {
+      existing_database(path);
+    } catch (const InvalidArgument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(message(dir), dir.string() + " holds no experiment (no experiment.db)");
+  EXPECT_EQ(message(dir / "nowhere.db"),
+            (dir / "nowhere.db").string() +
+                " does not exist (an experiment folder or its experiment.db)");
+  { ExperimentStore store(database_in(dir)); }
+  EXPECT_EQ(existing_database(dir), database_in(dir));
+  EXPECT_EQ(existing_database(database_in(dir)), database_in(dir));
   std::filesystem::remove_all(dir);
 }
 
