@@ -19,10 +19,10 @@ std::filesystem::path existing_database(const std::filesystem::path& dir_or_db) 
   std::error_code ignored;
   if (std::filesystem::exists(std::filesystem::symlink_status(db, ignored))) return db;
   if (db != dir_or_db)
-    throw InvalidArgument(fmt::format("{} holds no experiment (no experiment.db)",
-                                      dir_or_db.string()));
-  throw InvalidArgument(fmt::format(
-      "{} does not exist (an experiment folder or its experiment.db)", dir_or_db.string()));
+    throw InvalidArgument(
+        fmt::format("{} holds no experiment (no experiment.db)", dir_or_db.string()));
+  throw InvalidArgument(fmt::format("{} does not exist (an experiment folder or its experiment.db)",
+                                    dir_or_db.string()));
 }
 namespace {
 
