@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <random>
 
 #include "metaacl/core/check.hpp"
@@ -154,15 +155,6 @@ CurrotNadarayaWatson::CurrotNadarayaWatson(const Eigen::MatrixXd& contexts, Eige
   }
 }
 
-CURROT_NO_FMA double CurrotNadarayaWatson::squared_distance(const double* x, int i) const {
-  double sum = 0.0;
-  for (int d = 0; d < dims_; ++d) {
-    const double diff = x[d] - contexts_[i * dims_ + d];
-    sum += diff * diff;
-  }
-  return sum;
-}
-
 // Σ w_i R_i with log w_i = −d²_i / (2h²) − logsumexp, as the reference's predict_single.
 CURROT_NO_FMA double CurrotNadarayaWatson::kernel_mean(const std::vector<int>& idx,
                                                        const std::vector<double>& d2) const {
@@ -186,7 +178,7 @@ double CurrotNadarayaWatson::predict(const double* x) const {
   const double radius2 = radius * radius;
   std::vector<int> idx;
   std::vector<double> d2;
-  std::mt19937 rng;  // default seed, one per query, as the reference's result set has
+  std::optional<std::mt19937> rng;  // default seed, one per query, as the reference's has
   long long count = 0;
   for (int i = 0; i < size(); ++i) {
     const double dist = squared_distance(x, i);
@@ -195,8 +187,9 @@ double CurrotNadarayaWatson::predict(const double* x) const {
       idx.push_back(i);
       d2.push_back(dist);
     } else {  // reservoir sampling once n_max are kept
+      if (!rng) rng.emplace();
       std::uniform_int_distribution<std::mt19937::result_type> pick(0, count);
-      const auto slot = static_cast<long long>(pick(rng));
+      const auto slot = static_cast<long long>(pick(*rng));
       if (slot < n_max_) {
         idx[slot] = i;
         d2[slot] = dist;

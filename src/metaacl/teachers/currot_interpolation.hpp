@@ -62,7 +62,12 @@ class CurrotNadarayaWatson {
   long long subsampled() const { return subsampled_; }
 
  private:
-  double squared_distance(const double* x, int i) const;
+  double squared_distance(const double* x, int i) const {
+    const double* c = &contexts_[static_cast<std::size_t>(i) * dims_];
+    double sum = 0.0;
+    for (int d = 0; d < dims_; ++d) sum += (x[d] - c[d]) * (x[d] - c[d]);
+    return sum;
+  }
   double kernel_mean(const std::vector<int>& idx, const std::vector<double>& d2) const;
 
   std::vector<double> contexts_;  // row-major, dims_ per context
