@@ -8,7 +8,7 @@ from . import _metaacl
 from ._metaacl import History
 
 __all__ = ["Teacher", "Random", "AlpGmm", "Adr", "GaussianOracle", "Again", "In", "CovarGmm",
-           "Riac", "Plr", "Spdl", "ORIGIN_UNIFORM", "ORIGIN_ALP_GMM", "ORIGIN_NICHE"]
+           "Riac", "Plr", "Spdl", "Currot", "ORIGIN_UNIFORM", "ORIGIN_ALP_GMM", "ORIGIN_NICHE"]
 
 ORIGIN_UNIFORM: int
 ORIGIN_ALP_GMM: int
@@ -108,3 +108,10 @@ class Spdl(_TeacherClass):
                  spdl_std_lower_bound: float = 0.0, spdl_kl_threshold: float = 8000.0,
                  spdl_target: Literal["uniform", "gaussian"] = "uniform",
                  spdl_init: Literal["centre", "random"] = "centre") -> None: ...
+
+class Currot(_TeacherClass):
+    def __init__(self, low: _Vector, high: _Vector, names: Optional[Sequence[str]] = None, *,
+                 seed: int = 0, reward_range: _Range = None, currot_delta: float = 0.66,
+                 currot_epsilon: float = 0.0, currot_n_samples: int = 500,
+                 currot_episodes_per_update: int = 50,
+                 currot_wait_until_threshold: Literal["no", "yes"] = "no") -> None: ...
