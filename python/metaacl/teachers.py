@@ -234,9 +234,24 @@ def _rebuild(cls, arguments, log):
     if arguments["history"] is not None:
         arguments = dict(arguments, history=History.load(arguments["history"]))
     Teacher.__init__(teacher, arguments.pop("low"), arguments.pop("high"), **arguments)
-    calls, tasks, rewards, kcs = log
-    teacher._replay(calls, tasks, rewards, kcs)
+    if isinstance(log, tuple):  # pickled before logs were sealed (December 2026): the same calls
+        _replay_unsealed(teacher, *log)
+    else:
+        teacher._replay(log)
     return teacher
+
+
+def _replay_unsealed(teacher, calls, tasks, rewards, kcs):
+    dims = len(teacher.task_space["low"])
+    tasks = [list(tasks[i:i + dims]) for i in range(0, len(tasks), dims)]
+    updates, kcs = iter(zip(tasks, rewards)), iter(kcs)
+    for call in calls:  # 0 sample, 1 update, 2 observe_kc
+        if call == 0:
+            teacher.sample()
+        elif call == 1:
+            teacher.update(*next(updates))
+        else:
+            teacher.observe_kc(next(kcs))
 
 
 class _TeacherClass(Teacher):

@@ -839,12 +839,10 @@ def _teacher_logger_class():
 
         def _heard_from_teacher(self):
             """(recent tasks, returns, count) from the teacher's record of its updates."""
-            log = getattr(self.teacher, "_log", None)
-            if log is None:
+            updates = getattr(self.teacher, "_updates", None)
+            if updates is None:
                 return [], [], 0
-            _, tasks, returns, _ = log()
-            dims = len(self._names)
-            tasks = _np.asarray(tasks, dtype=_np.float64).reshape(-1, dims)
+            tasks, returns = updates()
             return list(tasks[-self.window:]), list(returns[-self.window:]), len(returns)
 
         def values(self):

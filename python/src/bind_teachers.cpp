@@ -131,9 +131,18 @@ void bind_teachers(py::module_& m) {
           "AGAIN/IN: {'selected': id, 'neighbours': [...], 'relayed': [...]} once chosen.")
       .def_property_readonly("task_space",
                              [](const PyTeacher& t) { return describe_task_space(t.space()); })
-      .def("_log", &PyTeacher::log, "The calls so far (pickling keeps them).")
-      .def("_replay", &PyTeacher::replay, py::arg("calls"), py::arg("tasks"), py::arg("rewards"),
-           py::arg("kcs"), "Replay a log on a fresh teacher (unpickling).");
+      .def("_log", &PyTeacher::log,
+           "The calls so far, sealed for this teacher's arguments (pickling keeps them).")
+      .def(
+          "_replay",
+          [](PyTeacher& t, const py::bytes& log) {
+            std::string bytes = log;
+            py::gil_scoped_release release;
+            t.replay(bytes);
+          },
+          py::arg("log"), "Replay a _log() on a fresh teacher of the same arguments (unpickling).")
+      .def("_updates", &PyTeacher::updates,
+           "The updates so far: (tasks, one row each; the returns as given).");
   m.def("teacher_kinds", &teacher_names, "The teacher names the registry knows.");
   m.def("teacher_types", &type_table,
         "Every teacher: name, python_class, doc, uses_history, envs (teachers/teacher_types.cpp).");

@@ -11,7 +11,11 @@
 #include <nlohmann/json.hpp>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/core/fingerprint.hpp"
 #include "metaacl/experiments/config.hpp"
+#include "metaacl/store/record_codec.hpp"
+#include "metaacl/store/sealed_file.hpp"
+#include "metaacl/store/sqlite.hpp"
 #include "metaacl/teachers/teacher_type.hpp"
 
 namespace metaacl::python {
@@ -65,6 +69,32 @@ void check_names(const std::string& source, const std::optional<std::vector<std:
   }
 }
 
+// What a teacher's log is sealed for: everything its construction depends on (the teacher, its
+// resolved options, the space, the seed, the reward range, the prior's arguments and H itself),
+// so that a log replays only on a teacher built the same way from the same history.
+std::uint64_t teacher_identity(const std::string& kind, const TeacherOptions& options,
+                               const TaskSpace& space, std::uint64_t seed,
+                               const std::optional<RewardRange>& range, const PyHistory* history,
+                               const std::string& prior_arguments) {
+  nlohmann::json resolved = nlohmann::json::object();
+  for (const TeacherOption* option : options_of(options.type()))
+    resolved[option->name] = options.value(option->name);
+  std::string text =
+      fmt::format("{} {} low {} high {} seed {} range {} {} prior {}", kind, resolved.dump(),
+                  fmt::join(space.lows().data(), space.lows().data() + space.size(), ","),
+                  fmt::join(space.highs().data(), space.highs().data() + space.size(), ","), seed,
+                  range ? range->low : 0.0, range ? range->high : 0.0, prior_arguments);
+  if (history) {
+    for (const Trajectory& t : history->trajectories) {
+      const std::vector<std::uint8_t> bytes = store::encode_trajectory(t);
+      text +=
+          fmt::format(" {:016x}", fingerprint_hash(std::string_view(
+                                      reinterpret_cast<const char*>(bytes.data()), bytes.size())));
+    }
+  }
+  return fingerprint_hash(text);
+}
+
 }  // namespace
 
 PyTeacher::PyTeacher(const std::string& kind, const std::vector<double>& low,
@@ -110,6 +140,10 @@ PyTeacher::PyTeacher(const std::string& kind, const std::vector<double>& low,
   // only the pre-training ones (IN samples the same tasks either way).
   teacher_ = make_teacher(
       options, {.space = space_, .seed = seed, .priors = priors_.get(), .record_trajectory = true});
+  identity_ =
+      teacher_identity(kind, options, space_, seed, range_, history_.get(),
+                       fmt::format("{} {} {} {} {}", selection, knn, pretest_at.value_or(-1),
+                                   trajectory.value_or(-1), student_type.value_or(-1)));
 }
 
 void PyTeacher::update(const Eigen::VectorXd& task, double reward) {
@@ -128,36 +162,66 @@ void PyTeacher::update(const Eigen::VectorXd& task, double reward) {
   record_update(task, reward);  // only what the teacher accepted
 }
 
-py::tuple PyTeacher::log() const {
+py::bytes PyTeacher::log() const {
   const Hold hold = lock();
-  py::array_t<std::int8_t> calls(static_cast<py::ssize_t>(calls_.size()));
-  std::copy(calls_.begin(), calls_.end(), calls.mutable_data());
-  py::list kcs;
-  for (const auto& kc : kcs_) kcs.append(to_numpy(kc));
-  return py::make_tuple(calls, update_tasks_, update_rewards_, kcs);
+  store::Writer w;
+  write_tape_entries(w, log_);
+  const std::vector<std::uint8_t> sealed =
+      store::seal(store::SealedKind::kTeacherLog, identity_, w.take());
+  return py::bytes(reinterpret_cast<const char*>(sealed.data()), sealed.size());
 }
 
-void PyTeacher::replay(const std::vector<std::int8_t>& calls, const std::vector<double>& tasks,
-                       const std::vector<double>& rewards,
-                       const std::vector<Eigen::VectorXd>& kcs) {
+void PyTeacher::replay(const std::string& sealed) {
+  const char* where = "unpickling a teacher";
+  StudentTape tape;
+  try {
+    const store::Unsealed unsealed = store::unseal(
+        store::SealedKind::kTeacherLog, std::vector<std::uint8_t>(sealed.begin(), sealed.end()));
+    if (unsealed.legacy) throw store::StoreError("not a sealed teacher log");
+    if (unsealed.identity != identity_) {
+      throw store::StoreError(
+          "the log of a teacher built otherwise (other options, space, seed, reward_range or "
+          "history)");
+    }
+    store::Reader r(unsealed.payload);
+    tape = read_tape_entries(r);
+    if (!r.done()) throw store::StoreError("trailing bytes");
+  } catch (const store::StoreError& error) {
+    throw InvalidArgument(fmt::format("{}: its log is refused: {}", where, error.what()));
+  }
+  replay_calls(tape);
+}
+
+void PyTeacher::replay_calls(const StudentTape& tape) {
   const Hold hold = lock();
-  if (!calls_.empty()) throw InvalidArgument("replay() needs a teacher that has not been used");
-  const std::size_t dims = static_cast<std::size_t>(space_.size());
-  std::size_t u = 0, k = 0;
-  for (const std::int8_t call : calls) {
-    if (call == kSample) {
+  if (!log_.entries.empty())
+    throw InvalidArgument("replay() needs a teacher that has not been used");
+  const Eigen::Index dims = space_.size();
+  for (const StudentTape::Entry& e : tape.entries) {
+    if (e.call == StudentTape::Call::kSample) {
       sample();
-    } else if (call == kUpdate && u < rewards.size() && (u + 1) * dims <= tasks.size()) {
-      update(Eigen::Map<const Eigen::VectorXd>(tasks.data() + u * dims,
-                                               static_cast<Eigen::Index>(dims)),
-             rewards[u]);
-      ++u;
-    } else if (call == kObserveKc && k < kcs.size()) {
-      observe_kc(kcs[k++]);
+    } else if (e.call == StudentTape::Call::kTrain && e.task.size() == dims) {
+      update(e.task, e.value);
+    } else if (e.call == StudentTape::Call::kKc) {
+      observe_kc(e.kc);
     } else {
-      throw InvalidArgument("replay(): the log is inconsistent");
+      throw InvalidArgument("unpickling a teacher: its log holds a call a teacher is not given");
     }
   }
+}
+
+std::pair<Eigen::MatrixXd, std::vector<double>> PyTeacher::updates() const {
+  const Hold hold = lock();
+  std::vector<const StudentTape::Entry*> trains;
+  for (const StudentTape::Entry& e : log_.entries)
+    if (e.call == StudentTape::Call::kTrain) trains.push_back(&e);
+  Eigen::MatrixXd tasks(static_cast<Eigen::Index>(trains.size()), space_.size());
+  std::vector<double> rewards;
+  for (std::size_t i = 0; i < trains.size(); ++i) {
+    tasks.row(static_cast<Eigen::Index>(i)) = trains[i]->task.transpose();
+    rewards.push_back(trains[i]->value);
+  }
+  return {std::move(tasks), std::move(rewards)};
 }
 
 py::array PyTeacher::origins() {
@@ -206,8 +270,10 @@ py::object PyTeacher::choice() const {
 std::vector<double> PyTeacher::rewards() const {
   const Hold hold = lock();
   std::vector<double> normalised;
-  for (double reward : update_rewards_)
-    normalised.push_back(range_ ? range_->normalise(reward) : reward);
+  for (const StudentTape::Entry& e : log_.entries) {
+    if (e.call == StudentTape::Call::kTrain)
+      normalised.push_back(range_ ? range_->normalise(e.value) : e.value);
+  }
   return normalised;
 }
 
@@ -238,9 +304,7 @@ py::dict PyTeacher::fit_dict(const AlpGmmFit& fit) {
 }
 
 void PyTeacher::record_update(const Eigen::VectorXd& task, double reward) {
-  calls_.push_back(kUpdate);
-  update_tasks_.insert(update_tasks_.end(), task.data(), task.data() + task.size());
-  update_rewards_.push_back(reward);
+  log_.entries.push_back({.call = StudentTape::Call::kTrain, .task = task, .value = reward});
   source_lps_.push_back(teacher_->last_source_lp());
 }
 

@@ -1,6 +1,7 @@
 // PyTeacher, the object of metaacl._metaacl.Teacher (bound in bind_teachers.cpp): a teacher of
-// the one factory (teachers/factory.hpp) built from the keyword options of metaacl.teachers, with
-// the log of its calls (what pickling keeps) and the arrays Python reads (origins, fits).
+// the registry (teachers/teacher_type.hpp) built from the keyword options of metaacl.teachers,
+// with the log of its calls (what pickling keeps: a StudentTape, experiments/student_tape.hpp, in
+// a checkpoint's encoding, sealed) and the arrays Python reads (origins, fits).
 #pragma once
 
 #include <pybind11/numpy.h>
@@ -17,6 +18,7 @@
 #include "convert.hpp"
 #include "metaacl/core/reward_range.hpp"
 #include "metaacl/core/task_space.hpp"
+#include "metaacl/experiments/student_tape.hpp"
 #include "metaacl/teachers/teacher_type.hpp"
 #include "py_history.hpp"
 
@@ -44,22 +46,24 @@ class PyTeacher {
 
   Eigen::VectorXd sample() {
     const Hold hold = lock();
-    calls_.push_back(kSample);
+    log_.entries.push_back({.call = StudentTape::Call::kSample});
     return teacher_->sample();
   }
   void update(const Eigen::VectorXd& task, double reward);
   void observe_kc(const Eigen::VectorXd& kc) {
     const Hold hold = lock();
-    calls_.push_back(kObserveKc);
-    kcs_.push_back(kc);
+    log_.entries.push_back({.call = StudentTape::Call::kKc, .kc = kc});
     teacher_->observe_kc(kc);
   }
 
-  // Every call so far (what pickling keeps): a fresh teacher built with the same arguments that
-  // replays them is in the same state, as a checkpoint's replay is (docs/decisions.md).
-  py::tuple log() const;
-  void replay(const std::vector<std::int8_t>& calls, const std::vector<double>& tasks,
-              const std::vector<double>& rewards, const std::vector<Eigen::VectorXd>& kcs);
+  // Every call so far (what pickling keeps), sealed for this teacher's arguments: a fresh
+  // teacher built with the same arguments that replays them is in the same state, as a
+  // checkpoint's replay is (docs/decisions.md). replay() refuses a damaged log, or one of a
+  // teacher built otherwise, before it makes a call.
+  py::bytes log() const;
+  void replay(const std::string& sealed);
+  // The updates so far: their tasks (one row each) and the returns as given.
+  std::pair<Eigen::MatrixXd, std::vector<double>> updates() const;
   bool awaits_pretest() const {
     const Hold hold = lock();
     return teacher_->awaits_pretest();
@@ -87,8 +91,6 @@ class PyTeacher {
   std::vector<double> rewards() const;
 
  private:
-  static constexpr std::int8_t kSample = 0, kUpdate = 1, kObserveKc = 2;
-
   // As pybind11 makes the arrays of const Eigen references read-only.
   static void read_only(const py::array& array);
 
@@ -97,6 +99,8 @@ class PyTeacher {
 
   // Logs an update the teacher accepted.
   void record_update(const Eigen::VectorXd& task, double reward);
+  // The calls of a log, checked; replays them.
+  void replay_calls(const StudentTape& tape);
 
   mutable std::recursive_mutex mutex_;
   TaskSpace space_;
@@ -104,10 +108,9 @@ class PyTeacher {
   std::unique_ptr<HistoryPriors> priors_;
   std::unique_ptr<Teacher> teacher_;
   std::optional<RewardRange> range_;
-  // The call log.
-  std::vector<std::int8_t> calls_;
-  std::vector<double> update_tasks_, update_rewards_, source_lps_;
-  std::vector<Eigen::VectorXd> kcs_;
+  std::uint64_t identity_ = 0;  // of the arguments: what a log is sealed for
+  StudentTape log_;             // the call log (kTrain: an update, its return as given)
+  std::vector<double> source_lps_;
   // What origins() and fits() have converted so far.
   py::array_t<std::int8_t> origins_buffer_;
   py::ssize_t origins_cached_ = 0;

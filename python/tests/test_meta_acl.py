@@ -361,3 +361,22 @@ def test_a_pickled_teacher_finds_its_history_from_another_directory(classroom, t
     restored = pickle.loads(data)
     assert np.array_equal(restored.sample(), teacher.sample())
     assert history.path == str(tmp_path / "h.db")  # absolute
+
+
+def test_a_pickled_teacher_refuses_a_history_swapped_since(classroom, tmp_path):
+    classroom.save(tmp_path / "h.db")
+    history = metaacl.History.load(tmp_path / "h.db")
+    teacher = teachers.In([0, 0], [1, 1], history=history, trajectory=history.eligible_ids[0],
+                          seed=2)
+    for _ in range(50):
+        teacher.update(teacher.sample(), 0.5)
+    data = pickle.dumps(teacher)
+    other = metaacl.HistoryBuilder(pretest_at=PRETEST)  # the same students but one, retrained
+    for i in range(4):
+        if i != 3:
+            other.add(*train_classroom_student(i % 4, seed=10 + i), student_type=i % 4,
+                      final_step=BUDGET)
+    (tmp_path / "h.db").unlink()
+    other.save(tmp_path / "h.db")
+    with pytest.raises(ValueError, match="the log of a teacher built otherwise"):
+        pickle.loads(data)

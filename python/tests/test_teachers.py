@@ -158,6 +158,46 @@ def test_a_pickled_teacher_continues_exactly():
     assert len(restored.fits) == len(whole.fits)
 
 
+def test_a_pickle_is_refused_when_its_log_was_changed_or_is_another_teachers():
+    teacher = teachers.AlpGmm([0, 0], [1, 1], seed=9)
+    for i in range(300):
+        teacher.update(teacher.sample(), (i % 7) / 7)
+    log = teacher._log()
+    damaged = bytearray(log)
+    damaged[len(log) // 2] ^= 1  # a bit of a task or a return
+    fresh = teachers.AlpGmm([0, 0], [1, 1], seed=9)
+    with pytest.raises(ValueError, match="its log is refused: checksum mismatch"):
+        fresh._replay(bytes(damaged))
+    assert len(fresh.origins) == 0  # nothing replayed
+    for other in (teachers.AlpGmm([0, 0], [1, 1], seed=10),
+                  teachers.AlpGmm([0, 0], [1, 1], seed=9, random_ratio=0.2),
+                  teachers.AlpGmm([0, 0], [2, 1], seed=9), teachers.CovarGmm([0, 0], [1, 1], seed=9)):
+        with pytest.raises(ValueError, match="the log of a teacher built otherwise"):
+            other._replay(log)
+    fresh._replay(log)
+    assert np.array_equal(fresh.sample(), teacher.sample())
+
+
+def test_a_teacher_pickled_before_logs_were_sealed_still_loads_to_the_same_state():
+    # The log of December 2026 and before: (calls 0 sample / 1 update / 2 observe_kc, the
+    # updates' tasks flattened, their returns, the KC vectors).
+    teacher = teachers.AlpGmm([0, 0], [1, 1], seed=5)
+    calls, tasks, rewards = [], [], []
+    for i in range(400):
+        task = teacher.sample()
+        calls.append(0)
+        if i % 3:  # some samples are never answered
+            teacher.update(task, (i % 9) / 9)
+            calls.append(1)
+            tasks.extend(task)
+            rewards.append((i % 9) / 9)
+    arguments = dict(teacher._arguments, history=None)
+    restored = teachers._rebuild(teachers.AlpGmm, arguments,
+                                 (np.array(calls, np.int8), tasks, rewards, []))
+    assert len(restored.fits) == len(teacher.fits) > 0
+    assert np.array_equal(restored.sample(), teacher.sample())
+
+
 def test_updates_release_the_gil():
     # Two threads each drive their own teacher; both finish (no deadlock) and give the same
     # tasks as a single-threaded run.

@@ -343,11 +343,11 @@ def test_teacher_logger_in_ppo(tmp_path):
     assert {event.step for event in last.values()} == {256}
     # Toy-v0 episodes are one step: 256 episodes heard; the reset sampled each sub-env's first
     # task and its next one (SB3 resets a sub-env inside the step that ends its episode).
-    _, tasks, rewards, _ = teacher._log()
+    tasks, rewards = teacher._updates()
     assert last["teacher/episodes"].value == len(rewards) == 256
     assert last["teacher/tasks_sampled"].value == len(teacher.origins) == 256 + 2 * 2
     assert last["teacher/last_return"].value == pytest.approx(rewards[-1], abs=1e-6)
-    recent = np.asarray(tasks).reshape(-1, 2)[-100:].mean(axis=0)
+    recent = tasks[-100:].mean(axis=0)
     assert last["teacher/task_mean/x0"].value == pytest.approx(recent[0], abs=1e-5)
     assert last["teacher/task_mean/x1"].value == pytest.approx(recent[1], abs=1e-5)
     final_alps = teacher.fits[-1]["mean_alps"]

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "metaacl/core/error.hpp"
+#include "metaacl/store/sqlite.hpp"
 
 namespace metaacl {
 namespace {
@@ -17,6 +18,8 @@ const char* call_name(StudentTape::Call call) {
       return "a score";
     case StudentTape::Call::kKc:
       return "a KC vector";
+    case StudentTape::Call::kSample:
+      return "a task sampled";
   }
   return "?";
 }
@@ -26,6 +29,56 @@ std::string describe_task(const Task& task) {
 }
 
 }  // namespace
+
+void write_tape_entries(store::Writer& w, const StudentTape& tape) {
+  w.put<std::uint64_t>(tape.entries.size());
+  for (const StudentTape::Entry& e : tape.entries) {
+    w.put(static_cast<std::uint8_t>(e.call));
+    switch (e.call) {
+      case StudentTape::Call::kTrain:
+        w.put_vector(e.task);
+        w.put(e.value);
+        w.put<std::int64_t>(e.steps);
+        break;
+      case StudentTape::Call::kScore:
+        w.put(e.value);
+        break;
+      case StudentTape::Call::kKc:
+        w.put_vector(e.kc);
+        break;
+      case StudentTape::Call::kSample:
+        break;
+    }
+  }
+}
+
+StudentTape read_tape_entries(store::Reader& r) {
+  StudentTape tape;
+  const auto count = r.get<std::uint64_t>();
+  for (std::uint64_t i = 0; i < count; ++i) {
+    StudentTape::Entry e;
+    e.call = static_cast<StudentTape::Call>(r.get<std::uint8_t>());
+    switch (e.call) {
+      case StudentTape::Call::kTrain:
+        e.task = r.get_vector();
+        e.value = r.get<double>();
+        e.steps = r.get<std::int64_t>();
+        break;
+      case StudentTape::Call::kScore:
+        e.value = r.get<double>();
+        break;
+      case StudentTape::Call::kKc:
+        e.kc = r.get_vector();
+        break;
+      case StudentTape::Call::kSample:
+        break;
+      default:
+        throw store::StoreError(fmt::format("unknown tape entry at {}", i));
+    }
+    tape.entries.push_back(std::move(e));
+  }
+  return tape;
+}
 
 long long StudentTape::steps() const {
   for (auto entry = entries.rbegin(); entry != entries.rend(); ++entry) {

@@ -12,28 +12,41 @@
 //
 // During replay every task the teacher proposes is checked against the tape: a difference
 // means the checkpoint came from another build or configuration, and resuming is refused.
+//
+// The same tape, in the same encoding (write_tape_entries), is what a Python teacher pickles:
+// the calls it was given (python/src/py_teacher.hpp), replayed on a fresh teacher of the same
+// arguments. Only there does it hold kSample entries (Python callers sample and update apart).
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
+#include "metaacl/store/codec.hpp"
 #include "metaacl/students/student.hpp"
 
 namespace metaacl {
 
 struct StudentTape {
-  enum class Call : std::uint8_t { kTrain = 1, kScore = 2, kKc = 3 };
+  // kSample: a Python teacher's sample() (no data); never in a checkpoint.
+  enum class Call : std::uint8_t { kTrain = 1, kScore = 2, kKc = 3, kSample = 4 };
   struct Entry {
     Call call = Call::kTrain;
     Task task;            // kTrain: the task trained on
     double value = 0.0;   // kTrain: the episodic return; kScore: the score
-    long long steps = 0;  // kTrain: the student's steps() after the episode
+    long long steps = 0;  // kTrain: the student's steps() after the episode (Python: 0)
     KcVector kc;          // kKc
   };
   std::vector<Entry> entries;
 
   long long steps() const;  // steps() after the last episode on the tape (0 when none)
 };
+
+// The entries' encoding, shared by tape.bin (tape_file.hpp) and Python teachers' pickles:
+//   u64 count, then per entry u8 call and its data (kTrain: task, f64 value, i64 steps; kScore:
+//   f64 value; kKc: the vector; kSample: nothing). Reading throws store::StoreError on an
+//   unknown call or a short buffer.
+void write_tape_entries(store::Writer& w, const StudentTape& tape);
+StudentTape read_tape_entries(store::Reader& r);
 
 class TapedStudent : public Student {
  public:

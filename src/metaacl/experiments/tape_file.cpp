@@ -36,52 +36,6 @@ FileList list_files(const std::filesystem::path& root) {
   return files;
 }
 
-void put_entries(store::Writer& w, const StudentTape& tape) {
-  w.put<std::uint64_t>(tape.entries.size());
-  for (const StudentTape::Entry& e : tape.entries) {
-    w.put(static_cast<std::uint8_t>(e.call));
-    switch (e.call) {
-      case StudentTape::Call::kTrain:
-        w.put_vector(e.task);
-        w.put(e.value);
-        w.put<std::int64_t>(e.steps);
-        break;
-      case StudentTape::Call::kScore:
-        w.put(e.value);
-        break;
-      case StudentTape::Call::kKc:
-        w.put_vector(e.kc);
-        break;
-    }
-  }
-}
-
-StudentTape get_entries(store::Reader& r) {
-  StudentTape tape;
-  const auto count = r.get<std::uint64_t>();
-  for (std::uint64_t i = 0; i < count; ++i) {
-    StudentTape::Entry e;
-    e.call = static_cast<StudentTape::Call>(r.get<std::uint8_t>());
-    switch (e.call) {
-      case StudentTape::Call::kTrain:
-        e.task = r.get_vector();
-        e.value = r.get<double>();
-        e.steps = r.get<std::int64_t>();
-        break;
-      case StudentTape::Call::kScore:
-        e.value = r.get<double>();
-        break;
-      case StudentTape::Call::kKc:
-        e.kc = r.get_vector();
-        break;
-      default:
-        throw store::StoreError(fmt::format("unknown tape entry at {}", i));
-    }
-    tape.entries.push_back(std::move(e));
-  }
-  return tape;
-}
-
 void check_values(const TapeFile& file) {
   if (!std::isfinite(file.wall_time_s) || file.wall_time_s < 0)
     throw store::StoreError(fmt::format("wall time {} is not a time >= 0", file.wall_time_s));
@@ -89,6 +43,8 @@ void check_values(const TapeFile& file) {
     throw store::StoreError("the header's step count differs from the tape's");
   long long previous = 0;
   for (const StudentTape::Entry& e : file.tape.entries) {
+    if (e.call == StudentTape::Call::kSample)
+      throw store::StoreError("it holds a Python teacher's sample(), not a run's calls");
     if (e.call != StudentTape::Call::kTrain) continue;
     if (e.steps < previous)
       throw store::StoreError(fmt::format("its steps go back from {} to {}", previous, e.steps));
@@ -106,7 +62,7 @@ std::vector<std::uint8_t> encode_tape_file(const TapeFile& tape,
   w.put_string(tape.fingerprint);
   w.put<std::int64_t>(tape.steps);
   w.put(tape.wall_time_s);
-  put_entries(w, tape.tape);
+  write_tape_entries(w, tape.tape);
   const FileList files = list_files(student_dir);
   w.put<std::uint64_t>(files.size());
   for (const auto& [name, size_and_sum] : files) {
@@ -131,7 +87,7 @@ TapeFile read_tape_file(const std::filesystem::path& path,
   file.fingerprint = r.get_string();
   file.steps = r.get<std::int64_t>();
   file.wall_time_s = r.get<double>();
-  file.tape = get_entries(r);
+  file.tape = read_tape_entries(r);
   if (!unsealed.legacy) {
     if (unsealed.identity != fingerprint_hash(file.fingerprint))
       throw store::StoreError("its seal was made for another fingerprint");

@@ -30,6 +30,8 @@ const char* kind_name(SealedKind kind) {
       return "a history snapshot";
     case SealedKind::kConfigSnapshot:
       return "a configuration snapshot";
+    case SealedKind::kTeacherLog:
+      return "a teacher's log";
   }
   return "an unknown kind";
 }

@@ -28,6 +28,7 @@ enum class SealedKind : std::uint32_t {
   kRunRecord = 2,
   kHistorySnapshot = 3,
   kConfigSnapshot = 4,
+  kTeacherLog = 5,  // a Python teacher's pickled calls
 };
 
 // A 64-bit checksum over 8-byte words: per word h = ((h ^ w) * P) ^ (shift); every step is a
