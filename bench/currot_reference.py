@@ -49,6 +49,7 @@ import json
 import math
 import os
 import pathlib
+import re
 import subprocess
 import sys
 import tempfile
@@ -58,6 +59,7 @@ import numpy as np
 
 REPO = pathlib.Path(__file__).resolve().parent.parent
 TESTS = REPO / "build/src/metaacl/metaacl_teachers_tests"
+TEST_FILE = REPO / "src/metaacl/teachers/currot_reference_test.cpp"
 TOLERANCE = 1e-9
 MASK = (1 << 64) - 1
 GOLDEN = 0x9E3779B97F4A7C15
@@ -74,6 +76,15 @@ CASES = [
      dict(delta=0.6, epsilon=1.0, n_samples=40, episodes_per_update=10,
           wait_until_threshold=False), 600, 9),
 ]
+
+
+# The golden run of currot_reference_test.cpp (CurrotReference.MatchesCurrotOnTheGoldenRun): small
+# enough to keep in the test, and its model never subsamples, so ctest checks ours against
+# these figures exactly (1e-12) on every build.
+GOLDEN_RUN = ("golden-3d", [0.0, 0.0, 0.0], [1.0, 1.0, 1.0],
+          dict(delta=0.5, epsilon=0.005, n_samples=12, episodes_per_update=5,
+               wait_until_threshold=False), 40, 5)
+GOLDEN_TOLERANCE = 1e-12
 
 
 def mix64(x):
@@ -316,9 +327,47 @@ def compare(name, ref, ours):
               f"{rb['subsampled_queries']}{'' if good or not exact else '  FAIL'}")
     print(f"  max over updates 0..{exact_until - 1}: particles {worst[0]:.2e}, buffer "
           f"{worst[1]:.2e}, tasks {worst[2]:.2e}")
+    if exact_until < len(ref["batches"]):  # the particle sets as distributions, at the end
+        pr = np.array(ref["batches"][-1]["particles"])
+        po = np.array(ours["batches"][-1]["particles"])
+        print(f"  last update: particle mean {np.round(pr.mean(0), 3)} (reference) against "
+              f"{np.round(po.mean(0), 3)} (ours), std {np.round(pr.std(0), 3)} against "
+              f"{np.round(po.std(0), 3)}")
     if len(ref["batches"]) != len(ours["batches"]):
         print(f"  FAIL: {len(ref['batches'])} updates against {len(ours['batches'])}")
         ok = False
+    return ok
+
+
+def golden_block(ref):
+    lines = ["  // currot-golden: begin (bench/currot_reference.py --emit)",
+             f"  // uniform_seed {ref['uniform_seed']}, normal_seed {ref['normal_seed']}",
+             "  {" + ", ".join(f"{r:.17g}" for r in ref["rewards"]) + "},",
+             "  {"]
+    for b in ref["batches"]:
+        lines.append("      {" + ", ".join(f"{x:.17g}" for row in b["particles"] for x in row)
+                     + "},")
+    lines += ["  },", "  // currot-golden: end"]
+    return "\n".join(lines)
+
+
+def check_golden(mods, counter, emit):
+    name, low, high, o, episodes, seed = GOLDEN_RUN
+    counter["keep_all"] = False
+    ref = run_reference(mods, counter, low, high, o, episodes, seed)
+    assert all(b["subsampled_queries"] == 0 for b in ref["batches"]), "the golden run subsamples"
+    if emit:
+        print(golden_block(ref))
+        return True
+    text = TEST_FILE.read_text()
+    block = text[text.index("// currot-golden: begin"):text.index("// currot-golden: end")]
+    numbers = [float(x) for x in re.findall(r"-?\d+\.?\d*(?:e-?\d+)?", block.split("\n", 2)[2])]
+    mine = ref["rewards"] + [x for b in ref["batches"] for row in b["particles"] for x in row]
+    ok = len(numbers) == len(mine) and max_diff(numbers, mine) <= GOLDEN_TOLERANCE
+    print(f"{name}: the test's golden block is the reference's run ({len(ref['batches'])} "
+          f"updates, {len(mine)} numbers): {'yes' if ok else 'NO'}"
+          + (f", max difference {max_diff(numbers, mine):.2e}" if len(numbers) == len(mine)
+             else f", {len(numbers)} numbers in the block"))
     return ok
 
 
@@ -328,10 +377,14 @@ def main():
     parser.add_argument("--nadaraya-watson", required=True,
                         help="folder holding the built nadaraya_watson module")
     parser.add_argument("--tests", default=str(TESTS), help="the teachers' test program")
+    parser.add_argument("--emit", action="store_true",
+                        help="print the golden block of currot_reference_test.cpp and stop")
     args = parser.parse_args()
     mods = load_reference(args.currot, args.nadaraya_watson)
     counter = count_subsampling(mods["util"])
-    ok = True
+    ok = check_golden(mods, counter, args.emit)
+    if args.emit:
+        return 0
     for keep_all in (False, True):
         counter["keep_all"] = keep_all
         for name, low, high, o, episodes, seed in CASES:

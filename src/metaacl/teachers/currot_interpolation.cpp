@@ -155,21 +155,25 @@ CurrotNadarayaWatson::CurrotNadarayaWatson(const Eigen::MatrixXd& contexts, Eige
   }
 }
 
-// Σ w_i R_i / Σ w_i with w_i = exp(−d²_i / (2h²) − max): one exp per context. The reference
-// normalises in the log domain, exp(log w_i − logsumexp), a second exp; the weights agree up to
-// rounding, and a lone context (or one beside weights that underflow) gets exactly 1 in both.
+// Σ w_i R_i with log w_i = −d²_i / (2h²) − logsumexp, in the reference's order of operations
+// (predict_single): predictions of nearly one context tie or differ by an ulp, and the choice
+// among candidates follows those ulps.
 CURROT_NO_FMA double CurrotNadarayaWatson::kernel_mean(const std::vector<int>& idx,
                                                        const std::vector<double>& d2) const {
   const double scale = 1.0 / (2.0 * bandwidth_ * bandwidth_);
   const double max = -scale * *std::min_element(d2.begin(), d2.end());
-  double sum = 0.0, result = 0.0;
+  std::vector<double> log_w(d2.size());
+  double sum_exp = 0.0;
   for (std::size_t k = 0; k < d2.size(); ++k) {
-    const double log_w = -scale * d2[k];
-    const double w = std::exp(log_w - max);
-    sum += w;
-    result += w * returns_[idx[k]];
+    log_w[k] = -scale * d2[k];
+    sum_exp += std::exp(log_w[k] - max);
   }
-  return result / sum;
+  const double lse = std::log(sum_exp) + max;
+  double result = 0.0;
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    result += std::exp(log_w[k] - lse) * returns_[idx[k]];
+  }
+  return result;
 }
 
 double CurrotNadarayaWatson::predict(const double* x) const {
