@@ -5,8 +5,10 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "metaacl/core/error.hpp"
@@ -14,6 +16,7 @@
 #include "metaacl/experiments/experiment_plan.hpp"
 #include "metaacl/store/record_codec.hpp"
 #include "metaacl/students/toy_student.hpp"
+#include "metaacl/teachers/teacher_type.hpp"
 #include "metaacl/testing/scratch_path.hpp"
 
 namespace metaacl {
@@ -132,6 +135,42 @@ TEST_F(CheckpointTest, ToyRunsResumeBitForBitForEveryTeacher) {
     EXPECT_EQ(bytes_of(whole), bytes_of(resumed));
     EXPECT_EQ(whole.curve, resumed.curve);
     EXPECT_EQ(whole.final_score, resumed.final_score);
+  }
+}
+
+// Every teacher of the registry that needs no history (those that do are above), present and
+// future: a teacher that kept state outside its seed and its answers would fail here.
+TEST_F(CheckpointTest, ToyRunsResumeBitForBitForEveryRegisteredTeacher) {
+  std::string yaml =
+      "name: every_teacher\nseed: 3\nenv: {name: toy, variant: v1}\nbudget: 8000\n"
+      "eval_every: 4000\npretest_at: 4000\nclassroom: {students: 1}\ntest: {students: 1}\n"
+      "report: {baseline: random}\nconditions:\n";
+  // Smaller settings where the defaults cost seconds per thousand episodes (CURROT's return
+  // model: 13 ms an episode at 500 particles), so that the test stays short.
+  const std::map<std::string, std::string> cheaper = {
+      {"currot", ", currot_n_samples: 100, currot_episodes_per_update: 25"}};
+  int teachers = 0;
+  for (const TeacherType* type : teacher_types()) {
+    const bool toy = type->envs.empty() ||
+                     std::find(type->envs.begin(), type->envs.end(), "toy") != type->envs.end();
+    if (type->uses_history || !toy) continue;
+    const auto options = cheaper.find(type->name);
+    yaml += fmt::format("  - {{name: {0}, teacher: {0}{1}}}\n", type->name,
+                        options == cheaper.end() ? "" : options->second);
+    ++teachers;
+  }
+  ASSERT_GE(teachers, 7);  // random, alp-gmm, adr, covar-gmm, riac, plr, spdl, ...
+  const ExperimentConfig config = parse_experiment_config(yaml, "every_teacher.yaml");
+  const ExperimentPlan plan = plan_experiment(config, dir_);
+  for (const RunSpec& spec : plan.test_runs) {
+    SCOPED_TRACE(spec.key.condition);
+    const store::RunRecord whole = execute_run(config, spec, History());
+    int restarts = 0;
+    const store::RunRecord resumed =
+        run_with_crashes(config, spec, History(), dir_ / "every" / spec.key.condition, 1000,
+                         {600, 4001, 7990}, 5001, &restarts);
+    EXPECT_EQ(restarts, 4);
+    EXPECT_EQ(bytes_of(whole), bytes_of(resumed));
   }
 }
 
