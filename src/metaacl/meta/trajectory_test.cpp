@@ -56,10 +56,10 @@ TEST(TrajectoryTest, SourceLpsGiveTheRewardMeansOfThePublishedRuleOnAnAlpGmmRun)
   }
   const auto& fits = teacher.fits();
   ASSERT_EQ(fits.size(), 30u);
-  const auto expected = published_rule(fits, teacher.gaussians(), rewards, 0.2, 50);
+  const auto expected = published_rule(fits, teacher.TEST_gaussians(), rewards, 0.2, 50);
   EXPECT_EQ(compute_fit_reward_means(fits, source_lps, rewards, 0.2), expected);
   // Not the window means everywhere: some window kept tasks of high-LP Gaussians only.
-  const auto window_means = published_rule(fits, teacher.gaussians(), rewards, 2.0, 50);
+  const auto window_means = published_rule(fits, teacher.TEST_gaussians(), rewards, 2.0, 50);
   int differ = 0;
   for (std::size_t t = 0; t < expected.size(); ++t) differ += expected[t] != window_means[t];
   EXPECT_GT(differ, 5);

@@ -73,8 +73,8 @@ class AgainTeacher : public Teacher {
   bool pretraining() const { return !curriculum_.has_value(); }
   const InSchedule* curriculum() const { return curriculum_ ? &*curriculum_ : nullptr; }
   const AlpGmmTeacher& alp_gmm() const { return alp_gmm_; }
-  bool refreshing_lp() const { return refreshing_; }
-  int relays() const { return relays_; }  // how many times the curriculum moved on
+  bool TEST_refreshing_lp() const { return refreshing_; }
+  int TEST_relays() const { return relays_; }  // how many times the curriculum moved on
 
  private:
   void start_curriculum(CurriculumPriors priors);

@@ -166,7 +166,7 @@ TEST(AgainTest, RefreshesNicheLpAtTheEndOfTheCurriculum) {
     again.update(t, 0.5);
   }
   ASSERT_TRUE(again.alp_gmm().has_gmm());
-  EXPECT_TRUE(again.refreshing_lp());
+  EXPECT_TRUE(again.TEST_refreshing_lp());
   for (const auto& niche : again.curriculum()->current()) EXPECT_LT(niche.lp, 0.05);
 }
 
@@ -200,7 +200,7 @@ TEST(AgainTest, RefreshedNicheLpIsTheMeanOfItsLastAlps) {
   std::vector<double> expected = {0.7, 0.3};
   int added = 0, refreshes = 0;
   for (int i = 0; i < 3000; ++i) {
-    const bool was_refreshing = again.refreshing_lp();
+    const bool was_refreshing = again.TEST_refreshing_lp();
     const Task t = again.sample();
     const bool from_niche = again.last_origin() == TaskOrigin::kNiche;
     again.update(t, rewards.uniform());  // rewards of no pattern: ALPs far from 0

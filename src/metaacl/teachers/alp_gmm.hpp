@@ -35,7 +35,7 @@ struct AlpGmmFit {
   }
 };
 
-// The Gaussian of a sampled task, as AlpGmmTeacher::gaussians() records it.
+// The Gaussian of a sampled task, as AlpGmmTeacher::TEST_gaussians() records it.
 inline constexpr int kUniformTask = -1;  // uniform (bootstrap or ρ_rnd); else the Gaussian index
 
 class AlpGmmTeacher : public Teacher {
@@ -61,8 +61,8 @@ class AlpGmmTeacher : public Teacher {
 
   // The record of the run.
   const std::vector<AlpGmmFit>& fits() const { return fits_; }
-  const std::vector<int>& gaussians() const { return gaussians_; }  // per sampled task
-  const std::vector<double>& alps() const { return alps_; }         // per update
+  const std::vector<int>& TEST_gaussians() const { return gaussians_; }  // per sampled task
+  const std::vector<double>& alps() const { return alps_; }              // per update
   long long updates() const { return static_cast<long long>(alps_.size()); }
   const AlpGmmOptions& options() const { return options_; }
 

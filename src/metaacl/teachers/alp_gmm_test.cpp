@@ -27,9 +27,9 @@ TEST(AlpGmmTest, BootstrapsWithRandomTasksThenFitsEveryWindow) {
   }
   ASSERT_EQ(teacher.fits().size(), 4u);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(teacher.fits()[i].episode, 250 * (i + 1));
-  for (int i = 0; i < 250; ++i) EXPECT_EQ(teacher.gaussians()[i], kUniformTask) << i;
+  for (int i = 0; i < 250; ++i) EXPECT_EQ(teacher.TEST_gaussians()[i], kUniformTask) << i;
   int from_gaussians = 0;
-  for (int i = 250; i < 1000; ++i) from_gaussians += teacher.gaussians()[i] != kUniformTask;
+  for (int i = 250; i < 1000; ++i) from_gaussians += teacher.TEST_gaussians()[i] != kUniformTask;
   EXPECT_NEAR(from_gaussians / 750.0, 0.9, 0.04);  // ρ_rnd = 10%
 }
 
@@ -50,7 +50,7 @@ TEST(AlpGmmTest, FocusesOnTheRegionWithLearningProgress) {
   int in_corner = 0, gaussian_samples = 0;
   for (int episode = 0; episode < 4000; ++episode) {
     const Task task = teacher.sample();
-    if (episode >= 2000 && teacher.gaussians().back() != kUniformTask) {
+    if (episode >= 2000 && teacher.TEST_gaussians().back() != kUniformTask) {
       ++gaussian_samples;
       in_corner += (task[0] < 3.5 && task[1] < 1.2);
     }

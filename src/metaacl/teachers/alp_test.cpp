@@ -91,7 +91,7 @@ TEST(GrowingKdTreeTest, MatchesBruteForceOnClusteredPoints) {
     EXPECT_EQ(found.id, best) << "query " << q;
     EXPECT_DOUBLE_EQ(found.squared_distance, best_dist);
   }
-  EXPECT_LT(tree.depth(), 40);
+  EXPECT_LT(tree.TEST_depth(), 40);
 }
 
 TEST(GrowingKdTreeTest, StaysShallowUnderMonotoneDrift) {
@@ -102,7 +102,7 @@ TEST(GrowingKdTreeTest, StaysShallowUnderMonotoneDrift) {
     const double p[2] = {i / static_cast<double>(n), 0.5};
     tree.insert(p);
   }
-  EXPECT_LE(tree.depth(), 40);  // ~log2(50000 / 16) = 12 when perfectly balanced
+  EXPECT_LE(tree.TEST_depth(), 40);  // ~log2(50000 / 16) = 12 when perfectly balanced
   std::vector<std::size_t> priority(n);
   const double query[2] = {0.73001, 0.4};
   EXPECT_EQ(tree.nearest(query, priority).id, 36500u);

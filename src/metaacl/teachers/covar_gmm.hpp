@@ -56,7 +56,7 @@ class CovarGmmTeacher : public Teacher {
   // The record of the run.
   const std::vector<CovarGmmFit>& fits() const { return fits_; }
   // Per sampled task: the Gaussian of fits().back() it came from, or -1 for a uniform task.
-  const std::vector<int>& gaussians() const { return gaussians_; }
+  const std::vector<int>& TEST_gaussians() const { return gaussians_; }
   long long updates() const { return updates_; }
   const CovarGmmOptions& options() const { return options_; }
 

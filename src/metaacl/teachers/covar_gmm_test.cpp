@@ -53,7 +53,7 @@ TEST(CovarGmmTest, FitsEveryNEpisodesOnTaskTimeAndReward) {
   for (long long episode = 0; episode < 300; ++episode) {
     const Task task = teacher.sample();
     if (episode < 100) {
-      EXPECT_EQ(teacher.gaussians().back(), -1) << episode;
+      EXPECT_EQ(teacher.TEST_gaussians().back(), -1) << episode;
       EXPECT_EQ(teacher.last_origin(), TaskOrigin::kRandom);
     }
     tasks.push_back(task);
@@ -103,7 +103,7 @@ TEST(CovarGmmTest, SamplesGaussiansByTheirTimeRewardCovariance) {
     for (int i = 0; i < n; ++i) {
       const Task task = teacher.sample();
       ASSERT_TRUE(unit_square().contains(task));
-      const int g = teacher.gaussians().back();
+      const int g = teacher.TEST_gaussians().back();
       if (g < 0) {
         ++uniform;
         EXPECT_EQ(teacher.last_origin(), TaskOrigin::kRandom);

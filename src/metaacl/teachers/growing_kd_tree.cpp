@@ -195,7 +195,7 @@ GrowingKdTree::Neighbour GrowingKdTree::nearest(const double* query,
   return best;
 }
 
-int GrowingKdTree::depth() const {
+int GrowingKdTree::TEST_depth() const {
   std::vector<std::pair<int, int>> stack = {{0, 1}};
   int deepest = 0;
   while (!stack.empty()) {

@@ -31,7 +31,7 @@ class GrowingKdTree {
   const double* point(std::uint32_t id) const {
     return coordinates_.data() + static_cast<std::size_t>(id) * dim_;
   }
-  int depth() const;
+  int TEST_depth() const;
 
  private:
   struct Node {

@@ -86,12 +86,12 @@ TEST(RelayTest, AStalledStudentContinuesOnTheNextCandidateAtTheMatchingPoint) {
   const Task stalled = train(teacher, 1, 0.0);
   EXPECT_NEAR(stalled[1], 0.1, 0.01);  // the 40th was still on the first curriculum
   EXPECT_EQ(asked, 1);
-  EXPECT_EQ(teacher.relays(), 1);
+  EXPECT_EQ(teacher.TEST_relays(), 1);
   EXPECT_EQ(teacher.curriculum()->index(), 1);  // the next one's GMM fitted at 250
   EXPECT_NEAR(train(teacher, 1, 0.0)[1], 0.9, 0.01);
   train(teacher, 200, 0.0);  // stalls again: nothing left, it stays
   EXPECT_EQ(asked, 2);
-  EXPECT_EQ(teacher.relays(), 1);
+  EXPECT_EQ(teacher.TEST_relays(), 1);
   EXPECT_NEAR(teacher.sample()[1], 0.9, 0.01);
 }
 
