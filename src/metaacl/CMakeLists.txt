@@ -65,14 +65,30 @@ metaacl_module(plot DIRS plot LINK fmt::fmt PkgConfig::CAIRO)
 metaacl_module(envs DIRS envs LINK metaacl_core)
 metaacl_module(envs_toy DIRS envs/toy LINK metaacl_envs)
 metaacl_module(envs_box2d DIRS envs/box2d LINK metaacl_envs box2d::box2d PkgConfig::CAIRO)
-# The students every program may build: the toy's, the loader of the DRL ones, and the pieces of
-# those that need no libtorch (the replay buffer in students/replay/, the test sets).
-metaacl_module(students DIRS students/replay
-               SOURCES students/student.cpp students/toy_student.cpp students/drl_loader.cpp
-                       students/drl_test_sets.cpp
+# The files directly under students/, each in one list: the students every program may build (the
+# toy's, the loader of the DRL ones, and the pieces of those that need no libtorch: the test sets;
+# the replay buffer is in students/replay/), the DRL student of libmetaacl_drl.so, and their
+# tests. A file in none of them stops the configuration, so none can be built into nothing.
+set(students_sources student.cpp toy_student.cpp drl_loader.cpp drl_test_sets.cpp)
+set(students_test_sources drl_test_sets_test.cpp drl_loader_test.cpp)
+set(drl_student_sources drl_student.cpp drl_plugin.cpp)
+set(drl_student_test_sources drl_student_test.cpp)
+file(GLOB students_top RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/students CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/students/*.cpp)
+foreach(file IN LISTS students_top)
+  if(NOT file IN_LIST students_sources AND NOT file IN_LIST students_test_sources AND
+     NOT file IN_LIST drl_student_sources AND NOT file IN_LIST drl_student_test_sources)
+    message(FATAL_ERROR "src/metaacl/students/${file} is in no library: add it to one of the "
+                        "students lists in src/metaacl/CMakeLists.txt")
+  endif()
+endforeach()
+list(TRANSFORM students_sources PREPEND students/)
+list(TRANSFORM students_test_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/students/)
+list(TRANSFORM drl_student_sources PREPEND students/)
+list(TRANSFORM drl_student_test_sources PREPEND students/)
+metaacl_module(students DIRS students/replay SOURCES ${students_sources}
                LINK metaacl_envs_toy ${CMAKE_DL_LIBS})
-list(APPEND metaacl_students_tests ${CMAKE_CURRENT_SOURCE_DIR}/students/drl_test_sets_test.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/students/drl_loader_test.cpp)
+list(APPEND metaacl_students_tests ${students_test_sources})
 target_compile_definitions(metaacl_students PRIVATE
                            METAACL_DRL_BUILD_PATH="${PROJECT_BINARY_DIR}/libmetaacl_drl.so"
                            METAACL_DRL_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/libmetaacl_drl.so")
@@ -98,8 +114,7 @@ if(METAACL_BUILD_DRL)
   target_compile_definitions(metaacl_students PRIVATE METAACL_DRL_TORCH_C10="${torch_c10_real}")
   # libmetaacl_drl.so: every .cpp under students/sac/ (SAC), the DRL student and its plugin
   # entry point.
-  add_library(metaacl_drl SHARED ${drl_sac_sources} students/drl_student.cpp
-              students/drl_plugin.cpp)
+  add_library(metaacl_drl SHARED ${drl_sac_sources} ${drl_student_sources})
   target_include_directories(metaacl_drl PUBLIC ${PROJECT_SOURCE_DIR}/src)
   # Adam's loop vectorises only when √ may skip errno (it is never negative there).
   set_source_files_properties(students/sac/fused_adam.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
@@ -135,7 +150,7 @@ if(TARGET metaacl_experiments_tests)
   add_dependencies(metaacl_experiments_tests metaacl_drl)  # its DRL tests open the library
 endif()
 if(METAACL_BUILD_TESTS)
-  add_executable(metaacl_drl_tests students/drl_student_test.cpp ${drl_sac_tests})
+  add_executable(metaacl_drl_tests ${drl_student_test_sources} ${drl_sac_tests})
   target_include_directories(metaacl_drl_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
   target_link_libraries(metaacl_drl_tests PRIVATE metaacl_drl ${TORCH_LIBRARIES} GTest::gtest_main)
   gtest_discover_tests(metaacl_drl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS drl)
