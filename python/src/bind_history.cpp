@@ -12,6 +12,7 @@
 
 #include "convert.hpp"
 #include "metaacl/core/error.hpp"
+#include "metaacl/store/sqlite.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/experiments/config.hpp"
 #include "metaacl/experiments/history_export.hpp"
@@ -59,7 +60,14 @@ std::shared_ptr<PyHistory> load_history(const std::filesystem::path& path) {
   if (path.empty()) throw InvalidArgument("History.load: path is empty");
   // Absolute, so that a teacher pickled over it still finds it after os.chdir.
   const std::filesystem::path absolute = std::filesystem::absolute(path).lexically_normal();
-  HistoryExport loaded = load_history_export(absolute);
+  // A file that is not a whole metaacl database is a bad argument like a missing one: ValueError
+  // for every refusal, naming the file (not RuntimeError for some).
+  HistoryExport loaded;
+  try {
+    loaded = load_history_export(absolute);
+  } catch (const store::StoreError& error) {
+    throw InvalidArgument(fmt::format("History.load: {}", error.what()));
+  }
   const bool from_python =
       std::any_of(loaded.trajectories.begin(), loaded.trajectories.end(),
                   [](const Trajectory& t) { return t.descriptor.env == "python"; });

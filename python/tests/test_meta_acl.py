@@ -363,6 +363,23 @@ def test_a_pickled_teacher_finds_its_history_from_another_directory(classroom, t
     assert history.path == str(tmp_path / "h.db")  # absolute
 
 
+def test_history_load_refuses_every_file_that_is_not_a_history_with_a_value_error(tmp_path):
+    (tmp_path / "garbage.db").write_bytes(b"x" * 5000)
+    (tmp_path / "empty.db").write_bytes(b"")
+    os.mkfifo(tmp_path / "fifo.db")
+    (tmp_path / "folder").mkdir()
+    other = sqlite3.connect(tmp_path / "other.db")
+    other.execute("CREATE TABLE t (x)")
+    other.commit()
+    other.close()
+    for name, says in [("missing.db", "does not exist"), ("garbage.db", "not a readable"),
+                       ("empty.db", "not a metaacl experiment database"),
+                       ("fifo.db", "is a FIFO"), ("folder", "holds no experiment"),
+                       ("other.db", "not a metaacl experiment database")]:
+        with pytest.raises(ValueError, match=says):
+            metaacl.History.load(tmp_path / name)
+
+
 def test_a_pickled_teacher_refuses_a_history_swapped_since(classroom, tmp_path):
     classroom.save(tmp_path / "h.db")
     history = metaacl.History.load(tmp_path / "h.db")
