@@ -12,7 +12,6 @@
 
 #include "convert.hpp"
 #include "metaacl/core/error.hpp"
-#include "metaacl/store/sqlite.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/experiments/config.hpp"
 #include "metaacl/experiments/history_export.hpp"
