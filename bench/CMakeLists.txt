@@ -16,3 +16,9 @@ metaacl_bench(in_r_prior metaacl_experiments)
 metaacl_bench(checkpoint_cost metaacl_drl metaacl_experiments)
 metaacl_bench(walker_curves metaacl_plot fmt::fmt)
 metaacl_bench(teacher_cost metaacl_experiments fmt::fmt)
+if(METAACL_BUILD_TESTS)
+  # Every registered teacher runs on both spaces and scores there what train_student scores.
+  add_test(NAME teacher_cost_check
+           COMMAND teacher_cost --episodes 1000 --classroom 4 --spaces toy,synthetic-5 --check)
+  set_tests_properties(teacher_cost_check PROPERTIES LABELS integration)
+endif()

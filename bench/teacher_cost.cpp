@@ -13,7 +13,7 @@
 // AGAIN and IN (AGAIN-R, IN-R with KC selection, configs/toy_table.yaml) follow a classroom of
 // M ALP-GMM runs of N episodes made here first (not timed). --check: also runs every teacher
 // through the training loop (train_student) and fails unless each gives the same final score
-// there, and unless every registered teacher has a row on every space.
+// there, and unless every registered teacher was run on every space (none skipped).
 #include <fmt/format.h>
 #include <malloc.h>
 
@@ -162,7 +162,7 @@ void write_csv(const std::vector<Row>& rows, const std::string& path, long long 
 }
 
 // --check: the same teacher on the same seed through train_student gives the same final score
-// (the bench's loop is the training loop's), and every registered teacher has a row per space.
+// (the bench's loop is the training loop's), and every registered teacher ran on every space.
 int check_rows(const std::vector<Row>& rows, const std::vector<SpaceSpec>& spaces,
                const std::vector<History>& histories, std::uint64_t seed,
                const HistorySettings& h) {
@@ -177,7 +177,11 @@ int check_rows(const std::vector<Row>& rows, const std::vector<SpaceSpec>& space
         ++failures;
         continue;
       }
-      if (!row->skipped.empty()) continue;
+      if (!row->skipped.empty()) {
+        fmt::print(stderr, "check: {} on {} skipped: {}\n", name, spaces[s].name, row->skipped);
+        ++failures;
+        continue;
+      }
       CostRun run = make_cost_run(name, spaces[s], seed, histories[s], h);
       const double score = train_student(*run.student.student, *run.teacher,
                                          {h.episodes, h.episodes, run.pretest_at})
@@ -213,8 +217,8 @@ std::vector<Lane> run_lanes(const std::vector<SpaceSpec>& spaces,
       const double heap = heap_in_use();
       lanes.push_back(
           {spaces[s].name, name, make_cost_run(name, spaces[s], seed, histories[s], h)});
-      lanes.back().teacher_us.reserve(static_cast<std::size_t>(h.episodes));
       lanes.back().heap_bytes = heap_in_use() - heap;
+      lanes.back().teacher_us.reserve(static_cast<std::size_t>(h.episodes));  // not counted
     }
   }
   const auto start = Clock::now();
