@@ -140,7 +140,7 @@ def teacher_options():
     options = {}
     teachers = {}
     for line in open(os.path.join(REPO, "docs", "teacher_options.md")):
-        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        cells = [c.strip() for c in re.split(r"(?<!\\)\|", line.strip().strip("|"))]
         if len(cells) < 6 or not cells[0].startswith("`"):
             continue
         name, default, where = cells[0].strip("`"), cells[2].strip("`"), cells[4]

@@ -138,6 +138,7 @@ _SECTIONS = {
 
 def markdown_text():
     """docs/teacher_options.md: one row per option."""
+    cell = lambda text: text.replace("\n", " ").replace("|", "\\|")  # noqa: E731 (a table cell)
     classes = {cls._kind: cls.__name__ for cls in CLASSES}
     out = ["# Teachers and their options", "",
            "Made by `python -m metaacl._option_docs --write .` from the teacher registry "
@@ -148,7 +149,7 @@ def markdown_text():
     for row in teachers._TYPES:
         out.append("| `%s` | `%s` | %s | %s | %s |" % (
             row["name"], row["python_class"], "yes" if row["uses_history"] else "no",
-            ", ".join(row["envs"]) or "any", row["doc"].replace("\n", " ")))
+            ", ".join(row["envs"]) or "any", cell(row["doc"])))
     out += ["", "Each option has one name everywhere: the key in an experiment file (in a "
             "condition, or under the section said here), the keyword argument of the Python "
             "class, and the flag of `metaacl train` (with `-` for `_`). A teacher refuses an "
@@ -160,7 +161,7 @@ def markdown_text():
         default = teachers._python_default(row)
         out.append("| `%s` | %s | `%s` | %s | %s | %s |" % (
             row["name"], takers, _literal(default).replace('"', ""), row["expected"],
-            _SECTIONS[row["section"]], row["help"]))
+            _SECTIONS[row["section"]], cell(row["help"])))
     return "\n".join(out) + "\n"
 
 
