@@ -12,9 +12,11 @@
 
 #include "convert.hpp"
 #include "metaacl/core/error.hpp"
+#include "metaacl/core/fingerprint.hpp"
 #include "metaacl/experiments/atomic_file.hpp"
 #include "metaacl/experiments/config.hpp"
 #include "metaacl/experiments/history_export.hpp"
+#include "metaacl/store/codec.hpp"
 #include "metaacl/store/experiment_store.hpp"
 #include "metaacl/store/sqlite.hpp"
 #include "py_history.hpp"
@@ -114,6 +116,14 @@ std::shared_ptr<PyHistory> make_history(std::vector<Trajectory> trajectories, do
                                         std::optional<TaskSpace> space) {
   auto history = std::make_shared<PyHistory>();
   history->trajectories = std::move(trajectories);
+  std::string hashes;
+  for (const Trajectory& t : history->trajectories) {
+    const std::vector<std::uint8_t> bytes = store::encode_trajectory(t);
+    hashes +=
+        fmt::format("{:016x}", fingerprint_hash(std::string_view(
+                                   reinterpret_cast<const char*>(bytes.data()), bytes.size())));
+  }
+  history->trajectories_hash = fingerprint_hash(hashes);
   history->eligible = History(history->trajectories).eligible(lp_threshold);
   history->lp_threshold = lp_threshold;
   history->pretest_at = pretest_at;

@@ -3,6 +3,7 @@
 
 #include <pybind11/pybind11.h>
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -20,6 +21,7 @@ struct PyHistory {
   long long pretest_at = 0;              // K_pre of the classroom's KC vectors
   std::string source;                    // where it came from, for messages
   std::string path;                      // the database it was loaded from (absolute), else ""
+  std::uint64_t trajectories_hash = 0;   // of every trajectory's encoding (a pickle's seal)
   // The task space its students were trained on: their GMMs are over it. Unknown (nullopt) for
   // a database that does not say (no saved configuration, or saved by a HistoryBuilder before
   // it recorded the space): then only the dimension of its GMMs is checked.

@@ -13,7 +13,6 @@
 #include "metaacl/core/error.hpp"
 #include "metaacl/core/fingerprint.hpp"
 #include "metaacl/experiments/config.hpp"
-#include "metaacl/store/record_codec.hpp"
 #include "metaacl/store/sealed_file.hpp"
 #include "metaacl/store/sqlite.hpp"
 #include "metaacl/teachers/teacher_type.hpp"
@@ -84,14 +83,7 @@ std::uint64_t teacher_identity(const std::string& kind, const TeacherOptions& op
                   fmt::join(space.lows().data(), space.lows().data() + space.size(), ","),
                   fmt::join(space.highs().data(), space.highs().data() + space.size(), ","), seed,
                   range ? range->low : 0.0, range ? range->high : 0.0, prior_arguments);
-  if (history) {
-    for (const Trajectory& t : history->trajectories) {
-      const std::vector<std::uint8_t> bytes = store::encode_trajectory(t);
-      text +=
-          fmt::format(" {:016x}", fingerprint_hash(std::string_view(
-                                      reinterpret_cast<const char*>(bytes.data()), bytes.size())));
-    }
-  }
+  if (history) text += fmt::format(" history {:016x}", history->trajectories_hash);
   return fingerprint_hash(text);
 }
 
